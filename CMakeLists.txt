@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.18)
+project(rpr VERSION 0.1.0 LANGUAGES CXX)
+
+# Layers, bottom to top (a layer links only to layers below it):
+#   util -> geometry -> data -> model -> train, eval -> app -> tools (the rpr binary)
+# geometry and data build without torch; RPR_WITH_TORCH=OFF builds only those layers
+# (used by the sanitizer build).
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(RPR_WITH_TORCH "Build the libtorch layers (model, train, eval) and the rpr binary" ON)
+option(RPR_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RPR_BUILD_TESTS "Build the GoogleTest suites" ON)
+# The overlap kernel is written with 4-wide vector types; -march=native lets them use AVX
+# (about 7x faster than the SSE2 baseline). Turn off to build a binary for other machines.
+option(RPR_NATIVE "Compile for this machine's CPU (-march=native)" ON)
+option(RPR_BUILD_BENCH "Build the benchmarks in bench/" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(Helpers)
+include(Dependencies)
+
+if(RPR_BUILD_TESTS)
+  enable_testing()
+endif()
+
+add_subdirectory(src)
+add_subdirectory(tools)
+if(RPR_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(RPR_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

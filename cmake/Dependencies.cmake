@@ -1,0 +1,15 @@
+# Every find_package of the project lives here. All of them come from Debian packages
+# (scripts/install_deps.sh installs them).
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+if(RPR_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(RPR_WITH_TORCH)
+  find_package(Torch REQUIRED)
+endif()

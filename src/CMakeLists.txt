@@ -1,0 +1,12 @@
+# One library per layer, listed bottom to top; a layer links only to the layers below it.
+add_subdirectory(util)
+add_subdirectory(geometry)
+add_subdirectory(data)
+if(RPR_WITH_TORCH)
+  foreach(layer model train eval)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+      add_subdirectory(${layer})
+    endif()
+  endforeach()
+endif()
+add_subdirectory(app)

@@ -1,0 +1,46 @@
+#include "app/cli.h"
+
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "util/error.h"
+
+namespace rpr {
+
+void add_common_flags(CLI::App& app, CommonFlags* flags) {
+  app.add_option("-c,--config", flags->config_path, "YAML configuration file");
+  app.add_option("--set", flags->overrides,
+                 "Override a config key, e.g. --set overlap.far=4 (repeatable)")
+      ->take_all();
+  app.add_flag("-q,--quiet", flags->quiet, "Only warnings and errors; no progress bar");
+  app.add_flag("-v,--verbose", flags->verbose, "Debug messages");
+}
+
+void setup_logging(const CommonFlags& flags) {
+  auto logger = spdlog::stderr_color_mt("rpr");
+  spdlog::set_default_logger(logger);
+  spdlog::set_pattern("[%H:%M:%S] %^%l%$: %v");
+  spdlog::set_level(flags.quiet     ? spdlog::level::warn
+                    : flags.verbose ? spdlog::level::debug
+                                    : spdlog::level::info);
+}
+
+int run_guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitConfigError;
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitInputError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return kExitInputError;
+  }
+}
+
+}  // namespace rpr

@@ -1,0 +1,38 @@
+#pragma once
+// Shared pieces of the rpr subcommands: the common flags (--config, --set, --quiet,
+// --verbose), logging set-up, and the error boundary that turns exceptions into one clear
+// message and a non-zero exit code.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace rpr {
+
+struct CommonFlags {
+  std::string config_path;             // --config FILE
+  std::vector<std::string> overrides;  // --set key=value (repeatable)
+  bool quiet = false;                  // --quiet: warnings and errors only, no progress
+  bool verbose = false;                // --verbose: debug messages
+};
+
+// Adds --config, --set, --quiet and --verbose to a CLI11 app.
+void add_common_flags(CLI::App& app, CommonFlags* flags);
+
+// Configures spdlog (stderr, "[rpr] level: message").
+void setup_logging(const CommonFlags& flags);
+
+// Runs body(), mapping ConfigError to exit code 2, InputError and other exceptions to 1, with
+// one "error: ..." line on stderr.
+int run_guarded(const std::function<int()>& body);
+
+// Exit codes.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitInputError = 1;
+inline constexpr int kExitConfigError = 2;
+
+}  // namespace rpr

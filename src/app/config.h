@@ -1,0 +1,53 @@
+#pragma once
+// Configuration: a YAML file plus "--set key.path=value" overrides, read key by key onto the
+// components' option structs. Every key a command reads is recorded with its resolved value
+// (defaults included), so a run can write the complete configuration it ran with; a key in the
+// file that no command reads is an error naming the key path. yaml-cpp stays inside config.cpp.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace rpr {
+
+class Config {
+ public:
+  // Loads `path` (empty: start from an empty configuration, i.e. all defaults) and applies the
+  // overrides, each "a.b.c=value" with value parsed as a YAML scalar or flow sequence.
+  // Throws ConfigError naming the file (and line) or the override.
+  static Config load(const std::string& path, const std::vector<std::string>& overrides = {});
+  // From YAML text (tests, embedded defaults).
+  static Config from_text(const std::string& yaml, const std::string& source = "<text>");
+
+  Config();
+  ~Config();
+  Config(Config&&) noexcept;
+  Config& operator=(Config&&) noexcept;
+
+  // Each read_* leaves *value unchanged when the key is absent (the default), records the
+  // resolved value, and throws ConfigError "<source>: key 'a.b': expected <type>, got '<text>'"
+  // on a type mismatch.
+  void read(const std::string& key, double* value);
+  void read(const std::string& key, int* value);
+  void read(const std::string& key, bool* value);
+  void read(const std::string& key, std::string* value);
+  void read(const std::string& key, std::vector<double>* value);
+  void read(const std::string& key, std::vector<std::string>* value);
+
+  bool has(const std::string& key) const;
+  // Records a value that was derived rather than read (it appears in the resolved config).
+  void record(const std::string& key, const std::string& value);
+
+  // Throws ConfigError naming every key present in the file that no read_* consumed.
+  void check_unused() const;
+  // The resolved configuration (every key read, with its value) as YAML text.
+  std::string resolved_yaml() const;
+  const std::string& source() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rpr

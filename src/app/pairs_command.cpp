@@ -1,0 +1,214 @@
+// rpr pairs: mine pairs by frustum overlap, and the pair-file tools (stats, filter, csv).
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "app/config.h"
+#include "app/options_io.h"
+#include "data/pair_mining.h"
+#include "data/pair_stats.h"
+#include "util/error.h"
+#include "util/files.h"
+#include "util/progress.h"
+
+namespace rpr {
+
+namespace {
+
+struct MineFlags {
+  CommonFlags common;
+  std::string out_dir = "runs/pairs";
+  std::string anchor_split;
+  std::string query_split;
+  int threads = -1;
+  bool csv = false;
+};
+
+void log_warnings(const SplitFrames& split) {
+  constexpr size_t kMaxShown = 20;
+  for (size_t i = 0; i < split.warnings.size() && i < kMaxShown; ++i) {
+    spdlog::warn("{}", split.warnings[i]);
+  }
+  if (split.warnings.size() > kMaxShown) {
+    spdlog::warn("... and {} more warnings in {}", split.warnings.size() - kMaxShown, split.source);
+  }
+}
+
+int run_mine(const MineFlags& flags) {
+  setup_logging(flags.common);
+  Config config = Config::load(flags.common.config_path, flags.common.overrides);
+  const DatasetOptions dataset = read_dataset_options(config);
+  PairMiningOptions mining = read_pair_mining_options(config, dataset.format);
+  std::string anchor_split = "train";
+  std::string query_split = "train";
+  config.read("pairs.anchor_split", &anchor_split);
+  config.read("pairs.query_split", &query_split);
+  if (!flags.anchor_split.empty()) anchor_split = flags.anchor_split;
+  if (!flags.query_split.empty()) query_split = flags.query_split;
+  if (flags.threads >= 0) mining.threads = flags.threads;
+  for (const std::string* split : {&anchor_split, &query_split}) {
+    if (*split != "train" && *split != "test") {
+      throw ConfigError(str_cat("pairs.anchor_split / pairs.query_split must be train or test (got '",
+                                *split, "')"));
+    }
+  }
+  config.check_unused();
+
+  const SplitFrames anchors = read_split(dataset, anchor_split);
+  log_warnings(anchors);
+  const bool same_split = anchor_split == query_split;
+  SplitFrames queries;
+  if (!same_split) {
+    queries = read_split(dataset, query_split);
+    log_warnings(queries);
+  }
+  const SplitFrames& query_frames = same_split ? anchors : queries;
+  spdlog::info("scene '{}' ({}): {} {} frames x {} {} frames", dataset.scene_name(),
+               to_string(dataset.format), anchors.frames.size(), anchor_split,
+               query_frames.frames.size(), query_split);
+
+  PairMiningStats stats;
+  Progress progress("mining pairs", anchors.frames.size(), !flags.common.quiet);
+  std::vector<PairRecord> pairs =
+      mine_pairs(anchors.frames, query_frames.frames, same_split, mining, &stats,
+                 [&](uint64_t rows) { progress.add(rows); });
+  progress.finish();
+  spdlog::info("{} candidate pairs, {:.1f}% culled, {} scored, {} kept (score > 0) in {:.2f} s on {} threads",
+               stats.candidate_pairs, 100.0 * stats.culled_fraction(), stats.scored_pairs,
+               stats.kept_pairs, stats.seconds, stats.threads);
+
+  PairSet set = make_pair_set(dataset, anchors, query_frames, mining, std::move(pairs), stats);
+  if (set.pairs.empty()) {
+    throw InputError(str_cat("no pairs with score in (0, 1] >= ", mining.min_score, " and <= ",
+                             mining.max_score, " in scene '", set.info.scene,
+                             "': check overlap.near/far and the rotation limit"));
+  }
+  ensure_directory(flags.out_dir);
+  const std::string npy = join_path(flags.out_dir, str_cat("pairs_", anchor_split, "_", query_split, ".npy"));
+  write_pair_set(npy, set);
+  write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
+  if (flags.csv) write_pairs_csv(npy.substr(0, npy.size() - 4) + ".csv", set);
+  std::printf("pairs written to %s (%zu pairs; sidecar %s)\n", npy.c_str(), set.pairs.size(),
+              pair_sidecar_path(npy).c_str());
+  return kExitOk;
+}
+
+struct StatsFlags {
+  std::vector<std::string> files;
+  std::string out_dir;
+  std::vector<double> thresholds = default_thresholds();
+  bool quiet = false;
+};
+
+int run_stats(const StatsFlags& flags) {
+  for (double tau : flags.thresholds) {
+    if (!(tau > 0 && tau <= 1)) {
+      throw ConfigError(str_cat("--thresholds: each threshold must be in (0, 1] (got ", tau, ")"));
+    }
+  }
+  std::vector<PairStats> stats;
+  for (const std::string& file : flags.files) {
+    stats.push_back(compute_pair_stats(read_pair_set(file), flags.thresholds));
+  }
+  const std::string bins_md = bins_markdown(stats);
+  const std::string diameter_md = diameter_markdown(stats);
+  std::printf("Pairs per overlap bin\n\n%s\n%s", bins_md.c_str(), diameter_md.c_str());
+  if (!flags.out_dir.empty()) {
+    ensure_directory(flags.out_dir);
+    write_text_atomic(join_path(flags.out_dir, "pair_bins.csv"), bins_csv(stats));
+    write_text_atomic(join_path(flags.out_dir, "pair_bins.md"), bins_md);
+    write_text_atomic(join_path(flags.out_dir, "subspace_diameter.csv"), diameter_csv(stats));
+    write_text_atomic(join_path(flags.out_dir, "subspace_diameter.md"), diameter_md);
+    std::printf("\nstatistics written to %s (pair_bins.{csv,md}, subspace_diameter.{csv,md})\n",
+                flags.out_dir.c_str());
+  }
+  return kExitOk;
+}
+
+struct FilterFlags {
+  std::string in;
+  std::string out;
+  double min_score = 0.0;
+  double max_score = 1.0;
+};
+
+int run_filter(const FilterFlags& flags) {
+  if (flags.in == flags.out) throw ConfigError("--out must differ from the input pair file");
+  const PairSet filtered = filter_pairs(read_pair_set(flags.in), flags.min_score, flags.max_score);
+  write_pair_set(flags.out, filtered);
+  std::printf("%zu pairs with score in [%g, %g] written to %s\n", filtered.pairs.size(),
+              flags.min_score, flags.max_score, flags.out.c_str());
+  return kExitOk;
+}
+
+struct CsvFlags {
+  std::string in;
+  std::string out;
+  uint64_t max_rows = 1000000;
+};
+
+int run_csv(const CsvFlags& flags) {
+  const PairSet set = read_pair_set(flags.in);
+  if (set.pairs.size() > flags.max_rows) {
+    throw InputError(str_cat(flags.in, ": ", set.pairs.size(), " pairs exceed --max-rows ",
+                             flags.max_rows,
+                             "; filter first (rpr pairs filter) or raise --max-rows"));
+  }
+  write_pairs_csv(flags.out, set);
+  std::printf("%zu pairs written to %s\n", set.pairs.size(), flags.out.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int pairs_main(int argc, char** argv) {
+  CLI::App app("Mine image pairs by frustum overlap from ground-truth poses, and inspect pair "
+               "files. Without a subcommand: mine.",
+               "rpr pairs");
+  MineFlags mine;
+  add_common_flags(app, &mine.common);
+  app.add_option("-o,--out", mine.out_dir, "Output directory")->capture_default_str();
+  app.add_option("--anchor-split", mine.anchor_split, "train or test (config pairs.anchor_split)");
+  app.add_option("--query-split", mine.query_split, "train or test (config pairs.query_split)");
+  app.add_option("-j,--threads", mine.threads, "Threads (0 = all cores; config threads)");
+  app.add_flag("--csv", mine.csv, "Also write the pairs as CSV");
+
+  StatsFlags stats;
+  CLI::App* stats_cmd = app.add_subcommand("stats", "Pair counts per overlap bin and subspace "
+                                                    "diameter per threshold, one row per file");
+  stats_cmd->add_option("files", stats.files, "Pair files (.npy)")->required()->check(CLI::ExistingFile);
+  stats_cmd->add_option("-o,--out", stats.out_dir, "Write CSV and Markdown tables here");
+  stats_cmd->add_option("--thresholds", stats.thresholds, "Overlap thresholds")->delimiter(',');
+
+  FilterFlags filter;
+  CLI::App* filter_cmd = app.add_subcommand("filter", "Keep the pairs with score in [min, max]");
+  filter_cmd->add_option("input", filter.in, "Pair file (.npy)")->required();
+  filter_cmd->add_option("-o,--out", filter.out, "Output pair file (.npy)")->required();
+  filter_cmd->add_option("--min", filter.min_score, "Lowest score kept")->capture_default_str();
+  filter_cmd->add_option("--max", filter.max_score, "Highest score kept")->capture_default_str();
+
+  CsvFlags csv;
+  CLI::App* csv_cmd = app.add_subcommand("csv", "Export a (small) pair file as CSV");
+  csv_cmd->add_option("input", csv.in, "Pair file (.npy)")->required();
+  csv_cmd->add_option("-o,--out", csv.out, "Output CSV")->required();
+  csv_cmd->add_option("--max-rows", csv.max_rows, "Refuse larger files")->capture_default_str();
+
+  app.require_subcommand(0, 1);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return run_guarded([&] {
+    if (stats_cmd->parsed()) return run_stats(stats);
+    if (filter_cmd->parsed()) return run_filter(filter);
+    if (csv_cmd->parsed()) return run_csv(csv);
+    return run_mine(mine);
+  });
+}
+
+}  // namespace rpr

@@ -1,0 +1,56 @@
+#pragma once
+// Pair mining by frustum overlap (SPEC section 4): all ordered pairs within a split, or
+// anchor-split x query-split. Culling first, so the cost follows the number of nearby pairs:
+//  1. a sweep over the frusta's bounding spheres sorted along x (a 1-D spatial index): only
+//     queries whose sphere centre is within reach along x are visited;
+//  2. the rotation limit and the bounding-sphere distance (FrustumOverlap::may_overlap);
+//  3. the vectorised grid test for the pairs that remain.
+// Rows (anchors) run in parallel on all cores.
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "data/dataset.h"
+#include "data/pair_file.h"
+#include "geometry/frustum.h"
+
+namespace rpr {
+
+struct PairMiningOptions {
+  OverlapOptions overlap;   // the frustum-overlap parameters
+  double min_score = 0.0;   // keep pairs with score > 0 and >= min_score
+  double max_score = 1.0;   // and score <= max_score
+  int threads = 0;          // 0 = all cores
+
+  void check() const;  // throws ConfigError naming the field
+};
+
+struct PairMiningStats {
+  uint64_t candidate_pairs = 0;  // ordered pairs considered (N(N-1) within a split, N*M across)
+  uint64_t swept_pairs = 0;      // pairs that passed the spatial sweep
+  uint64_t scored_pairs = 0;     // pairs that reached the grid test
+  uint64_t kept_pairs = 0;       // pairs written (score > 0 within the filter)
+  uint64_t point_tests = 0;      // grid points decided (scored_pairs * grid size)
+  double seconds = 0.0;
+  int threads = 1;
+
+  double culled_fraction() const {
+    return candidate_pairs ? 1.0 - static_cast<double>(scored_pairs) / candidate_pairs : 0.0;
+  }
+};
+
+// Mines pairs (anchor in `anchors`, query in `queries`); with same_split the two lists are the
+// same frames and a frame is never paired with itself. The result is sorted by (anchor, query).
+// `on_rows_done(n)` (optional) is called from worker threads as anchor rows finish.
+std::vector<PairRecord> mine_pairs(const std::vector<Frame>& anchors,
+                                   const std::vector<Frame>& queries, bool same_split,
+                                   const PairMiningOptions& options, PairMiningStats* stats,
+                                   const std::function<void(uint64_t)>& on_rows_done = {});
+
+// The mined pairs with their sidecar information filled in from the dataset and options.
+PairSet make_pair_set(const DatasetOptions& dataset, const SplitFrames& anchors,
+                      const SplitFrames& queries, const PairMiningOptions& options,
+                      std::vector<PairRecord> pairs, const PairMiningStats& stats);
+
+}  // namespace rpr

@@ -1,0 +1,3 @@
+rpr_add_library(NAME rpr_geometry
+  SRCS camera.cpp frustum.cpp rigid3.cpp
+  PUBLIC_LINK rpr_util Eigen3::Eigen)

@@ -1,0 +1,23 @@
+#include "geometry/camera.h"
+
+#include <cmath>
+
+#include "util/error.h"
+
+namespace rpr {
+
+Camera Camera::seven_scenes_color() { return Camera{525.0, 525.0, 320.0, 240.0, 640, 480}; }
+
+Camera Camera::cambridge_default() { return Camera{744.375, 744.375, 426.0, 240.0, 852, 480}; }
+
+std::string Camera::check() const {
+  if (!(std::isfinite(fx) && fx > 0)) return str_cat("fx must be > 0 (got ", fx, ")");
+  if (!(std::isfinite(fy) && fy > 0)) return str_cat("fy must be > 0 (got ", fy, ")");
+  if (!std::isfinite(cx)) return "cx must be finite";
+  if (!std::isfinite(cy)) return "cy must be finite";
+  if (width <= 0) return str_cat("width must be > 0 (got ", width, ")");
+  if (height <= 0) return str_cat("height must be > 0 (got ", height, ")");
+  return "";
+}
+
+}  // namespace rpr

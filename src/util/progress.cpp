@@ -1,0 +1,86 @@
+#include "util/progress.h"
+
+#include <unistd.h>
+
+#include <cmath>
+
+namespace rpr {
+
+Progress::Progress(std::string label, uint64_t total, bool enabled, std::FILE* out)
+    : label_(std::move(label)),
+      total_(total),
+      enabled_(enabled),
+      out_(out),
+      tty_(enabled && ::isatty(::fileno(out)) != 0),
+      start_(std::chrono::steady_clock::now()),
+      last_draw_(start_) {}
+
+Progress::~Progress() { finish(); }
+
+std::string Progress::format_duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  char buffer[32];
+  if (seconds < 60) {
+    std::snprintf(buffer, sizeof(buffer), "%.1f s", seconds);
+  } else if (seconds < 3600) {
+    const int s = static_cast<int>(seconds);
+    std::snprintf(buffer, sizeof(buffer), "%dm%02ds", s / 60, s % 60);
+  } else {
+    const int m = static_cast<int>(seconds / 60);
+    std::snprintf(buffer, sizeof(buffer), "%dh%02dm", m / 60, m % 60);
+  }
+  return buffer;
+}
+
+void Progress::add(uint64_t done) {
+  if (!enabled_) return;
+  const uint64_t now_done = done_.fetch_add(done) + done;
+  const auto now = std::chrono::steady_clock::now();
+  std::unique_lock<std::mutex> lock(mutex_, std::try_to_lock);
+  if (!lock.owns_lock() || finished_) return;
+  const double since_draw = std::chrono::duration<double>(now - last_draw_).count();
+  if (tty_) {
+    if (since_draw < 0.1) return;
+  } else {
+    const int decile = total_ > 0 ? static_cast<int>(10 * now_done / total_) : 0;
+    if (decile == last_decile_ && since_draw < 10.0) return;
+    last_decile_ = decile;
+  }
+  last_draw_ = now;
+  draw(false);
+}
+
+void Progress::finish() {
+  if (!enabled_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (finished_) return;
+  finished_ = true;
+  draw(true);
+}
+
+void Progress::draw(bool final_line) {
+  const uint64_t done = std::min(done_.load(), total_ > 0 ? total_ : done_.load());
+  const double elapsed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const double fraction = total_ > 0 ? static_cast<double>(done) / total_ : 1.0;
+  const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : NAN;
+  const std::string tail =
+      final_line ? "done in " + format_duration(elapsed)
+                 : format_duration(elapsed) + " elapsed, ETA " + format_duration(eta);
+  if (tty_) {
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(fraction * kWidth);
+    std::string bar(filled, '#');
+    bar.resize(kWidth, '.');
+    std::fprintf(out_, "\r%s [%s] %3d%% (%llu/%llu) %s\x1b[K%s", label_.c_str(), bar.c_str(),
+                 static_cast<int>(100 * fraction), static_cast<unsigned long long>(done),
+                 static_cast<unsigned long long>(total_), tail.c_str(), final_line ? "\n" : "");
+  } else {
+    std::fprintf(out_, "%s: %d%% (%llu/%llu), %s\n", label_.c_str(),
+                 static_cast<int>(100 * fraction), static_cast<unsigned long long>(done),
+                 static_cast<unsigned long long>(total_), tail.c_str());
+  }
+  std::fflush(out_);
+}
+
+}  // namespace rpr

@@ -1,0 +1,49 @@
+#pragma once
+// Progress display for long work: a bar with rate and ETA redrawn in place on a terminal,
+// plain periodic lines ("label: 40% (400/1000), 2.1 s elapsed, ETA 3.2 s") otherwise.
+// Thread-safe: add() may be called from worker threads.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <mutex>
+#include <string>
+
+namespace rpr {
+
+class Progress {
+ public:
+  // total: the number of units of work; out: where to draw (stderr by default).
+  // enabled = false makes every call a no-op (quiet mode, tests).
+  Progress(std::string label, uint64_t total, bool enabled = true, std::FILE* out = stderr);
+  ~Progress();
+
+  // Adds `done` completed units and redraws when due (at most ~10 Hz on a terminal, every
+  // 10% or 10 s otherwise).
+  void add(uint64_t done = 1);
+  // Draws the final state once (idempotent).
+  void finish();
+
+  uint64_t done() const { return done_.load(); }
+
+  // Formats seconds as "12.3 s", "4m05s" or "1h02m".
+  static std::string format_duration(double seconds);
+
+ private:
+  void draw(bool final_line);
+
+  std::string label_;
+  uint64_t total_;
+  bool enabled_;
+  std::FILE* out_;
+  bool tty_;
+  std::atomic<uint64_t> done_{0};
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_draw_;
+  int last_decile_ = -1;
+  bool finished_ = false;
+};
+
+}  // namespace rpr

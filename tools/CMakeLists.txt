@@ -1,0 +1,3 @@
+add_executable(rpr rpr.cpp)
+target_link_libraries(rpr PRIVATE rpr_app)
+rpr_apply_common(rpr)

@@ -1,0 +1,45 @@
+// The rpr command: a table of subcommand name -> entry point (as COLMAP's exe/colmap.cc).
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*main)(int, char**);
+  const char* help;
+};
+
+const std::vector<Command>& commands() {
+  static const std::vector<Command> table = {
+      {"pairs", rpr::pairs_main,
+       "mine pairs by frustum overlap; 'pairs stats|filter|csv' inspect pair files"},
+  };
+  return table;
+}
+
+void print_usage() {
+  std::printf(
+      "rpr: relative pose regression for camera re-localization\n\n"
+      "usage: rpr <command> [options]   (rpr <command> --help for its options)\n\ncommands:\n");
+  for (const Command& c : commands()) std::printf("  %-10s %s\n", c.name, c.help);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
+    print_usage();
+    return argc < 2 ? 2 : 0;
+  }
+  for (const Command& c : commands()) {
+    if (c.name == std::string(argv[1])) return c.main(argc - 1, argv + 1);
+  }
+  std::fprintf(stderr, "error: unknown command '%s'\n\n", argv[1]);
+  print_usage();
+  return 2;
+}
