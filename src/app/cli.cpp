@@ -20,6 +20,7 @@ void add_common_flags(CLI::App& app, CommonFlags* flags) {
 }
 
 void setup_logging(const CommonFlags& flags) {
+  spdlog::drop("rpr");
   auto logger = spdlog::stderr_color_mt("rpr");
   spdlog::set_default_logger(logger);
   spdlog::set_pattern("[%H:%M:%S] %^%l%$: %v");

@@ -18,19 +18,18 @@ struct Config::Impl {
   std::set<std::string> used;
   std::string source = "<defaults>";
 
-  // Returns the node at "a.b.c" (or an undefined node).
-  YAML::Node find(const std::string& key) const {
-    YAML::Node node = YAML::Clone(root);
-    std::string_view rest = key;
-    while (!rest.empty()) {
-      const size_t dot = rest.find('.');
-      const std::string part(rest.substr(0, dot));
-      if (!node.IsMap() || !node[part]) return YAML::Node(YAML::NodeType::Undefined);
-      node = node[part];
-      rest = dot == std::string_view::npos ? std::string_view() : rest.substr(dot + 1);
-    }
-    return node;
+  // Returns the node at "a.b.c" (or an undefined node). Recursion with fresh handles, because
+  // assigning one yaml-cpp Node to another rewrites the tree instead of rebinding.
+  static YAML::Node find_in(const YAML::Node& node, std::string_view key) {
+    const size_t dot = key.find('.');
+    const std::string part(key.substr(0, dot));
+    if (!node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node child = node[part];
+    if (!child.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
+    if (dot == std::string_view::npos) return child;
+    return find_in(child, key.substr(dot + 1));
   }
+  YAML::Node find(const std::string& key) const { return find_in(root, key); }
 
   static void set_path(YAML::Node node, const std::string& key, const YAML::Node& value) {
     const size_t dot = key.find('.');

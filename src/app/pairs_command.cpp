@@ -83,9 +83,16 @@ int run_mine(const MineFlags& flags) {
 
   PairSet set = make_pair_set(dataset, anchors, query_frames, mining, std::move(pairs), stats);
   if (set.pairs.empty()) {
-    throw InputError(str_cat("no pairs with score in (0, 1] >= ", mining.min_score, " and <= ",
-                             mining.max_score, " in scene '", set.info.scene,
-                             "': check overlap.near/far and the rotation limit"));
+    if (stats.nonzero_pairs == 0) {
+      throw InputError(str_cat("no pair of scene '", set.info.scene,
+                               "' overlaps at all: check overlap.near/far, the rotation limit "
+                               "and the dataset's poses"));
+    }
+    throw InputError(str_cat("no pairs with score in [", mining.min_score, ", ", mining.max_score,
+                             "] (pairs.min_score / pairs.max_score): the ", stats.nonzero_pairs,
+                             " overlapping pairs of scene '", set.info.scene,
+                             "' have scores in [", stats.lowest_score, ", ", stats.highest_score,
+                             "]"));
   }
   ensure_directory(flags.out_dir);
   const std::string npy = join_path(flags.out_dir, str_cat("pairs_", anchor_split, "_", query_split, ".npy"));

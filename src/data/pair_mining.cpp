@@ -55,16 +55,20 @@ std::vector<PairRecord> mine_pairs(const std::vector<Frame>& anchors,
     max_query_radius = std::max(max_query_radius, query_cams[order[k]].sphere_radius);
   }
 
-  struct ThreadResult {
-    std::vector<PairRecord> pairs;
-    uint64_t swept = 0;
-    uint64_t scored = 0;
-  };
-  std::vector<ThreadResult> results(threads);
+  // Rows are mined in chunks; each chunk's pairs come out sorted by (anchor, query), and the
+  // chunks are concatenated in order, so the result needs no global sort.
+  constexpr size_t kRowsPerChunk = 8;
+  const size_t chunks = (anchors.size() + kRowsPerChunk - 1) / kRowsPerChunk;
+  std::vector<std::vector<PairRecord>> chunk_pairs(chunks);
+  std::vector<uint64_t> swept(threads, 0);
+  std::vector<uint64_t> scored(threads, 0);
+  std::vector<uint64_t> nonzero(threads, 0);
+  std::vector<float> lowest(threads, 2.0f);
+  std::vector<float> highest(threads, 0.0f);
   const float min_score = static_cast<float>(options.min_score);
   const float max_score = static_cast<float>(options.max_score);
-  parallel_for(anchors.size(), threads, 8, [&](size_t begin, size_t end, int thread) {
-    ThreadResult& result = results[thread];
+  parallel_for(anchors.size(), threads, kRowsPerChunk, [&](size_t begin, size_t end, int thread) {
+    std::vector<PairRecord>& out = chunk_pairs[begin / kRowsPerChunk];
     std::vector<uint32_t> row;
     for (size_t a = begin; a < end; ++a) {
       const PreparedCamera& anchor = prepared_anchors[a];
@@ -76,41 +80,49 @@ std::vector<PairRecord> mine_pairs(const std::vector<Frame>& anchors,
       for (auto it = first; it != last; ++it) {
         const uint32_t q = order[it - sorted_x.begin()];
         if (same_split && q == a) continue;
-        ++result.swept;
-        if (!overlap.may_overlap(anchor, query_cams[q])) continue;
-        row.push_back(q);
+        ++swept[thread];
+        if (overlap.may_overlap(anchor, query_cams[q])) row.push_back(q);
       }
       std::sort(row.begin(), row.end());
+      scored[thread] += row.size();
+      const Rigid3 anchor_from_world = anchors[a].world_from_cam.inverse();
       for (uint32_t q : row) {
-        ++result.scored;
         const float score = static_cast<float>(overlap.score(anchor, query_cams[q]));
-        if (!(score > 0) || score < min_score || score > max_score) continue;
+        if (!(score > 0)) continue;
+        ++nonzero[thread];
+        lowest[thread] = std::min(lowest[thread], score);
+        highest[thread] = std::max(highest[thread], score);
+        if (score < min_score || score > max_score) continue;
         PairRecord record;
         record.anchor = static_cast<uint32_t>(a);
         record.query = q;
         record.score = score;
         const Frame& query = same_split ? anchors[q] : queries[q];
-        set_label(&record, relative_pose(anchors[a].world_from_cam, query.world_from_cam));
-        result.pairs.push_back(record);
+        set_label(&record, anchor_from_world * query.world_from_cam);
+        out.push_back(record);
       }
     }
     if (on_rows_done) on_rows_done(end - begin);
   });
 
-  std::vector<PairRecord> pairs;
   PairMiningStats local;
   size_t total = 0;
-  for (const ThreadResult& r : results) total += r.pairs.size();
+  for (const auto& c : chunk_pairs) total += c.size();
+  std::vector<PairRecord> pairs;
   pairs.reserve(total);
-  for (ThreadResult& r : results) {
-    pairs.insert(pairs.end(), r.pairs.begin(), r.pairs.end());
-    local.swept_pairs += r.swept;
-    local.scored_pairs += r.scored;
-    std::vector<PairRecord>().swap(r.pairs);
+  for (auto& c : chunk_pairs) {
+    pairs.insert(pairs.end(), c.begin(), c.end());
+    std::vector<PairRecord>().swap(c);
   }
-  std::sort(pairs.begin(), pairs.end(), [](const PairRecord& x, const PairRecord& y) {
-    return x.anchor != y.anchor ? x.anchor < y.anchor : x.query < y.query;
-  });
+  local.lowest_score = 2.0f;
+  for (int t = 0; t < threads; ++t) {
+    local.swept_pairs += swept[t];
+    local.scored_pairs += scored[t];
+    local.nonzero_pairs += nonzero[t];
+    local.lowest_score = std::min(local.lowest_score, lowest[t]);
+    local.highest_score = std::max(local.highest_score, highest[t]);
+  }
+  if (local.nonzero_pairs == 0) local.lowest_score = 0.0f;
   if (stats) {
     const uint64_t n = anchors.size();
     local.candidate_pairs = same_split ? n * (n > 0 ? n - 1 : 0) : n * queries.size();

@@ -32,6 +32,9 @@ struct PairMiningStats {
   uint64_t scored_pairs = 0;     // pairs that reached the grid test
   uint64_t kept_pairs = 0;       // pairs written (score > 0 within the filter)
   uint64_t point_tests = 0;      // grid points decided (scored_pairs * grid size)
+  uint64_t nonzero_pairs = 0;    // pairs with score > 0 before the min/max filter
+  float lowest_score = 0.0f;     // range of the scores > 0 before the filter (0 when none)
+  float highest_score = 0.0f;
   double seconds = 0.0;
   int threads = 1;
 
