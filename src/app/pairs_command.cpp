@@ -2,7 +2,9 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "app/cli.h"
@@ -118,8 +120,15 @@ int run_stats(const StatsFlags& flags) {
     }
   }
   std::vector<PairStats> stats;
+  std::vector<std::string> splits;
   for (const std::string& file : flags.files) {
-    stats.push_back(compute_pair_stats(read_pair_set(file), flags.thresholds));
+    const PairSet set = read_pair_set(file);
+    stats.push_back(compute_pair_stats(set, flags.thresholds));
+    splits.push_back(set.info.anchor_split + " x " + set.info.query_split);
+  }
+  // Rows are labelled by scene; when the files mix split pairs, by scene and splits.
+  if (std::adjacent_find(splits.begin(), splits.end(), std::not_equal_to<>()) != splits.end()) {
+    for (size_t i = 0; i < stats.size(); ++i) stats[i].scene += " (" + splits[i] + ")";
   }
   const std::string bins_md = bins_markdown(stats);
   const std::string diameter_md = diameter_markdown(stats);
