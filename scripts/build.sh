@@ -2,7 +2,7 @@
 # Configures and builds rpr. usage: scripts/build.sh [release|debug|sanitize] (default release)
 #   release  -> build/          (Release, all layers, tests, benchmarks)
 #   debug    -> build-debug/    (Debug, all layers)
-#   sanitize -> build-asan/     (Debug + ASan + UBSan, the torch-free layers only)
+#   sanitize -> build-asan/     (RelWithDebInfo + ASan + UBSan, the torch-free layers only)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind="${1:-release}"
@@ -12,7 +12,7 @@ if command -v ccache >/dev/null 2>&1; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCH
 case "$kind" in
   release) dir=build; flags=(-DCMAKE_BUILD_TYPE=Release) ;;
   debug) dir=build-debug; flags=(-DCMAKE_BUILD_TYPE=Debug) ;;
-  sanitize) dir=build-asan; flags=(-DCMAKE_BUILD_TYPE=Debug -DRPR_SANITIZE=ON -DRPR_WITH_TORCH=OFF -DRPR_BUILD_BENCH=OFF) ;;
+  sanitize) dir=build-asan; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo -DRPR_SANITIZE=ON -DRPR_WITH_TORCH=OFF -DRPR_BUILD_BENCH=OFF) ;;
   *) echo "usage: $0 [release|debug|sanitize]" >&2; exit 2 ;;
 esac
 cmake -S . -B "$dir" -G Ninja "${flags[@]}" "${launcher[@]}" >/dev/null

@@ -1,4 +1,8 @@
-# Evaluation: metrics (torch-free).
+# Evaluation: metrics and retrieval (torch-free; FAISS optional).
 rpr_add_library(NAME rpr_eval
-  SRCS metrics.cpp
+  SRCS metrics.cpp retrieval.cpp
   PUBLIC_LINK rpr_data rpr_geometry rpr_util)
+if(RPR_WITH_FAISS)
+  target_link_libraries(rpr_eval PRIVATE faiss)
+  target_compile_definitions(rpr_eval PRIVATE RPR_WITH_FAISS)
+endif()

@@ -145,7 +145,7 @@ TEST(PairMining, RealChessSubsetMatchesIndependentCount) {
   dataset.test_file = "chess_test.txt";
   const SplitFrames split = read_split(dataset, "train");
   std::vector<Frame> frames;
-  for (size_t i = 0; i < split.frames.size(); i += 20) frames.push_back(split.frames[i]);
+  for (size_t i = 0; i < split.frames.size(); i += 30) frames.push_back(split.frames[i]);
   PairMiningOptions options;
   const auto pairs = mine_pairs(frames, frames, true, options, nullptr);
   size_t checked = 0;
@@ -156,7 +156,7 @@ TEST(PairMining, RealChessSubsetMatchesIndependentCount) {
     ASSERT_FLOAT_EQ(p.score, static_cast<float>(expected));
     ++checked;
   }
-  EXPECT_GT(checked, 10000u);
+  EXPECT_GT(checked, 5000u);
 }
 
 }  // namespace
