@@ -1,5 +1,6 @@
 #include "eval/metrics.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
@@ -12,19 +13,18 @@ NaivePrediction fit_naive(const std::vector<Rigid3>& labels) {
   NaivePrediction naive;
   if (labels.empty()) return naive;
   Eigen::Vector3d t_sum = Eigen::Vector3d::Zero();
-  Eigen::Vector4d q_sum = Eigen::Vector4d::Zero();
-  const Eigen::Vector4d reference = labels.front().quaternion_wxyz();
+  Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
   for (const Rigid3& label : labels) {
     t_sum += label.translation;
-    Eigen::Vector4d q = label.quaternion_wxyz();
-    if (q.dot(reference) < 0) q = -q;
-    q_sum += q;
+    const Eigen::Vector4d q = label.quaternion_wxyz();
+    scatter += q * q.transpose();
   }
   naive.translation = t_sum / static_cast<double>(labels.size());
-  if (q_sum.norm() > 1e-12) {
-    q_sum.normalize();
-    naive.rotation = Eigen::Quaterniond(q_sum[0], q_sum[1], q_sum[2], q_sum[3]);
-  }
+  // Chordal L2 mean (Markley et al. 2007): the top eigenvector of sum q q^T, sign-free.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> solver(scatter);
+  Eigen::Vector4d q = solver.eigenvectors().col(3);
+  if (q[0] < 0) q = -q;
+  naive.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
   return naive;
 }
 

@@ -28,8 +28,8 @@ struct NaivePrediction {
   Rigid3 as_pose() const { return Rigid3(rotation, translation); }
 };
 
-// The mean translation, and the mean rotation as the normalised sum of the quaternions after
-// flipping each into the hemisphere of the first (the chordal L2 mean for concentrated sets).
+// The mean translation, and the chordal L2 mean rotation (Markley et al. 2007: the top
+// eigenvector of sum q q^T, independent of quaternion signs and order), as model/naive_model.h.
 NaivePrediction fit_naive(const std::vector<Rigid3>& labels);
 
 struct MetricOptions {

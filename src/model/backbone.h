@@ -1,0 +1,99 @@
+#pragma once
+// ResNet backbones (He et al. 2016, "Deep Residual Learning for Image Recognition"), our own
+// libtorch implementation whose parameter and buffer names are exactly torchvision's
+// state_dict keys (conv1, bn1, layer1.0.conv1, layer1.0.downsample.0, ..., without the
+// classifier `fc`), so torchvision's ImageNet weights load into it (model/pretrained.h).
+// Bottleneck puts the stride on its 3x3 convolution, as torchvision does ("ResNet v1.5").
+// Images are float [N, 3, H, W]; the backbone returns the last stage's feature map.
+
+#include <torch/torch.h>
+
+#include <string>
+
+namespace rpr {
+
+// The first layers before the residual stages.
+enum class StemType {
+  kStandard,  // "standard": 7x7 stride-2 conv, BN, ReLU, 3x3 stride-2 max pool (output stride 32)
+  kLight,     // "light": 3x3 stride-2 conv, BN, ReLU, no max pool (output stride 16), for
+              // small inputs (e.g. 64..160 pixels); its conv1 does not take ImageNet weights
+};
+
+// "standard" / "light"; parse_stem_type throws ConfigError naming the accepted values.
+std::string to_string(StemType stem);
+StemType parse_stem_type(const std::string& text);
+
+struct BackboneOptions {
+  int depth = 18;                       // 18, 34 (BasicBlock) or 50 (Bottleneck)
+  int width = 64;                       // channels of the stem and first stage (torchvision:
+                                        // 64); stage i has width * 2^i (x4 after Bottleneck)
+  StemType stem = StemType::kStandard;  // see StemType
+
+  // Throws ConfigError naming the field ("depth must be 18, 34 or 50 (got 20)").
+  void check() const;
+};
+
+// conv3x3 -> BN -> ReLU -> conv3x3 -> BN, plus the (downsampled) input, ReLU. Expansion 1.
+class BasicBlockImpl : public torch::nn::Module {
+ public:
+  static constexpr int kExpansion = 1;
+  BasicBlockImpl(int in_channels, int planes, int stride);
+  torch::Tensor forward(const torch::Tensor& x);
+
+ private:
+  torch::nn::Conv2d conv1_;
+  torch::nn::BatchNorm2d bn1_;
+  torch::nn::Conv2d conv2_;
+  torch::nn::BatchNorm2d bn2_;
+  torch::nn::Sequential downsample_{nullptr};  // 1x1 conv + BN where shape changes, else empty
+};
+TORCH_MODULE(BasicBlock);
+
+// conv1x1 -> BN -> ReLU -> conv3x3 (stride) -> BN -> ReLU -> conv1x1 (x4) -> BN, plus the
+// (downsampled) input, ReLU. Expansion 4.
+class BottleneckImpl : public torch::nn::Module {
+ public:
+  static constexpr int kExpansion = 4;
+  BottleneckImpl(int in_channels, int planes, int stride);
+  torch::Tensor forward(const torch::Tensor& x);
+
+ private:
+  torch::nn::Conv2d conv1_;
+  torch::nn::BatchNorm2d bn1_;
+  torch::nn::Conv2d conv2_;
+  torch::nn::BatchNorm2d bn2_;
+  torch::nn::Conv2d conv3_;
+  torch::nn::BatchNorm2d bn3_;
+  torch::nn::Sequential downsample_{nullptr};
+};
+TORCH_MODULE(Bottleneck);
+
+// The ResNet without its pooling and classifier. Weights are initialised as torchvision does
+// (Kaiming-normal fan-out convolutions, BN weight 1 and bias 0).
+class BackboneImpl : public torch::nn::Module {
+ public:
+  explicit BackboneImpl(const BackboneOptions& options = {});
+
+  // images [N, 3, H, W] float -> feature map [N, out_channels(), H / s, W / s] (s = stride(),
+  // rounded up per layer as convolutions do).
+  torch::Tensor forward(const torch::Tensor& images);
+
+  // Channels of the feature map: 8 * width (BasicBlock) or 32 * width (Bottleneck).
+  int out_channels() const { return out_channels_; }
+  // Output stride: 32 with the standard stem, 16 with the light one.
+  int stride() const;
+  const BackboneOptions& options() const { return options_; }
+
+ private:
+  BackboneOptions options_;
+  int out_channels_ = 0;
+  torch::nn::Conv2d conv1_;
+  torch::nn::BatchNorm2d bn1_;
+  torch::nn::Sequential layer1_;
+  torch::nn::Sequential layer2_;
+  torch::nn::Sequential layer3_;
+  torch::nn::Sequential layer4_;
+};
+TORCH_MODULE(Backbone);
+
+}  // namespace rpr

@@ -1,0 +1,109 @@
+#pragma once
+// The Siamese relative pose regressor (SPEC section 5): one ResNet backbone shared by both
+// images of a pair, a descriptor head (global average pooling, linear to descriptor_dim,
+// L2-normalised) and a pose decoder (an MLP on the concatenation [d_anchor, d_query] with a
+// translation head (3) and a quaternion head (4, w x y z)).
+//
+// Tensor conventions:
+//   pairs       float [B, 2, 3, H, W]; index 0 of dim 1 is the anchor, 1 the query
+//   descriptors float [N, D], unit L2 norm per row
+//   translation float [B, 3]: anchor_from_query translation (the query's camera centre in the
+//               anchor's frame, metres)
+//   rotation    float [B, 4]: anchor_from_query rotation as a Hamilton quaternion (w, x, y, z),
+//               the raw head output, NOT normalised; normalise with normalize_quaternion()
+//               before using it as a rotation (the loss does it itself)
+//
+// The decoder consumes the L2-normalised descriptors (the ones used for retrieval), scaled by
+// sqrt(D) so that their entries have unit RMS. Decision: evaluation computes one descriptor per
+// image and reuses it both for retrieval and for decoding millions of pairs (decode()), so the
+// cache holds one tensor per image; the sqrt(D) scale keeps the decoder's input at the scale its
+// default initialisation expects. The norm carries one degree of freedom out of D; nothing of
+// the direction is lost.
+//
+// Typical use (a trainer):
+//   RprModel model(options);                      // ModelOptions.siamese, see model/model.h
+//   PoseLoss loss(loss_options);                  // model/loss.h
+//   std::vector<torch::Tensor> params = model->parameters();
+//   for (auto& p : loss->parameters()) params.push_back(p);
+//   torch::optim::Adam adam(params, torch::optim::AdamOptions(1e-4));
+//   PosePrediction pred = model->forward(pairs);
+//   LossOutput out = loss->forward(pred, t_true, q_true);
+//   adam.zero_grad(); out.total.backward(); adam.step();
+
+#include <torch/torch.h>
+
+#include <vector>
+
+#include "model/backbone.h"
+
+namespace rpr {
+
+struct RprModelOptions {
+  BackboneOptions backbone;                      // the shared feature extractor
+  int descriptor_dim = 256;                      // D: descriptor length (the decoder sees 2D)
+  std::vector<int> decoder_hidden = {512, 256};  // hidden widths of the decoder MLP, each
+                                                 // Linear + ReLU; empty: heads on the 2D input
+
+  // Throws ConfigError naming the field; checks backbone with the "backbone." prefix.
+  void check() const;
+};
+
+// The decoder's output; see the tensor conventions above.
+struct PosePrediction {
+  torch::Tensor translation;  // [B, 3]
+  torch::Tensor rotation;     // [B, 4] (w, x, y, z), unnormalised
+};
+
+// Rows divided by their L2 norm (clamped at 1e-12): [B, 4] -> [B, 4].
+torch::Tensor normalize_quaternion(const torch::Tensor& rotation);
+
+// MLP on [d_anchor, d_query] with translation and rotation heads. Keys: mlp.0.*, mlp.2.*, ...
+// (Linear layers at even indices, ReLU between), translation.*, rotation.*. The rotation bias
+// starts at (1, 0, 0, 0) so the initial prediction is near the identity rotation.
+class PoseDecoderImpl : public torch::nn::Module {
+ public:
+  PoseDecoderImpl(int descriptor_dim, const std::vector<int>& hidden);
+
+  // d_anchor, d_query [B, D] (unit norm) -> prediction for the B pairs.
+  PosePrediction forward(const torch::Tensor& d_anchor, const torch::Tensor& d_query);
+
+  // Sets the heads' biases, e.g. to the naive model's prediction so training starts from it.
+  // translation [3], rotation [4] (w, x, y, z).
+  void set_bias(const torch::Tensor& translation, const torch::Tensor& rotation);
+
+ private:
+  int descriptor_dim_;
+  torch::nn::Sequential mlp_;
+  torch::nn::Linear translation_;
+  torch::nn::Linear rotation_;
+};
+TORCH_MODULE(PoseDecoder);
+
+// The Siamese regressor. Keys: backbone.* (torchvision names), descriptor.{weight, bias},
+// decoder.*. Both images of every pair go through the one backbone in one batched call, so
+// BatchNorm sees anchors and queries together and both branches' gradients accumulate on the
+// same parameters.
+class RprModelImpl : public torch::nn::Module {
+ public:
+  explicit RprModelImpl(const RprModelOptions& options = {});
+
+  // pairs [B, 2, 3, H, W] -> relative pose of each pair (anchor_from_query).
+  PosePrediction forward(const torch::Tensor& pairs);
+  // images [N, 3, H, W] -> L2-normalised descriptors [N, D] (for retrieval and decode()).
+  torch::Tensor descriptor(const torch::Tensor& images);
+  // Only the decoder, on precomputed descriptors [B, D] of anchors and queries.
+  PosePrediction decode(const torch::Tensor& d_anchor, const torch::Tensor& d_query);
+
+  Backbone backbone() const { return backbone_; }
+  PoseDecoder decoder() const { return decoder_; }
+  const RprModelOptions& options() const { return options_; }
+
+ private:
+  RprModelOptions options_;
+  Backbone backbone_;
+  torch::nn::Linear descriptor_;
+  PoseDecoder decoder_;
+};
+TORCH_MODULE(RprModel);
+
+}  // namespace rpr

@@ -1,0 +1,168 @@
+#include "model/rpr_model.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "torch_test_util.h"
+#include "util/error.h"
+
+namespace rpr {
+namespace {
+
+using test::max_abs_diff;
+using test::tiny_model_options;
+using test::TorchTest;
+
+using RprModelTest = TorchTest;
+
+TEST_F(RprModelTest, ForwardShapesAndUnitDescriptors) {
+  RprModel model(tiny_model_options());
+  const torch::Tensor pairs = torch::randn({3, 2, 3, 64, 64});
+  const PosePrediction pred = model->forward(pairs);
+  EXPECT_EQ(pred.translation.sizes().vec(), (std::vector<int64_t>{3, 3}));
+  EXPECT_EQ(pred.rotation.sizes().vec(), (std::vector<int64_t>{3, 4}));
+
+  const torch::Tensor d = model->descriptor(torch::randn({5, 3, 64, 64}));
+  EXPECT_EQ(d.sizes().vec(), (std::vector<int64_t>{5, 32}));
+  const torch::Tensor norms = d.norm(2, {1});
+  EXPECT_LT(max_abs_diff(norms, torch::ones({5})), 1e-5);
+
+  const torch::Tensor q = normalize_quaternion(torch::tensor({{0.0f, 3.0f, 0.0f, 4.0f}}));
+  EXPECT_LT(max_abs_diff(q, torch::tensor({{0.0f, 0.6f, 0.0f, 0.8f}})), 1e-7);
+}
+
+TEST_F(RprModelTest, OneParameterSetForBothBranches) {
+  RprModel model(tiny_model_options());
+  size_t backbone = 0, descriptor = 0, decoder = 0;
+  for (const auto& p : model->named_parameters()) {
+    const std::string& key = p.key();
+    if (key.rfind("backbone.", 0) == 0)
+      ++backbone;
+    else if (key.rfind("descriptor.", 0) == 0)
+      ++descriptor;
+    else if (key.rfind("decoder.", 0) == 0)
+      ++decoder;
+    else
+      ADD_FAILURE() << "unexpected parameter " << key;
+  }
+  EXPECT_EQ(backbone, model->backbone()->parameters().size());
+  EXPECT_EQ(backbone, 60u);  // ResNet-18 without fc: 20 convs + 20 BNs x 2
+  EXPECT_EQ(descriptor, 2u);
+  EXPECT_EQ(decoder, 6u);  // mlp.0, translation, rotation: weight + bias each
+}
+
+// In eval mode (no batch statistics) a pair's prediction is the decoder on the two images'
+// descriptors, and the backbone's gradient is the sum of the gradients through the anchor
+// branch and through the query branch: one set of weights receives both.
+TEST_F(RprModelTest, SharedWeightsGetGradientsFromBothBranches) {
+  RprModel model(tiny_model_options());
+  model->eval();
+  const torch::Tensor pairs = torch::randn({2, 2, 3, 64, 64});
+  const torch::Tensor anchors = pairs.select(1, 0);
+  const torch::Tensor queries = pairs.select(1, 1);
+  const torch::Tensor weight = model->backbone()->named_parameters()["layer1.0.conv1.weight"];
+  auto objective = [](const PosePrediction& p) {
+    return p.translation.sum() + p.rotation.pow(2).sum();
+  };
+
+  const PosePrediction joint = model->forward(pairs);
+  const PosePrediction separate =
+      model->decode(model->descriptor(anchors), model->descriptor(queries));
+  EXPECT_LT(max_abs_diff(joint.translation, separate.translation), 1e-5);
+  EXPECT_LT(max_abs_diff(joint.rotation, separate.rotation), 1e-5);
+
+  model->zero_grad();
+  objective(joint).backward();
+  const torch::Tensor both = weight.grad().clone();
+
+  model->zero_grad();
+  objective(model->decode(model->descriptor(anchors), model->descriptor(queries).detach()))
+      .backward();
+  const torch::Tensor through_anchor = weight.grad().clone();
+
+  model->zero_grad();
+  objective(model->decode(model->descriptor(anchors).detach(), model->descriptor(queries)))
+      .backward();
+  const torch::Tensor through_query = weight.grad().clone();
+
+  EXPECT_GT(through_anchor.abs().sum().item<double>(), 0.0);
+  EXPECT_GT(through_query.abs().sum().item<double>(), 0.0);
+  EXPECT_LT(max_abs_diff(both, through_anchor + through_query),
+            1e-4 * both.abs().max().item<double>());
+}
+
+TEST_F(RprModelTest, TrainModeBackwardReachesEveryParameter) {
+  RprModel model(tiny_model_options());
+  model->train();
+  const PosePrediction pred = model->forward(torch::randn({2, 2, 3, 64, 64}));
+  (pred.translation.pow(2).sum() + normalize_quaternion(pred.rotation).select(1, 1).sum())
+      .backward();
+  for (const auto& p : model->named_parameters()) {
+    ASSERT_TRUE(p.value().grad().defined()) << p.key();
+    EXPECT_GT(p.value().grad().abs().sum().item<double>(), 0.0) << p.key();
+  }
+}
+
+TEST_F(RprModelTest, AnchorAndQueryAreNotInterchangeable) {
+  RprModel model(tiny_model_options());
+  model->eval();
+  const torch::Tensor pairs = torch::randn({2, 2, 3, 64, 64});
+  const torch::Tensor swapped = pairs.flip({1});
+  const PosePrediction a = model->forward(pairs);
+  const PosePrediction b = model->forward(swapped);
+  EXPECT_GT(max_abs_diff(a.translation, b.translation), 1e-6);
+  // Row order is the pair order: pair 1 alone gives row 1 of the batch.
+  const PosePrediction one = model->forward(pairs.slice(0, 1, 2));
+  EXPECT_LT(max_abs_diff(one.translation, a.translation.slice(0, 1, 2)), 1e-5);
+}
+
+TEST_F(RprModelTest, DecoderStartsNearIdentityAndTakesBiases) {
+  PoseDecoder decoder(8, std::vector<int>{});
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& p : decoder->named_parameters()) {
+      if (p.key().find("weight") != std::string::npos) p.value().zero_();
+    }
+  }
+  const torch::Tensor d = torch::nn::functional::normalize(torch::randn({2, 8}));
+  PosePrediction pred = decoder->forward(d, d);
+  EXPECT_LT(max_abs_diff(pred.rotation, torch::tensor({1.0f, 0.0f, 0.0f, 0.0f}).expand({2, 4})),
+            1e-7);
+  EXPECT_LT(max_abs_diff(pred.translation, torch::zeros({2, 3})), 1e-7);
+  decoder->set_bias(torch::tensor({1.0f, 2.0f, 3.0f}), torch::tensor({0.0f, 0.0f, 1.0f, 0.0f}));
+  pred = decoder->forward(d, d);
+  EXPECT_LT(max_abs_diff(pred.translation, torch::tensor({1.0f, 2.0f, 3.0f}).expand({2, 3})), 1e-7);
+}
+
+TEST_F(RprModelTest, RejectsBadOptionsAndShapes) {
+  RprModelOptions options = tiny_model_options();
+  options.descriptor_dim = 0;
+  EXPECT_THROW(options.check(), ConfigError);
+  options = tiny_model_options();
+  options.decoder_hidden = {16, -1};
+  try {
+    options.check();
+    FAIL() << "negative hidden width accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("decoder_hidden[1]"));
+  }
+  options = tiny_model_options();
+  options.backbone.depth = 101;
+  try {
+    options.check();
+    FAIL() << "depth 101 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("backbone.depth"));
+  }
+
+  RprModel model(tiny_model_options());
+  EXPECT_THROW(model->forward(torch::randn({2, 3, 64, 64})), InputError);
+  EXPECT_THROW(model->forward(torch::randn({2, 3, 3, 64, 64})), InputError);
+  EXPECT_THROW(model->decode(torch::randn({2, 32}), torch::randn({3, 32})), InputError);
+  EXPECT_THROW(model->decode(torch::randn({2, 16}), torch::randn({2, 16})), InputError);
+}
+
+}  // namespace
+}  // namespace rpr
