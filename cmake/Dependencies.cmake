@@ -12,6 +12,9 @@ if(RPR_BUILD_TESTS)
 endif()
 if(RPR_WITH_TORCH)
   find_package(Torch REQUIRED)
+  # Gloo's headers (Debian libgloo-dev) for torch.distributed's ProcessGroupGloo (rpr_train);
+  # without them distributed training is disabled and single-process training still works.
+  find_path(RPR_GLOO_INCLUDE_DIR gloo/context.h)
 endif()
 # FAISS (optional approximate retrieval for large maps): used when Debian's libfaiss-dev is there.
 find_package(OpenMP QUIET)

@@ -7,6 +7,12 @@ function(rpr_apply_common target)
   target_compile_options(${target} PRIVATE ${RPR_WARNINGS})
   if(RPR_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
+    # GCC 12's SLP vectoriser miscompiles copies of small double structs when tuning for this
+    # CPU (4 consecutive doubles {a, a, 0, 0} copied as {a, a, a, a}; reproduced here). The
+    # overlap kernel uses explicit vector types and does not need SLP.
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      target_compile_options(${target} PRIVATE -fno-tree-slp-vectorize)
+    endif()
   endif()
   if(RPR_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer

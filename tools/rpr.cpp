@@ -16,8 +16,17 @@ struct Command {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
+      {"synth", rpr::synth_main, "render a synthetic indoor scene in the 7-Scenes (or Cambridge) layout"},
+#ifdef RPR_WITH_TRAIN
+      {"train", rpr::train_main, "train the Siamese relative pose regressor from a YAML config"},
+#endif
+#ifdef RPR_WITH_EVAL
+      {"eval", rpr::eval_main, "evaluate a checkpoint on test x train pairs across overlap thresholds"},
+      {"reloc", rpr::reloc_main, "relocalize the test images: retrieval, regression, composition"},
+      {"generalize", rpr::generalize_main, "train on one scene, evaluate on every scene"},
+#endif
       {"pairs", rpr::pairs_main,
-       "mine pairs by frustum overlap; 'pairs stats|filter|csv' inspect pair files"},
+       "mine pairs by frustum or depth overlap; 'pairs stats|compare|filter|csv' inspect pair files"},
   };
   return table;
 }

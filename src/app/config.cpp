@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <set>
@@ -249,6 +250,26 @@ std::string Config::resolved_yaml() const {
   YAML::Emitter out;
   out << impl_->resolved;
   return std::string(out.c_str()) + "\n";
+}
+
+std::vector<std::pair<std::string, std::string>> Config::resolved_values() const {
+  std::vector<std::pair<std::string, std::string>> values;
+  std::function<void(const YAML::Node&, const std::string&)> walk =
+      [&](const YAML::Node& node, const std::string& prefix) {
+        if (node.IsMap()) {
+          for (const auto& item : node) {
+            const std::string key = item.first.as<std::string>();
+            walk(item.second, prefix.empty() ? key : prefix + "." + key);
+          }
+          return;
+        }
+        YAML::Emitter out;
+        out << YAML::Flow << node;
+        values.emplace_back(prefix, out.c_str());
+      };
+  walk(impl_->resolved, "");
+  std::sort(values.begin(), values.end());
+  return values;
 }
 
 const std::string& Config::source() const { return impl_->source; }

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rpr {
@@ -43,6 +44,9 @@ class Config {
   void check_unused() const;
   // The resolved configuration (every key read, with its value) as YAML text.
   std::string resolved_yaml() const;
+  // The same as (dotted key, value) pairs sorted by key, each value as one line of YAML flow
+  // text ("0.001", "[1, 2]"), for comparing two configurations key by key.
+  std::vector<std::pair<std::string, std::string>> resolved_values() const;
   const std::string& source() const;
 
  private:

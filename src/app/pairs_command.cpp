@@ -1,4 +1,5 @@
-// rpr pairs: mine pairs by frustum overlap, and the pair-file tools (stats, filter, csv).
+// rpr pairs: mine pairs by frustum or depth overlap, and the pair-file tools (stats, compare,
+// filter, csv).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -11,7 +12,9 @@
 #include "app/commands.h"
 #include "app/config.h"
 #include "app/options_io.h"
+#include "data/pair_compare.h"
 #include "data/pair_mining.h"
+#include "data/pair_plots.h"
 #include "data/pair_stats.h"
 #include "util/error.h"
 #include "util/files.h"
@@ -72,6 +75,12 @@ int run_mine(const MineFlags& flags) {
   spdlog::info("scene '{}' ({}): {} {} frames x {} {} frames", dataset.scene_name(),
                to_string(dataset.format), anchors.frames.size(), anchor_split,
                query_frames.frames.size(), query_split);
+  if (mining.method == OverlapMethod::kDepth) {
+    spdlog::info("overlap.method depth: loading the depth maps at 1/{} resolution; pairs are "
+                 "culled by the frustum tests (far {} m, rotation limit {} deg) first",
+                 mining.depth.downsample, mining.overlap.frustum.far,
+                 mining.overlap.max_rotation_deg);
+  }
 
   PairMiningStats stats;
   Progress progress("mining pairs", anchors.frames.size(), !flags.common.quiet);
@@ -111,6 +120,7 @@ struct StatsFlags {
   std::string out_dir;
   std::vector<double> thresholds = default_thresholds();
   bool quiet = false;
+  bool plot = false;
 };
 
 int run_stats(const StatsFlags& flags) {
@@ -119,12 +129,18 @@ int run_stats(const StatsFlags& flags) {
       throw ConfigError(str_cat("--thresholds: each threshold must be in (0, 1] (got ", tau, ")"));
     }
   }
+  if (flags.plot && flags.out_dir.empty()) throw ConfigError("--plot needs --out DIR");
   std::vector<PairStats> stats;
   std::vector<std::string> splits;
+  std::vector<std::string> methods;
   for (const std::string& file : flags.files) {
     const PairSet set = read_pair_set(file);
     stats.push_back(compute_pair_stats(set, flags.thresholds));
     splits.push_back(set.info.anchor_split + " x " + set.info.query_split);
+    methods.push_back(set.info.method);
+  }
+  if (std::adjacent_find(methods.begin(), methods.end(), std::not_equal_to<>()) != methods.end()) {
+    for (size_t i = 0; i < stats.size(); ++i) stats[i].scene += " [" + methods[i] + "]";
   }
   // Rows are labelled by scene; when the files mix split pairs, by scene and splits.
   if (std::adjacent_find(splits.begin(), splits.end(), std::not_equal_to<>()) != splits.end()) {
@@ -141,6 +157,47 @@ int run_stats(const StatsFlags& flags) {
     write_text_atomic(join_path(flags.out_dir, "subspace_diameter.md"), diameter_md);
     std::printf("\nstatistics written to %s (pair_bins.{csv,md}, subspace_diameter.{csv,md})\n",
                 flags.out_dir.c_str());
+    if (flags.plot) {
+      std::printf("overlap histogram: %s\n",
+                  plot_overlap_histogram(stats, flags.out_dir).c_str());
+    }
+  }
+  return kExitOk;
+}
+
+struct CompareFlags {
+  std::string a;
+  std::string b;
+  std::string out_dir;
+  bool csv = false;
+  bool no_plot = false;
+};
+
+int run_compare(const CompareFlags& flags) {
+  const PairSet a = read_pair_set(flags.a);
+  const PairSet b = read_pair_set(flags.b);
+  // Labelled by method (frustum, depth); by file when both use the same one.
+  std::string label_a = a.info.method;
+  std::string label_b = b.info.method;
+  if (label_a == label_b) {
+    label_a = "A";
+    label_b = "B";
+  }
+  const PairComparison comparison = compare_pair_sets(a, b, label_a, label_b, flags.a, flags.b);
+  const std::string markdown = comparison_markdown(comparison);
+  std::printf("A = %s\nB = %s\n\n%s", flags.a.c_str(), flags.b.c_str(), markdown.c_str());
+  if (!flags.out_dir.empty()) {
+    ensure_directory(flags.out_dir);
+    write_text_atomic(join_path(flags.out_dir, "comparison.md"), markdown);
+    write_text_atomic(join_path(flags.out_dir, "comparison.json"), comparison_json(comparison));
+    if (flags.csv) {
+      write_comparison_csv(join_path(flags.out_dir, "comparison.csv"), comparison, a.info);
+    }
+    std::printf("\ncomparison written to %s (comparison.{md,json%s})\n", flags.out_dir.c_str(),
+                flags.csv ? ",csv" : "");
+    if (!flags.no_plot) {
+      std::printf("scatter plot: %s\n", plot_score_scatter(comparison, flags.out_dir).c_str());
+    }
   }
   return kExitOk;
 }
@@ -182,8 +239,8 @@ int run_csv(const CsvFlags& flags) {
 }  // namespace
 
 int pairs_main(int argc, char** argv) {
-  CLI::App app("Mine image pairs by frustum overlap from ground-truth poses, and inspect pair "
-               "files. Without a subcommand: mine.",
+  CLI::App app("Mine image pairs by frustum overlap (poses) or depth reprojection, and inspect "
+               "pair files. Without a subcommand: mine.",
                "rpr pairs");
   MineFlags mine;
   add_common_flags(app, &mine.common);
@@ -199,6 +256,22 @@ int pairs_main(int argc, char** argv) {
   stats_cmd->add_option("files", stats.files, "Pair files (.npy)")->required()->check(CLI::ExistingFile);
   stats_cmd->add_option("-o,--out", stats.out_dir, "Write CSV and Markdown tables here");
   stats_cmd->add_option("--thresholds", stats.thresholds, "Overlap thresholds")->delimiter(',');
+  stats_cmd->add_flag("--plot", stats.plot, "Also draw overlap_histogram.png into --out (gnuplot)");
+
+  CompareFlags compare;
+  CLI::App* compare_cmd = app.add_subcommand(
+      "compare", "Relate the scores of two pair files of the same frames (e.g. frustum vs depth "
+                 "overlap): correlations, mean score per bin, scatter plot");
+  compare_cmd->add_option("a", compare.a, "Pair file A (.npy)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  compare_cmd->add_option("b", compare.b, "Pair file B (.npy)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  compare_cmd->add_option("-o,--out", compare.out_dir,
+                          "Write comparison.{md,json} and score_scatter.png here");
+  compare_cmd->add_flag("--csv", compare.csv, "Also write the joined scores as comparison.csv");
+  compare_cmd->add_flag("--no-plot", compare.no_plot, "Skip the scatter plot");
 
   FilterFlags filter;
   CLI::App* filter_cmd = app.add_subcommand("filter", "Keep the pairs with score in [min, max]");
@@ -221,6 +294,7 @@ int pairs_main(int argc, char** argv) {
   }
   return run_guarded([&] {
     if (stats_cmd->parsed()) return run_stats(stats);
+    if (compare_cmd->parsed()) return run_compare(compare);
     if (filter_cmd->parsed()) return run_filter(filter);
     if (csv_cmd->parsed()) return run_csv(csv);
     return run_mine(mine);

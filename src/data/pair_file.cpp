@@ -86,6 +86,13 @@ void write_pair_set(const std::string& npy_path, const PairSet& set) {
                {"npy_dtype", npy_descr(pair_fields())},
                {"anchor_frames", info.anchor_names},
                {"query_frames", info.query_names}};
+  if (info.method == "depth") {
+    sidecar["overlap"]["depth"] = {{"downsample", info.depth.downsample},
+                                   {"stride", info.depth.stride},
+                                   {"abs_tolerance", info.depth.abs_tolerance},
+                                   {"rel_tolerance", info.depth.rel_tolerance},
+                                   {"focal", info.depth.focal}};
+  }
   // Write the array first, then the sidecar: both atomically, so a reader sees either the
   // previous pair or the new one (a crash between the two leaves a count mismatch that
   // read_pair_set reports).
@@ -138,6 +145,14 @@ PairSet read_pair_set(const std::string& npy_path) {
     info.overlap.frustum.grid_depth = o.at("grid_depth").get<int>();
     info.overlap.max_rotation_deg = o.at("max_rotation_deg").get<double>();
     info.overlap.symmetry = parse_overlap_symmetry(o.at("symmetric").get<std::string>());
+    if (info.method == "depth") {
+      const json& d = o.at("depth");
+      info.depth.downsample = d.at("downsample").get<int>();
+      info.depth.stride = d.at("stride").get<int>();
+      info.depth.abs_tolerance = d.at("abs_tolerance").get<double>();
+      info.depth.rel_tolerance = d.at("rel_tolerance").get<double>();
+      info.depth.focal = d.at("focal").get<double>();
+    }
     info.min_score = sidecar.at("filter").at("min_score").get<double>();
     info.max_score = sidecar.at("filter").at("max_score").get<double>();
     info.candidate_pairs = sidecar.at("mining").at("candidate_pairs").get<uint64_t>();

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "data/depth_overlap.h"
 #include "geometry/frustum.h"
 #include "geometry/rigid3.h"
 
@@ -43,8 +44,9 @@ struct PairSetInfo {
   std::string query_source;
   std::vector<std::string> anchor_names;
   std::vector<std::string> query_names;
-  std::string method = "frustum";  // overlap scorer
+  std::string method = "frustum";  // overlap scorer: frustum | depth
   OverlapOptions overlap;
+  DepthOverlapOptions depth;       // method depth: its parameters (sidecar overlap.depth)
   double min_score = 0.0;  // kept pairs have score >= min_score (and > 0)
   double max_score = 1.0;  // and score <= max_score
   // Mining statistics (informational).

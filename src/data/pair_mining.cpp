@@ -3,14 +3,26 @@
 #include <algorithm>
 #include <chrono>
 #include <numeric>
+#include <optional>
 
 #include "util/error.h"
 #include "util/parallel.h"
 
 namespace rpr {
 
+OverlapMethod parse_overlap_method(const std::string& text) {
+  if (text == "frustum") return OverlapMethod::kFrustum;
+  if (text == "depth") return OverlapMethod::kDepth;
+  throw ConfigError(str_cat("method must be frustum or depth (got '", text, "')"));
+}
+
+std::string to_string(OverlapMethod method) {
+  return method == OverlapMethod::kDepth ? "depth" : "frustum";
+}
+
 void PairMiningOptions::check() const {
   overlap.check();
+  if (method == OverlapMethod::kDepth) depth.check();
   if (!(min_score >= 0 && min_score <= 1)) {
     throw ConfigError(str_cat("min_score must be in [0, 1] (got ", min_score, ")"));
   }
@@ -41,6 +53,15 @@ std::vector<PairRecord> mine_pairs(const std::vector<Frame>& anchors,
     }
   });
   const std::vector<PreparedCamera>& query_cams = same_split ? prepared_anchors : prepared_queries;
+  std::optional<DepthOverlap> depth;
+  std::vector<DepthFrame> depth_anchors;
+  std::vector<DepthFrame> depth_queries;
+  if (options.method == OverlapMethod::kDepth) {
+    depth.emplace(options.depth, options.overlap.symmetry);
+    depth_anchors = load_depth_frames(anchors, options.depth, threads);
+    if (!same_split) depth_queries = load_depth_frames(queries, options.depth, threads);
+  }
+  const std::vector<DepthFrame>& depth_query_frames = same_split ? depth_anchors : depth_queries;
 
   // 1-D spatial index: queries sorted by bounding-sphere centre x.
   std::vector<uint32_t> order(query_cams.size());
@@ -87,7 +108,9 @@ std::vector<PairRecord> mine_pairs(const std::vector<Frame>& anchors,
       scored[thread] += row.size();
       const Rigid3 anchor_from_world = anchors[a].world_from_cam.inverse();
       for (uint32_t q : row) {
-        const float score = static_cast<float>(overlap.score(anchor, query_cams[q]));
+        const float score = static_cast<float>(
+            depth ? depth->score(depth_anchors[a], depth_query_frames[q])
+                  : overlap.score(anchor, query_cams[q]));
         if (!(score > 0)) continue;
         ++nonzero[thread];
         lowest[thread] = std::min(lowest[thread], score);
@@ -151,7 +174,9 @@ PairSet make_pair_set(const DatasetOptions& dataset, const SplitFrames& anchors,
   info.query_source = queries.source;
   for (const Frame& f : anchors.frames) info.anchor_names.push_back(f.name);
   for (const Frame& f : queries.frames) info.query_names.push_back(f.name);
+  info.method = to_string(options.method);
   info.overlap = options.overlap;
+  info.depth = options.depth;
   info.min_score = options.min_score;
   info.max_score = options.max_score;
   info.candidate_pairs = stats.candidate_pairs;

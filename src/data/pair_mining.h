@@ -12,13 +12,23 @@
 #include <vector>
 
 #include "data/dataset.h"
+#include "data/depth_overlap.h"
 #include "data/pair_file.h"
 #include "geometry/frustum.h"
 
 namespace rpr {
 
+// frustum: poses only (geometry/frustum.h); depth: depth reprojection (data/depth_overlap.h),
+// which needs every frame's depth map and is culled by the same frustum tests (1, 2 above).
+enum class OverlapMethod { kFrustum, kDepth };
+// "frustum" / "depth"; throws ConfigError otherwise.
+OverlapMethod parse_overlap_method(const std::string& text);
+std::string to_string(OverlapMethod method);
+
 struct PairMiningOptions {
-  OverlapOptions overlap;   // the frustum-overlap parameters
+  OverlapMethod method = OverlapMethod::kFrustum;  // the scorer
+  OverlapOptions overlap;   // the frustum-overlap parameters (culling for method depth)
+  DepthOverlapOptions depth;  // method depth: the depth-reprojection parameters
   double min_score = 0.0;   // keep pairs with score > 0 and >= min_score
   double max_score = 1.0;   // and score <= max_score
   int threads = 0;          // 0 = all cores

@@ -1,7 +1,9 @@
 # Evaluation: metrics and retrieval (torch-free; FAISS optional).
 rpr_add_library(NAME rpr_eval
-  SRCS metrics.cpp retrieval.cpp
-  PUBLIC_LINK rpr_data rpr_geometry rpr_util)
+  SRCS metrics.cpp retrieval.cpp sweep.cpp predictions.cpp relocalization.cpp generalize.cpp
+       report.cpp eval_options.cpp
+  PUBLIC_LINK rpr_data rpr_geometry rpr_util
+  PRIVATE_LINK nlohmann_json::nlohmann_json)
 if(RPR_WITH_FAISS)
   target_link_libraries(rpr_eval PRIVATE faiss)
   target_compile_definitions(rpr_eval PRIVATE RPR_WITH_FAISS)
