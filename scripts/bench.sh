@@ -6,3 +6,17 @@ bash scripts/build.sh release >/dev/null
 echo "## Pair mining (real 7-Scenes train poses, default indoor overlap, $(nproc) cores)"
 echo
 ./build/bench/bench_pairs data/real_poses chess redkitchen
+echo
+echo "## Synthetic rendering (rpr synth)"
+./build/bench/bench_synth
+echo
+echo "## Pair loader"
+./build/bench/bench_loader
+echo
+echo "## Retrieval"
+./build/bench/bench_retrieval
+if [ -x ./build/bench/bench_model ]; then
+  echo
+  echo "## Model compute (in-memory tensors)"
+  ./build/bench/bench_model
+fi

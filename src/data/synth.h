@@ -51,7 +51,7 @@ SynthFormat parse_synth_format(const std::string& text);
 std::string to_string(SynthFormat format);
 
 // Options of the generator. Defaults make the default scene: 10 sequences (test: 3, 6, 9) of
-// 250 frames at 320x240, 2500 frames that render in about half a minute on 2 cores. 320x240 is
+// 250 frames at 320x240, 2500 frames that render in about half a minute on 2 free cores. 320x240 is
 // what RPR networks are trained on after resizing anyway (7-Scenes images are usually downscaled
 // to 256 px and cropped to 224), so a larger default would only cost time; 250 frames at about
 // 3 cm per frame give each sequence several metres of path and several distinct viewpoints.
@@ -103,6 +103,7 @@ struct SynthOptions {
   bool shadows = true;            // cast shadows from the point lights
   int texture_samples = 4;        // texture samples per pixel (1 or 4), taken on the hit surface
                                   // only, so colour and depth still come from the same surface
+                                  // (plaster, lamps and leaves are smooth: always 1)
   double noise = 1.5;             // std of the sensor noise in 8-bit grey levels (0: none)
   double exposure_jitter = 0.08;  // relative std of the smooth per-frame exposure gain (0: none)
   double vignetting = 0.2;        // relative darkening in the image corners (0: none)
