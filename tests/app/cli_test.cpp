@@ -6,26 +6,16 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "data/pair_file.h"
+#include "run_command.h"
 #include "test_util.h"
 
 namespace rpr {
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
+using Result = test::CommandResult;
 
 Result run_pairs(std::vector<std::string> args) {
-  args.insert(args.begin(), "pairs");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  testing::internal::CaptureStdout();
-  testing::internal::CaptureStderr();
-  const int code = pairs_main(static_cast<int>(argv.size()), argv.data());
-  Result r{code, testing::internal::GetCapturedStdout(), testing::internal::GetCapturedStderr()};
-  return r;
+  return test::run_command(pairs_main, "pairs", std::move(args));
 }
 
 std::string heads_config(const test::TempDir& dir) {

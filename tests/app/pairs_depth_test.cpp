@@ -15,6 +15,7 @@
 #include "app/config.h"
 #include "app/options_io.h"
 #include "data/pair_file.h"
+#include "run_command.h"
 #include "test_util.h"
 #include "util/error.h"
 #include "util/files.h"
@@ -23,21 +24,10 @@
 namespace rpr {
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
+using Result = test::CommandResult;
 
 Result run_pairs(std::vector<std::string> args) {
-  args.insert(args.begin(), "pairs");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  testing::internal::CaptureStdout();
-  testing::internal::CaptureStderr();
-  const int code = pairs_main(static_cast<int>(argv.size()), argv.data());
-  return Result{code, testing::internal::GetCapturedStdout(),
-                testing::internal::GetCapturedStderr()};
+  return test::run_command(pairs_main, "pairs", std::move(args));
 }
 
 // seq-01 with 6 frames at z = -0.25 k facing a wall at z = 2.5; 64x48 camera, f = 32.

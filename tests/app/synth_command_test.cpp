@@ -8,6 +8,7 @@
 #include "app/config.h"
 #include "app/options_io.h"
 #include "data/dataset.h"
+#include "run_command.h"
 #include "test_util.h"
 
 namespace rpr {
@@ -66,20 +67,10 @@ TEST(SynthConfig, BadValuesAndUnknownKeysAreNamed) {
   EXPECT_NE(config_error("synth:\n  width: wide\n").find("synth.width"), std::string::npos);
 }
 
-struct Result {
-  int code;
-  std::string out;
-  std::string err;
-};
+using Result = test::CommandResult;
 
 Result run_synth(std::vector<std::string> args) {
-  args.insert(args.begin(), "synth");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  testing::internal::CaptureStdout();
-  testing::internal::CaptureStderr();
-  const int code = synth_main(static_cast<int>(argv.size()), argv.data());
-  return {code, testing::internal::GetCapturedStdout(), testing::internal::GetCapturedStderr()};
+  return test::run_command(synth_main, "synth", std::move(args));
 }
 
 TEST(SynthCommand, WritesTheSmallSceneAndRefusesToOverwriteIt) {
