@@ -1,6 +1,7 @@
 # The default synthetic scene (rpr synth --config configs/synth.yaml --out DIR). These values are
 # also the built-in defaults. Each key is documented in src/data/synth.h (SynthOptions).
-# 10 sequences x 250 frames at 320x240: 2500 frames, about half a minute on 2 cores.
+# 40 sequences x 75 frames at 320x240: 3000 frames, about 45 s on 2 cores. Many short paths
+# give the viewpoint variety a regressor needs (see src/data/synth.h).
 # Another room: --set seed=2 (the seed drives layout, textures, trajectories and noise).
 seed: 1
 threads: 0                  # rendering threads (0 = all cores); the output does not depend on it
@@ -17,9 +18,9 @@ synth:
   near: 0.1                 # m: nearer surfaces get depth 65535 (invalid)
   far: 15.0                 # m: farther surfaces get depth 65535 (invalid)
   # Sequences and splits: test_sequences lists 1-based sequence numbers, the others are train;
-  # empty means every third sequence (here 3, 6, 9).
-  sequences: 10
-  frames_per_sequence: 250
+  # empty means every third sequence (here 3, 6, ..., 39).
+  sequences: 40
+  frames_per_sequence: 75
   test_sequences: []
   # Room and content.
   room_min_side: 4.5

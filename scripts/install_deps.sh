@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build ccache pkg-config
   libeigen3-dev libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
   libopencv-dev libgtest-dev libgmock-dev
-  libtorch-dev libgloo-dev libfaiss-dev
+  libtorch-dev libgloo-dev libfaiss-dev libopenblas0-pthread
   python3 python3-numpy python3-torch python3-torchvision
   gnuplot-nox
 )

@@ -1,14 +1,57 @@
 #!/usr/bin/env bash
-# One command for a fresh machine: installs the Debian packages, builds rpr, and runs the main
-# job on its default input. Today the main job is pair mining + pair statistics on the real
-# 7-Scenes heads poses (train x train and train x test), written to runs/main/.
+# One command for a fresh machine: installs the Debian packages, builds rpr, and runs the whole
+# pipeline on the embedded default, a synthetic scene (issue 5):
+#   synthesize the default scene -> train the quick config (pairs mined inside rpr train)
+#   -> evaluate across overlap thresholds 0.1 .. 0.9 against the naive model -> relocalize the
+#   test images -> cross-scene generalization on two more synthetic rooms -> report.
+# usage: scripts/main_job.sh [OUT_DIR]   (default runs/main; a rerun replaces what it made there)
+# About 11 minutes on 2 free cores after the build (the build itself is longer on a clean machine).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 bash scripts/build.sh release
+rpr=./build/tools/rpr
 out="${1:-runs/main}"
-./build/tools/rpr pairs --config configs/heads.yaml --out "$out"
-./build/tools/rpr pairs --config configs/heads.yaml --out "$out" --query-split test
-./build/tools/rpr pairs stats "$out/pairs_train_train.npy" "$out/pairs_train_test.npy" --out "$out"
+mkdir -p "$out"
+# The stages' own outputs (a rerun trains again rather than resuming an earlier run).
+rm -rf "$out/train" "$out/eval" "$out/reloc" "$out/generalize"
+start=$SECONDS
+stage() { echo; echo "== main job: $1 ($((SECONDS - start)) s so far)"; }
+
+stage "synthesize the default scene"
+"$rpr" synth --config configs/synth.yaml --out "$out/scene" --force
+
+stage "train the quick config"
+"$rpr" train --config configs/quick.yaml --set dataset.root="$out/scene" --out "$out/train"
+config="$out/train/config.yaml"
+checkpoint="$out/train/checkpoints/best.pt"
+
+stage "evaluate across overlap thresholds"
+"$rpr" eval --config "$config" --checkpoint "$checkpoint" --out "$out/eval"
+
+stage "relocalize the test images"
+"$rpr" reloc --config "$config" --checkpoint "$checkpoint" --out "$out/reloc"
+
+stage "cross-scene generalization (the trained model on two more rooms)"
+"$rpr" generalize --config "$config" --out "$out/generalize" \
+  --set generalize.synth_seeds="[2, 3]" --set generalize.scene_dir="$out/generalize_scenes" \
+  --set generalize.checkpoints.scene="$checkpoint"
+
+cat > "$out/README.md" <<EOF
+# rpr main job
+
+The default synthetic scene, the quick config trained on it, and its evaluation
+($((SECONDS - start)) s after the build).
+
+- scene: \`scene/\` (previews in \`scene/preview/\`)
+- training run: \`train/\` (config.yaml, log_epochs.csv, log_steps.csv, checkpoints/)
+- relative pose evaluation across overlap thresholds: [eval/report.md](eval/report.md)
+- relocalization: [reloc/report.md](reloc/report.md)
+- cross-scene generalization: [generalize/report.md](generalize/report.md)
+EOF
 echo
-echo "main job done: pair files, pair statistics and the resolved config are in $out/"
+echo "main job done in $((SECONDS - start)) s (after the build); results in $out/"
+echo "  evaluation report:     $out/eval/report.md"
+echo "  relocalization report: $out/reloc/report.md"
+echo "  generalization report: $out/generalize/report.md"
+echo "  index:                 $out/README.md"

@@ -21,7 +21,8 @@ const std::vector<Command>& commands() {
       {"train", rpr::train_main, "train the Siamese relative pose regressor from a YAML config"},
 #endif
 #ifdef RPR_WITH_EVAL
-      {"eval", rpr::eval_main, "evaluate a checkpoint on test x train pairs across overlap thresholds"},
+      {"eval", rpr::eval_main,
+       "evaluate a checkpoint on test x train pairs across overlap thresholds"},
       {"reloc", rpr::reloc_main, "relocalize the test images: retrieval, regression, composition"},
       {"generalize", rpr::generalize_main, "train on one scene, evaluate on every scene"},
 #endif

@@ -251,7 +251,9 @@ EvalRunOptions read_eval_run_options(Config& config) {
   config.read("eval.naive", &options.naive);
   int csv_max = static_cast<int>(options.csv_max_pairs);
   config.read("eval.csv_max_pairs", &csv_max);
-  if (csv_max < 0) throw ConfigError(str_cat("eval.csv_max_pairs must be >= 0 (got ", csv_max, ")"));
+  if (csv_max < 0) {
+    throw ConfigError(str_cat("eval.csv_max_pairs must be >= 0 (got ", csv_max, ")"));
+  }
   options.csv_max_pairs = static_cast<size_t>(csv_max);
   config.read("report.plots", &options.plots);
   check_section("eval", [&] { options.check(); });
@@ -293,7 +295,8 @@ GeneralizeOptions read_generalize_options(Config& config) {
   config.read("generalize.synth_seeds", &seeds);
   for (double seed : seeds) {
     if (seed < 0 || seed != std::floor(seed)) {
-      throw ConfigError(str_cat("generalize.synth_seeds: expected non-negative integers, got ", seed));
+      throw ConfigError(
+          str_cat("generalize.synth_seeds: expected non-negative integers, got ", seed));
     }
     options.synth_seeds.push_back(static_cast<int>(seed));
   }

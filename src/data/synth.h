@@ -50,11 +50,14 @@ enum class SynthFormat { kSevenScenes, kCambridge };
 SynthFormat parse_synth_format(const std::string& text);
 std::string to_string(SynthFormat format);
 
-// Options of the generator. Defaults make the default scene: 10 sequences (test: 3, 6, 9) of
-// 250 frames at 320x240, 2500 frames that render in about half a minute on 2 free cores. 320x240 is
+// Options of the generator. Defaults make the default scene: 40 sequences (test: 3, 6, ..., 39)
+// of 75 frames at 320x240, 3000 frames that render in about 45 s on 2 free cores. 320x240 is
 // what RPR networks are trained on after resizing anyway (7-Scenes images are usually downscaled
-// to 256 px and cropped to 224), so a larger default would only cost time; 250 frames at about
-// 3 cm per frame give each sequence several metres of path and several distinct viewpoints.
+// to 256 px and cropped to 224), so a larger default would only cost time. Many short paths
+// rather than a few long ones: what a regressor learns from a scene is bounded by the variety
+// of viewpoints, not the number of frames (with 6 training paths of 250 frames the quick config
+// memorises them and stays at validation MASE 0.7-0.8; with 27 paths of 75 frames it reaches
+// 0.49 / 0.38 in the same 7 minutes).
 struct SynthOptions {
   // Output.
   SynthFormat format = SynthFormat::kSevenScenes;  // on-disk layout: 7scenes or cambridge
@@ -70,8 +73,8 @@ struct SynthOptions {
   double far = 15.0;  // m: surfaces farther than this get depth 65535; at most 65.534
 
   // Sequences and splits.
-  int sequences = 10;             // number of sequences (camera paths), at least 2
-  int frames_per_sequence = 250;  // frames in each sequence
+  int sequences = 40;             // number of sequences (camera paths), at least 2
+  int frames_per_sequence = 75;   // frames in each sequence
   // 1-based sequence numbers of the test split, the others are train; empty: every third
   // sequence (3, 6, 9, ...), or the last one when there are fewer than three.
   std::vector<int> test_sequences;

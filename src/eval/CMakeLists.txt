@@ -8,3 +8,8 @@ if(RPR_WITH_FAISS)
   target_link_libraries(rpr_eval PRIVATE faiss)
   target_compile_definitions(rpr_eval PRIVATE RPR_WITH_FAISS)
 endif()
+# Evaluation on images (descriptors, decoder, relocalization) needs the model layer.
+if(TARGET rpr_model)
+  target_sources(rpr_eval PRIVATE evaluate.cpp)
+  target_link_libraries(rpr_eval PUBLIC rpr_model)
+endif()

@@ -5,12 +5,14 @@
 namespace rpr {
 
 void InferenceOptions::check() const {
-  if (image_batch < 1) throw ConfigError(str_cat("image_batch must be >= 1 (got ", image_batch, ")"));
+  if (image_batch < 1)
+    throw ConfigError(str_cat("image_batch must be >= 1 (got ", image_batch, ")"));
   if (workers < 1) throw ConfigError(str_cat("workers must be >= 1 (got ", workers, ")"));
   if (decode_batch < 1) {
     throw ConfigError(str_cat("decode_batch must be >= 1 (got ", decode_batch, ")"));
   }
-  if (threads < 0) throw ConfigError(str_cat("threads must be >= 0 (0: all cores) (got ", threads, ")"));
+  if (threads < 0)
+    throw ConfigError(str_cat("threads must be >= 0 (0: all cores) (got ", threads, ")"));
 }
 
 void EvalOptions::check() const {
@@ -27,8 +29,8 @@ void RelocRunOptions::check() const {
 
 void GeneralizeOptions::check() const {
   if (synthetic_scenes < -1) {
-    throw ConfigError(str_cat("synthetic_scenes must be >= 0, or -1 for automatic (got ",
-                              synthetic_scenes, ")"));
+    throw ConfigError(
+        str_cat("synthetic_scenes must be >= 0, or -1 for automatic (got ", synthetic_scenes, ")"));
   }
   if (!synth_seeds.empty() && synthetic_scenes >= 0 &&
       static_cast<int>(synth_seeds.size()) != synthetic_scenes) {

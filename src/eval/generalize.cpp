@@ -52,8 +52,7 @@ size_t GeneralizeResult::threshold_index() const {
   for (size_t i = 0; i < sweep.thresholds.size(); ++i) {
     if (std::abs(sweep.thresholds[i] - threshold) < 1e-9) return i;
   }
-  throw ConfigError(str_cat("generalize.threshold ", threshold,
-                            " must be one of eval.thresholds"));
+  throw ConfigError(str_cat("generalize.threshold ", threshold, " must be one of eval.thresholds"));
 }
 
 }  // namespace rpr

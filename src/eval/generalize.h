@@ -38,14 +38,14 @@ struct GeneralizeCell {
 };
 
 struct GeneralizeResult {
-  std::vector<std::string> scenes;    // evaluated scenes (columns)
-  std::vector<std::string> trained;   // scenes with a model (rows)
-  std::vector<std::string> checkpoints;  // the checkpoint of each row
+  std::vector<std::string> scenes;                 // evaluated scenes (columns)
+  std::vector<std::string> trained;                // scenes with a model (rows)
+  std::vector<std::string> checkpoints;            // the checkpoint of each row
   std::vector<std::vector<GeneralizeCell>> cells;  // [trained][scenes]
-  SweepOptions sweep;                 // thresholds and metric options of every cell
-  double threshold = 0.3;             // the threshold of the scene x scene tables (one of sweep's)
-  std::string similarity_model;       // the row whose descriptors the similarity matrix uses
-  size_t similarity_samples = 0;      // images sampled per scene
+  SweepOptions sweep;                              // thresholds and metric options of every cell
+  double threshold = 0.3;         // the threshold of the scene x scene tables (one of sweep's)
+  std::string similarity_model;   // the row whose descriptors the similarity matrix uses
+  size_t similarity_samples = 0;  // images sampled per scene
   std::vector<std::vector<SimilarityStats>> similarity;  // [scenes][scenes]
 
   // Index of `threshold` in sweep.thresholds; throws ConfigError when it is not one of them.

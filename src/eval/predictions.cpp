@@ -39,8 +39,13 @@ void pack(const Rigid3& pose, double* out) {
   for (int k = 0; k < 4; ++k) out[3 + k] = q[k];
 }
 
+// The stored numbers exactly (no second normalisation), so that write -> read -> write is the
+// identity.
 Rigid3 unpack(const double* in) {
-  return Rigid3(Eigen::Quaterniond(in[3], in[4], in[5], in[6]), Eigen::Vector3d(in[0], in[1], in[2]));
+  Rigid3 pose;
+  pose.rotation = Eigen::Quaterniond(in[3], in[4], in[5], in[6]);
+  pose.translation = Eigen::Vector3d(in[0], in[1], in[2]);
+  return pose;
 }
 
 }  // namespace
@@ -53,7 +58,8 @@ Rigid3 canonical_pose(const Rigid3& pose) {
   return unpack(packed);
 }
 
-void write_predictions_npy(const std::string& path, const std::vector<PairPrediction>& predictions) {
+void write_predictions_npy(const std::string& path,
+                           const std::vector<PairPrediction>& predictions) {
   AtomicFile file(path);
   const std::string header = npy_header(prediction_fields(), predictions.size());
   file.stream().write(header.data(), static_cast<std::streamsize>(header.size()));
@@ -87,7 +93,8 @@ std::vector<PairPrediction> read_predictions_npy(const std::string& path) {
                              "; expected ", npy_descr(prediction_fields()), ")"));
   }
   std::vector<PredictionRecord> records(header.shape[0]);
-  const std::streamsize bytes = static_cast<std::streamsize>(records.size() * sizeof(PredictionRecord));
+  const std::streamsize bytes =
+      static_cast<std::streamsize>(records.size() * sizeof(PredictionRecord));
   if (!in.read(reinterpret_cast<char*>(records.data()), bytes)) {
     throw InputError(str_cat(path, ": truncated: the header promises ", records.size(),
                              " records of ", sizeof(PredictionRecord), " bytes"));
@@ -111,7 +118,8 @@ void write_predictions_csv(const std::string& path, const std::vector<PairPredic
   std::ofstream& out = file.stream();
   out << "anchor,query,anchor_name,query_name,score";
   for (const std::string prefix : {"", "model_", "naive_"}) {
-    for (const char* name : {"tx", "ty", "tz", "qw", "qx", "qy", "qz"}) out << ',' << prefix << name;
+    for (const char* name : {"tx", "ty", "tz", "qw", "qx", "qy", "qz"})
+      out << ',' << prefix << name;
   }
   out << '\n';
   char buffer[64];
@@ -119,13 +127,13 @@ void write_predictions_csv(const std::string& path, const std::vector<PairPredic
     out << p.anchor << ',' << p.query << ','
         << (p.anchor < anchor_names.size() ? anchor_names[p.anchor] : std::string()) << ','
         << (p.query < query_names.size() ? query_names[p.query] : std::string());
-    std::snprintf(buffer, sizeof(buffer), ",%.17g", p.score);
+    std::snprintf(buffer, sizeof(buffer), ",%.10g", p.score);
     out << buffer;
     for (const Rigid3* pose : {&p.truth, &p.model, &p.naive}) {
       double packed[7];
       pack(*pose, packed);
       for (double v : packed) {
-        std::snprintf(buffer, sizeof(buffer), ",%.17g", v);
+        std::snprintf(buffer, sizeof(buffer), ",%.10g", v);
         out << buffer;
       }
     }

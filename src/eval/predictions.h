@@ -2,12 +2,14 @@
 // Per-pair prediction files of `rpr eval`, so that anyone can recompute the metrics:
 //   predictions.npy: numpy.load(path) gives a 1-D structured array with the dtype
 //     [('anchor','<u4'), ('query','<u4'), ('score','<f8'),
-//      ('tx','<f8'), ('ty','<f8'), ('tz','<f8'), ('qw','<f8'), ('qx','<f8'), ('qy','<f8'), ('qz','<f8'),
+//      ('tx','<f8'), ('ty','<f8'), ('tz','<f8'), ('qw','<f8'), ('qx','<f8'), ('qy','<f8'),
+//      ('qz','<f8'),
 //      ('model_tx','<f8'), ... ('model_qz','<f8'), ('naive_tx','<f8'), ... ('naive_qz','<f8')]
 //   where (t, q) is the true anchor_from_query and model_* / naive_* the predictions of the model
 //   and of the naive model (translation in metres, Hamilton quaternion (w, x, y, z), unit norm,
 //   w >= 0); anchor and query index the pair set's anchor and query frame lists.
-//   predictions.csv: the same columns plus anchor_name and query_name after query.
+//   predictions.csv: the same columns plus anchor_name and query_name after query, with 10
+//     significant digits (the .npy holds the exact doubles).
 // The metrics are computed from exactly these (double) values, so a recomputation from the file
 // reproduces them (tools/recompute_metrics.py does it with numpy).
 

@@ -20,15 +20,19 @@ FusionMethod parse_fusion_method(const std::string& text) {
 
 std::string to_string(FusionMethod method) {
   switch (method) {
-    case FusionMethod::kTop1: return "top1";
-    case FusionMethod::kMedian: return "median";
-    case FusionMethod::kTrimmedMean: return "trimmed_mean";
+    case FusionMethod::kTop1:
+      return "top1";
+    case FusionMethod::kMedian:
+      return "median";
+    case FusionMethod::kTrimmedMean:
+      return "trimmed_mean";
   }
   return "top1";
 }
 
 void FusionOptions::check() const {
-  if (!(trim >= 0.0 && trim < 1.0)) throw ConfigError(str_cat("trim must be in [0, 1) (got ", trim, ")"));
+  if (!(trim >= 0.0 && trim < 1.0))
+    throw ConfigError(str_cat("trim must be in [0, 1) (got ", trim, ")"));
   if (iterations < 1) throw ConfigError(str_cat("iterations must be >= 1 (got ", iterations, ")"));
   if (!(tolerance > 0)) throw ConfigError(str_cat("tolerance must be > 0 (got ", tolerance, ")"));
 }
@@ -118,7 +122,8 @@ Rigid3 fuse_poses(const std::vector<Rigid3>& poses, const FusionOptions& options
   options.check();
   if (poses.empty()) throw InputError("pose fusion: no poses to fuse");
   if (options.method == FusionMethod::kTop1 || poses.size() == 1) return poses.front();
-  const Eigen::Vector3d centre = geometric_median(centres(poses), options.iterations, options.tolerance);
+  const Eigen::Vector3d centre =
+      geometric_median(centres(poses), options.iterations, options.tolerance);
   if (options.method == FusionMethod::kMedian) {
     return Rigid3(median_rotation(poses, options), centre);
   }
@@ -149,8 +154,8 @@ double orientation_error_deg(const Rigid3& world_from_true, const Rigid3& world_
 RelocSummary summarize_errors(const std::vector<double>& e_t, const std::vector<double>& e_r,
                               const std::vector<std::pair<double, double>>& thresholds) {
   if (e_t.size() != e_r.size()) {
-    throw InputError(str_cat("reloc errors: ", e_t.size(), " translation but ", e_r.size(),
-                             " rotation errors"));
+    throw InputError(
+        str_cat("reloc errors: ", e_t.size(), " translation but ", e_r.size(), " rotation errors"));
   }
   RelocSummary s;
   s.count = e_t.size();
@@ -172,7 +177,8 @@ void RelocOptions::check() const {
   overlap.check();
   for (const auto& [metres, degrees] : thresholds) {
     if (!(metres > 0 && degrees > 0)) {
-      throw ConfigError(str_cat("thresholds must be positive (got ", metres, " m, ", degrees, " deg)"));
+      throw ConfigError(
+          str_cat("thresholds must be positive (got ", metres, " m, ", degrees, " deg)"));
     }
   }
 }
@@ -215,8 +221,8 @@ RelocResult relocalize_queries(const std::vector<Frame>& map, const std::vector<
   }
   const std::vector<Rigid3> relative = model(pair_anchor, pair_query);
   if (relative.size() != pair_anchor.size()) {
-    throw InputError(str_cat("relocalization: the model predicted ", relative.size(),
-                             " poses for ", pair_anchor.size(), " pairs"));
+    throw InputError(str_cat("relocalization: the model predicted ", relative.size(), " poses for ",
+                             pair_anchor.size(), " pairs"));
   }
   std::vector<Rigid3> naive_relative;
   if (naive) {
@@ -239,7 +245,8 @@ RelocResult relocalize_queries(const std::vector<Frame>& map, const std::vector<
       RelocQuery& r = result.queries[q];
       composed.clear();
       for (int j = 0; j < k; ++j) {
-        composed.push_back(compose_query_pose(map[r.anchors[j]].world_from_cam, relative[q * k + j]));
+        composed.push_back(
+            compose_query_pose(map[r.anchors[j]].world_from_cam, relative[q * k + j]));
       }
       r.top1 = composed.front();
       r.fused = fuse_poses(composed, options.fusion);
@@ -249,7 +256,8 @@ RelocResult relocalize_queries(const std::vector<Frame>& map, const std::vector<
       if (options.best_overlap) {
         double best = 0.0;
         for (const PreparedCamera& anchor : prepared_map) {
-          if (overlap.may_overlap(anchor, query)) best = std::max(best, overlap.score(anchor, query));
+          if (overlap.may_overlap(anchor, query))
+            best = std::max(best, overlap.score(anchor, query));
         }
         r.best_overlap = best;
       }

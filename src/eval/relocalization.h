@@ -38,9 +38,9 @@ std::string to_string(FusionMethod method);
 
 struct FusionOptions {
   FusionMethod method = FusionMethod::kMedian;  // how the k composed poses are combined
-  double trim = 0.25;      // trimmed_mean: fraction of the poses dropped, in [0, 1)
-  int iterations = 100;    // Weiszfeld iterations at most, >= 1
-  double tolerance = 1e-9; // Weiszfeld stops when the estimate moves less than this, > 0
+  double trim = 0.25;       // trimmed_mean: fraction of the poses dropped, in [0, 1)
+  int iterations = 100;     // Weiszfeld iterations at most, >= 1
+  double tolerance = 1e-9;  // Weiszfeld stops when the estimate moves less than this, > 0
 
   void check() const;  // throws ConfigError naming the field
 };
@@ -93,16 +93,16 @@ struct RelocOptions {
 
 // One relocalized query.
 struct RelocQuery {
-  uint32_t query = 0;               // index into the query frames
-  std::vector<uint32_t> anchors;    // the k retrieved map frames, best first
-  std::vector<float> similarity;    // their cosine similarities
-  double anchor_overlap = 0.0;      // true frustum overlap score(anchor, query) of the top-1
-  double best_overlap = NAN;        // the largest overlap of any map frame (NaN when not asked)
-  Rigid3 truth;                     // world_from_query, ground truth
-  Rigid3 retrieval;                 // the top-1 anchor's own pose (retrieval only)
-  Rigid3 top1;                      // composed from the top-1 anchor
-  Rigid3 fused;                     // fused from the k composed poses (= top1 when k = 1)
-  Rigid3 naive;                     // composed from the top-1 anchor and the naive prediction
+  uint32_t query = 0;             // index into the query frames
+  std::vector<uint32_t> anchors;  // the k retrieved map frames, best first
+  std::vector<float> similarity;  // their cosine similarities
+  double anchor_overlap = 0.0;    // true frustum overlap score(anchor, query) of the top-1
+  double best_overlap = NAN;      // the largest overlap of any map frame (NaN when not asked)
+  Rigid3 truth;                   // world_from_query, ground truth
+  Rigid3 retrieval;               // the top-1 anchor's own pose (retrieval only)
+  Rigid3 top1;                    // composed from the top-1 anchor
+  Rigid3 fused;                   // fused from the k composed poses (= top1 when k = 1)
+  Rigid3 naive;                   // composed from the top-1 anchor and the naive prediction
 };
 
 struct RelocResult {

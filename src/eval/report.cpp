@@ -88,7 +88,8 @@ void write_file(const std::string& path, const std::string& text, ReportFiles* f
   files->files.push_back(path);
 }
 
-const MetricDefinition& find_metric(const std::vector<MetricDefinition>& defs, const std::string& key) {
+const MetricDefinition& find_metric(const std::vector<MetricDefinition>& defs,
+                                    const std::string& key) {
   for (const MetricDefinition& d : defs) {
     if (d.key == key) return d;
   }
@@ -98,7 +99,8 @@ const MetricDefinition& find_metric(const std::vector<MetricDefinition>& defs, c
 nlohmann::json metrics_json(const std::vector<MetricDefinition>& defs, const MetricReport& report,
                             bool has_pairs) {
   nlohmann::json out = nlohmann::json::object();
-  for (const MetricDefinition& d : defs) out[d.key] = number_json(has_pairs ? d.value(report) : NAN);
+  for (const MetricDefinition& d : defs)
+    out[d.key] = number_json(has_pairs ? d.value(report) : NAN);
   out["mape_t_excluded"] = report.translation.excluded;
   out["mape_r_excluded"] = report.rotation.excluded;
   return out;
@@ -119,7 +121,8 @@ std::string sweep_dat(const SweepResult& sweep, const std::vector<MetricDefiniti
   for (const MetricDefinition& d : defs) out << ' ' << d.key << "_model " << d.key << "_naive";
   out << '\n';
   for (const ThresholdRow& row : sweep.rows) {
-    out << dat_number(row.threshold) << ' ' << row.pairs << ' ' << dat_number(row.subspace_diameter);
+    out << dat_number(row.threshold) << ' ' << row.pairs << ' '
+        << dat_number(row.subspace_diameter);
     for (const MetricDefinition& d : defs) {
       out << ' ' << dat_number(row.pairs ? d.value(row.model) : NAN) << ' '
           << dat_number(row.pairs ? d.value(row.naive) : NAN);
@@ -141,15 +144,16 @@ std::string metric_panel(const std::vector<MetricDefinition>& defs, const std::s
                          const std::vector<std::string>& keys, bool unit_line) {
   std::ostringstream s;
   s << "set title " << gnuplot_quote(title) << "\n";
-  s << (unit_line ? "set arrow 1 from 0,1 to 1,1 nohead dt 3 lc rgb '#606060'\n" : "unset arrow 1\n");
+  s << (unit_line ? "set arrow 1 from 0,1 to 1,1 nohead dt 3 lc rgb '#606060'\n"
+                  : "unset arrow 1\n");
   s << "plot ";
   for (size_t k = 0; k < keys.size(); ++k) {
     const int c = model_column(defs, keys[k]);
     const std::string suffix = keys.size() > 1 ? (k == 0 ? " L1" : " L2") : "";
     const std::string dash = k == 0 ? "" : " dt 2";
     if (k > 0) s << ", ";
-    s << "'sweep.dat' using 1:" << c << " with linespoints lw 2 pt 7 ps 0.8 lc rgb '" << kModelColour
-      << "'" << dash << " title 'model" << suffix << "', "
+    s << "'sweep.dat' using 1:" << c << " with linespoints lw 2 pt 7 ps 0.8 lc rgb '"
+      << kModelColour << "'" << dash << " title 'model" << suffix << "', "
       << "'sweep.dat' using 1:" << c + 1 << " with linespoints lw 2 pt 5 ps 0.8 lc rgb '"
       << kNaiveColour << "'" << dash << " title 'naive" << suffix << "'";
   }
@@ -164,33 +168,40 @@ std::string errors_script(const std::vector<MetricDefinition>& defs, const std::
   s << terminal(1500, 900) << "set output '" << stem << ".png'\n"
     << "set datafile missing 'NaN'\nset grid\nset key top right font ',9'\n"
     << "set xlabel 'overlap threshold tau (pairs with overlap >= tau)'\nset xrange [0:1]\n"
-    << "set multiplot layout 2,3 title " << gnuplot_quote(title) << "\n";
+    << "set yrange [0:*]\nset multiplot layout 2,3 title " << gnuplot_quote(title) << "\n";
   const std::string e = q == "t" ? "e_t" : "e_R";
+  const std::string name = q == "t" ? "t" : "R";
   s << "set ylabel '" << unit << "'\n";
   s << metric_panel(defs, "median " + e, {"median_" + q}, false);
   s << metric_panel(defs, "mean " + e, {"mean_" + q}, false);
   s << "set ylabel ''\n";
-  s << metric_panel(defs, "MAPE " + q + " (mean relative error)", {"mape_" + q + "_l1", "mape_" + q + "_l2"}, false);
-  s << metric_panel(defs, "MASE " + q + " (1 = no better than naive)", {"mase_" + q + "_l1", "mase_" + q + "_l2"}, true);
-  s << metric_panel(defs, "MAPSE " + q + " (1 = no better than naive)", {"mapse_" + q + "_l1", "mapse_" + q + "_l2"}, true);
+  s << metric_panel(defs, "MAPE " + name + " (mean relative error)",
+                    {"mape_" + q + "_l1", "mape_" + q + "_l2"}, false);
+  s << metric_panel(defs, "MASE " + name + " (1 = no better than naive)",
+                    {"mase_" + q + "_l1", "mase_" + q + "_l2"}, true);
+  s << metric_panel(defs, "MAPSE " + name + " (1 = no better than naive)",
+                    {"mapse_" + q + "_l1", "mapse_" + q + "_l2"}, true);
   s << "unset arrow 1\n" << sixth_panel << "unset multiplot\n";
   return s.str();
 }
 
 std::string diameter_panel() {
   std::ostringstream s;
-  s << "set title 'subspace diameter and pairs'\nset ylabel 'subspace diameter (m)'\n"
+  s << "set title 'subspace diameter and pairs'\nset ylabel 'subspace diameter (m)'\nset yrange "
+       "[0:*]\n"
     << "set y2label 'pairs'\nset y2tics\nset ytics nomirror\nset logscale y2\n"
-    << "plot 'sweep.dat' using 1:3 with linespoints lw 2 pt 7 lc rgb '#2a7f3f' title 'subspace diameter', "
-       "'sweep.dat' using 1:($2 > 0 ? $2 : NaN) axes x1y2 with linespoints lw 2 pt 5 dt 2 lc rgb '#707070' title 'pairs'\n"
+    << "plot 'sweep.dat' using 1:3 with linespoints lw 2 pt 7 lc rgb '#2a7f3f' title 'subspace "
+       "diameter', "
+       "'sweep.dat' using 1:($2 > 0 ? $2 : NaN) axes x1y2 with linespoints lw 2 pt 5 dt 2 lc rgb "
+       "'#707070' title 'pairs'\n"
     << "unset y2tics\nunset y2label\nunset logscale y2\nset ytics mirror\n";
   return s.str();
 }
 
 std::string auc_script(const SweepResult& sweep, const std::vector<MetricDefinition>& defs) {
-  const std::vector<std::string> keys = {"median_t", "mean_t", "median_r", "mean_r",
-                                         "mape_t_l1", "mase_t_l1", "mapse_t_l1",
-                                         "mape_r_l1", "mase_r_l1", "mapse_r_l1"};
+  const std::vector<std::string> keys = {"median_t",  "mean_t",    "median_r",   "mean_r",
+                                         "mape_t_l1", "mase_t_l1", "mapse_t_l1", "mape_r_l1",
+                                         "mase_r_l1", "mapse_r_l1"};
   std::ostringstream s;
   s << terminal(1600, 800) << "set output 'auc.png'\n"
     << "set multiplot layout 2,5 title 'Area under the curve over the overlap thresholds "
@@ -246,9 +257,10 @@ std::string scatter_script(size_t pairs, size_t shown) {
     << "set title 'true (blue) and predicted (red) t, naive t_bar (black)'\n"
     << "set xlabel 'x (m)'\nset ylabel 'y (m)'\nset zlabel 'z (m)' rotate parallel\n"
     << "set view 60,35\nset ticslevel 0\nset grid\nset key top left font ',9'\n"
-    << "splot 'scatter.dat' using 1:2:3 with points pt 7 ps 0.4 lc rgb '#801f5fa8' title 'true t', "
-       "'scatter.dat' using 4:5:6 with points pt 7 ps 0.4 lc rgb '#80d0392b' title 'model t', "
-       "'scatter.dat' every ::0::0 using 7:8:9 with points pt 9 ps 3 lc rgb 'black' title 'naive t_bar'\n"
+    << "splot 'scatter.dat' using 1:2:3 with points pt 7 ps 0.6 lc rgb '#801f5fa8' title 'true t', "
+       "'scatter.dat' using 4:5:6 with points pt 7 ps 0.6 lc rgb '#80d0392b' title 'model t', "
+       "'scatter.dat' every ::0::0 using 7:8:9 with points pt 9 ps 3 lc rgb 'black' title 'naive "
+       "t_bar'\n"
     << "set title 'predicted vs true, per component (diagonal = perfect)'\n"
     << "set xlabel 'true component (m)'\nset ylabel 'predicted component (m)'\nset size ratio -1\n"
     << "plot 'scatter.dat' using 1:4 with points pt 7 ps 0.4 lc rgb '#c0392b' title 'x', "
@@ -279,7 +291,8 @@ std::string format_metric(double value) {
 
 std::string sweep_overview_markdown(const SweepResult& sweep) {
   std::ostringstream out;
-  out << "| overlap >= | pairs | subspace diameter (m) | median e_t model (m) | median e_t naive (m) "
+  out << "| overlap >= | pairs | subspace diameter (m) | median e_t model (m) | median e_t naive "
+         "(m) "
          "| median e_R model (deg) | median e_R naive (deg) | MASE t model | MASE t naive "
          "| MASE R model | MASE R naive |\n"
       << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
@@ -336,9 +349,10 @@ std::string auc_markdown(const SweepResult& sweep, const SweepOptions& options) 
       << "|---|---:|---:|---:|---:|\n";
   for (size_t i = 0; i < defs.size(); ++i) {
     const MetricAuc& a = sweep.auc[i];
-    out << "| " << defs[i].label << unit_suffix(defs[i]) << (defs[i].lower_is_better ? "" : " (higher is better)")
-        << " | " << format_metric(a.model) << " | " << format_metric(a.naive) << " | "
-        << format_metric(a.model - a.naive) << " | " << a.points << " |\n";
+    out << "| " << defs[i].label << unit_suffix(defs[i])
+        << (defs[i].lower_is_better ? "" : " (higher is better)") << " | " << format_metric(a.model)
+        << " | " << format_metric(a.naive) << " | " << format_metric(a.model - a.naive) << " | "
+        << a.points << " |\n";
   }
   return out.str();
 }
@@ -382,8 +396,8 @@ ReportFiles write_eval_report(const std::string& dir, const SweepResult& sweep,
   }
   json["auc"] = nlohmann::json::object();
   for (const MetricAuc& a : sweep.auc) {
-    json["auc"][a.key] = {{"model", number_json(a.model)}, {"naive", number_json(a.naive)},
-                          {"points", a.points}};
+    json["auc"][a.key] = {
+        {"model", number_json(a.model)}, {"naive", number_json(a.naive)}, {"points", a.points}};
   }
   json["timing"] = {{"images", info.images},
                     {"descriptor_seconds", info.descriptor_seconds},
@@ -411,7 +425,8 @@ ReportFiles write_eval_report(const std::string& dir, const SweepResult& sweep,
   std::ostringstream auc_csv;
   auc_csv << "metric,model,naive,points\n";
   for (const MetricAuc& a : sweep.auc) {
-    auc_csv << a.key << ',' << csv_number(a.model) << ',' << csv_number(a.naive) << ',' << a.points << '\n';
+    auc_csv << a.key << ',' << csv_number(a.model) << ',' << csv_number(a.naive) << ',' << a.points
+            << '\n';
   }
   write_file(join_path(dir, "auc.csv"), auc_csv.str(), &files);
 
@@ -428,9 +443,10 @@ ReportFiles write_eval_report(const std::string& dir, const SweepResult& sweep,
                                   "t", "metres", diameter_panel()),
                     &files);
     std::ostringstream pairs_panel;
-    pairs_panel << "set title 'pairs per threshold'\nset ylabel 'pairs'\nset logscale y\n"
-                << "plot 'sweep.dat' using 1:($2 > 0 ? $2 : NaN) with linespoints lw 2 pt 7 "
-                   "lc rgb '#707070' title 'pairs with overlap >= tau'\nunset logscale y\n";
+    pairs_panel
+        << "set title 'pairs per threshold'\nset ylabel 'pairs'\nset yrange [*:*]\nset logscale y\n"
+        << "plot 'sweep.dat' using 1:($2 > 0 ? $2 : NaN) with linespoints lw 2 pt 7 "
+           "lc rgb '#707070' title 'pairs with overlap >= tau'\nunset logscale y\n";
     errors_r = draw(plots, "errors_rotation",
                     errors_script(defs, "errors_rotation",
                                   "Rotation error vs overlap threshold (MAPE/MASE/MAPSE on Euler "
@@ -441,9 +457,11 @@ ReportFiles write_eval_report(const std::string& dir, const SweepResult& sweep,
     constexpr size_t kScatterPoints = 3000;
     if (!predictions.empty()) {
       write_file(join_path(plots, "scatter.dat"), scatter_dat(predictions, kScatterPoints), &files);
-      const size_t step = std::max<size_t>(1, (predictions.size() + kScatterPoints - 1) / kScatterPoints);
-      scatter_png = draw(plots, "translation_scatter",
-                         scatter_script(predictions.size(), (predictions.size() + step - 1) / step), &files);
+      const size_t step =
+          std::max<size_t>(1, (predictions.size() + kScatterPoints - 1) / kScatterPoints);
+      scatter_png =
+          draw(plots, "translation_scatter",
+               scatter_script(predictions.size(), (predictions.size() + step - 1) / step), &files);
     }
     std::ostringstream diameter;
     diameter << terminal(900, 600) << "set output 'subspace_diameter.png'\n"
@@ -475,9 +493,10 @@ ReportFiles write_eval_report(const std::string& dir, const SweepResult& sweep,
      << "- checkpoint: `" << info.checkpoint << "`\n"
      << "- model: `" << info.model << "`\n"
      << "- naive model: " << info.naive_source << "; predicts t_bar = ("
-     << format_metric(naive.translation.x()) << ", " << format_metric(naive.translation.y())
-     << ", " << format_metric(naive.translation.z()) << ") m\n"
-     << "- config: " << (info.config.empty() ? "built-in defaults" : "`" + info.config + "`") << "\n"
+     << format_metric(naive.translation.x()) << ", " << format_metric(naive.translation.y()) << ", "
+     << format_metric(naive.translation.z()) << ") m\n"
+     << "- config: " << (info.config.empty() ? "built-in defaults" : "`" + info.config + "`")
+     << "\n"
      << "- pairs: " << predictions.size() << " test x train pairs (" << info.pairs_source << ")";
   if (info.skipped_pairs > 0) {
     md << "; " << info.skipped_pairs << " pairs skipped because " << info.missing_images.size()
@@ -485,7 +504,8 @@ ReportFiles write_eval_report(const std::string& dir, const SweepResult& sweep,
   }
   md << "\n- MASE / MAPSE reference t_bar: "
      << (options.mase_reference == MaseReference::kTrain
-             ? "the naive model (mean of the training labels); the naive model scores 1 by construction"
+             ? "the naive model (mean of the training labels); the naive model scores 1 by "
+               "construction"
              : "the mean label of the pairs evaluated at each threshold")
      << "\n- inference: " << info.images << " images through the backbone in "
      << seconds_text(info.descriptor_seconds) << ", the decoder on " << predictions.size()
@@ -510,8 +530,8 @@ ReportFiles write_eval_report(const std::string& dir, const SweepResult& sweep,
   md << "## Files\n\n"
      << "- `metrics.json`, `metrics.csv`: every metric per threshold, model and naive; `auc.csv`\n"
      << "- `predictions.npy`, `predictions.csv`: one row per pair (anchor, query, score, true "
-        "t/q, model t/q, naive t/q); `python3 tools/recompute_metrics.py " << dir
-     << "` recomputes the metrics from them\n"
+        "t/q, model t/q, naive t/q); `python3 tools/recompute_metrics.py "
+     << dir << "` recomputes the metrics from them\n"
      << "- `plots/`: the figures with their gnuplot data (.dat) and scripts (.gp)\n";
   if (!files.warnings.empty()) {
     md << "\n## Warnings\n\n";
@@ -542,8 +562,10 @@ std::vector<Estimate> estimates(const RelocResult& r) {
   std::vector<Estimate> out = {
       {"retrieval", "retrieval only (anchor pose)", &r.retrieval, &RelocQuery::retrieval},
       {"top1", "model, top-1 anchor", &r.top1, &RelocQuery::top1}};
-  if (r.k > 1) out.push_back({"fused", str_cat("model, fused top-", r.k), &r.fused, &RelocQuery::fused});
-  if (r.has_naive) out.push_back({"naive", "naive model, top-1 anchor", &r.naive, &RelocQuery::naive});
+  if (r.k > 1)
+    out.push_back({"fused", str_cat("model, fused top-", r.k), &r.fused, &RelocQuery::fused});
+  if (r.has_naive)
+    out.push_back({"naive", "naive model, top-1 anchor", &r.naive, &RelocQuery::naive});
   return out;
 }
 
@@ -610,7 +632,8 @@ ReportFiles write_reloc_report(const std::string& dir, const RelocResult& result
   json["map_images"] = map_names.size();
   json["queries"] = result.queries.size();
   json["missing_images"] = info.missing_images;
-  for (const Estimate& e : list) json["summary"][e.key] = summary_json(*e.summary, options.thresholds);
+  for (const Estimate& e : list)
+    json["summary"][e.key] = summary_json(*e.summary, options.thresholds);
   json["anchor_overlap"] = {{"median", number_json(result.median_anchor_overlap)},
                             {"mean", number_json(result.mean_anchor_overlap)},
                             {"overlapping_fraction", number_json(result.overlapping_fraction)},
@@ -624,7 +647,8 @@ ReportFiles write_reloc_report(const std::string& dir, const RelocResult& result
   for (const Estimate& e : list) {
     const RelocSummary& s = *e.summary;
     summary_csv << e.key << ',' << s.count << ',' << csv_number(s.median_t) << ','
-                << csv_number(s.median_r) << ',' << csv_number(s.mean_t) << ',' << csv_number(s.mean_r);
+                << csv_number(s.median_r) << ',' << csv_number(s.mean_t) << ','
+                << csv_number(s.mean_r);
     for (size_t i = 0; i < options.thresholds.size(); ++i) {
       summary_csv << ',' << csv_number(i < s.within.size() ? s.within[i] : NAN);
     }
@@ -635,7 +659,8 @@ ReportFiles write_reloc_report(const std::string& dir, const RelocResult& result
   {
     AtomicFile file(join_path(dir, "queries.csv"), false);
     std::ofstream& out = file.stream();
-    out << "query,query_name,anchor,anchor_name,similarity,anchor_overlap,best_overlap,anchors_topk";
+    out << "query,query_name,anchor,anchor_name,similarity,anchor_overlap,best_overlap,anchors_"
+           "topk";
     for (const char* p : {"true", "retrieval", "top1", "fused", "naive"}) {
       for (const char* c : {"tx", "ty", "tz", "qw", "qx", "qy", "qz"}) out << ',' << p << '_' << c;
     }
@@ -643,7 +668,8 @@ ReportFiles write_reloc_report(const std::string& dir, const RelocResult& result
     out << '\n';
     for (const RelocQuery& q : result.queries) {
       std::string topk;
-      for (size_t j = 0; j < q.anchors.size(); ++j) topk += (j ? " " : "") + std::to_string(q.anchors[j]);
+      for (size_t j = 0; j < q.anchors.size(); ++j)
+        topk += (j ? " " : "") + std::to_string(q.anchors[j]);
       out << q.query << ',' << (q.query < query_names.size() ? query_names[q.query] : "") << ','
           << q.anchors.front() << ','
           << (q.anchors.front() < map_names.size() ? map_names[q.anchors.front()] : "") << ','
@@ -695,14 +721,15 @@ ReportFiles write_reloc_report(const std::string& dir, const RelocResult& result
       << "set multiplot layout 1,2 title "
       << gnuplot_quote(str_cat("Relocalization of ", n, " queries against ", map_names.size(),
                                " map images: cumulative error distribution"))
-      << "\nset grid\nset logscale x\nset key bottom right\nset ylabel 'fraction of queries'\n"
+      << "\nset grid\nset logscale x\nset key below\nset ylabel 'fraction of queries'\n"
       << "set yrange [0:1]\n";
     for (int which = 0; which < 2; ++which) {
       s << "set title '" << (which == 0 ? "position error" : "orientation error") << "'\n"
         << "set xlabel '" << (which == 0 ? "e_t (m)" : "e_R (deg)") << "'\nplot ";
       for (size_t e = 0; e < list.size(); ++e) {
-        s << (e ? ", " : "") << "'reloc_cdf.dat' using " << 2 + 2 * e + which << ":1 with lines lw 2 lc rgb '"
-          << colours[e % 4] << "' title " << gnuplot_quote(list[e].label);
+        s << (e ? ", " : "") << "'reloc_cdf.dat' using " << 2 + 2 * e + which
+          << ":1 with lines lw 2 lc rgb '" << colours[e % 4] << "' title "
+          << gnuplot_quote(list[e].label);
       }
       s << "\n";
     }
@@ -720,17 +747,21 @@ ReportFiles write_reloc_report(const std::string& dir, const RelocResult& result
     o << terminal(1400, 600) << "set output 'reloc_overlap.png'\n"
       << "set datafile missing 'NaN'\nset multiplot layout 1,2 title 'True frustum overlap of the "
          "retrieved anchors'\nset grid\n"
-      << "set title 'overlap of the top-1 anchor vs the best map frame'\nset xlabel 'overlap score'\n"
+      << "set title 'overlap of the top-1 anchor vs the best map frame'\nset xlabel 'overlap "
+         "score'\n"
       << "set ylabel 'queries'\nset xrange [-0.05:1.05]\nset style fill solid 0.6 border -1\n"
       << "bin(x) = x <= 0 ? -0.025 : 0.05 + 0.1 * floor(x * 10 >= 10 ? 9 : x * 10)\n"
       << "set boxwidth 0.045\nset key top left\n"
-      << "plot 'reloc_overlap.dat' using (bin($1) - 0.0225):(1) smooth frequency with boxes lc rgb '"
+      << "plot 'reloc_overlap.dat' using (bin($1) - 0.0225):(1) smooth frequency with boxes lc rgb "
+         "'"
       << kModelColour << "' title 'retrieved (0 = no overlap)', "
-      << "'reloc_overlap.dat' using (bin($2) + 0.0225):(1) smooth frequency with boxes lc rgb '#2a7f3f' "
+      << "'reloc_overlap.dat' using (bin($2) + 0.0225):(1) smooth frequency with boxes lc rgb "
+         "'#2a7f3f' "
          "title 'best possible'\n"
-      << "set title 'top-1 position error vs anchor overlap'\nset xlabel 'overlap of the retrieved anchor'\n"
+      << "set title 'top-1 position error vs anchor overlap'\nset xlabel 'overlap of the retrieved "
+         "anchor'\n"
       << "set ylabel 'e_t (m)'\nset logscale y\nunset key\n"
-      << "plot 'reloc_overlap.dat' using 1:3 with points pt 7 ps 0.5 lc rgb '#801f5fa8'\n"
+      << "plot 'reloc_overlap.dat' using 1:3 with points pt 7 ps 0.8 lc rgb '#801f5fa8'\n"
       << "unset multiplot\n";
     overlap_png = draw(plots, "reloc_overlap", o.str(), &files);
   }
@@ -745,16 +776,20 @@ ReportFiles write_reloc_report(const std::string& dir, const RelocResult& result
   md << "\n- world_from_query = world_from_anchor * anchor_from_query (SPEC section 2)\n";
   if (!info.naive_source.empty()) md << "- naive model: " << info.naive_source << "\n";
   if (!info.missing_images.empty()) {
-    md << "- " << info.missing_images.size() << " frames skipped: no image on disk (missing_images.txt)\n";
+    md << "- " << info.missing_images.size()
+       << " frames skipped: no image on disk (missing_images.txt)\n";
   }
-  md << "- config: " << (info.config.empty() ? "built-in defaults" : "`" + info.config + "`") << "\n\n";
+  md << "- config: " << (info.config.empty() ? "built-in defaults" : "`" + info.config + "`")
+     << "\n\n";
   md << "## Absolute pose errors\n\n" << reloc_summary_markdown(result, options.thresholds) << "\n";
   if (!errors_png.empty()) md << "![error distributions](" << errors_png << ")\n\n";
   md << "## Retrieved anchors\n\n"
-     << "| median overlap | mean overlap | queries whose anchor overlaps | median best possible overlap |\n"
+     << "| median overlap | mean overlap | queries whose anchor overlaps | median best possible "
+        "overlap |\n"
      << "|---:|---:|---:|---:|\n| " << format_metric(result.median_anchor_overlap) << " | "
-     << format_metric(result.mean_anchor_overlap) << " | " << fraction_text(result.overlapping_fraction)
-     << " | " << format_metric(result.median_best_overlap) << " |\n\n";
+     << format_metric(result.mean_anchor_overlap) << " | "
+     << fraction_text(result.overlapping_fraction) << " | "
+     << format_metric(result.median_best_overlap) << " |\n\n";
   if (!overlap_png.empty()) md << "![anchor overlap](" << overlap_png << ")\n\n";
   md << "## Files\n\n- `reloc.json`, `reloc_summary.csv`: the tables above\n"
      << "- `queries.csv`: one row per query: retrieved anchor(s), similarity, true overlap, the "
@@ -785,7 +820,9 @@ struct CellMetric {
 };
 
 std::vector<CellMetric> cell_metrics() {
-  const auto at = [](const GeneralizeCell& c, size_t t) -> const ThresholdRow& { return c.sweep.rows[t]; };
+  const auto at = [](const GeneralizeCell& c, size_t t) -> const ThresholdRow& {
+    return c.sweep.rows[t];
+  };
   const auto auc = [](const GeneralizeCell& c, const std::string& key) {
     for (const MetricAuc& a : c.sweep.auc) {
       if (a.key == key) return a.model;
@@ -793,13 +830,28 @@ std::vector<CellMetric> cell_metrics() {
     return static_cast<double>(NAN);
   };
   return {
-      {"pairs", "test pairs", [at](const GeneralizeCell& c, size_t t) { return static_cast<double>(at(c, t).pairs); }},
-      {"median_t", "median e_t (m)", [at](const GeneralizeCell& c, size_t t) { return at(c, t).pairs ? at(c, t).model.median_t : NAN; }},
-      {"median_r", "median e_R (deg)", [at](const GeneralizeCell& c, size_t t) { return at(c, t).pairs ? at(c, t).model.median_r : NAN; }},
-      {"mase_t_l1", "MASE t (L1)", [at](const GeneralizeCell& c, size_t t) { return at(c, t).pairs ? at(c, t).model.translation.mase_l1 : NAN; }},
-      {"mase_r_l1", "MASE R (L1)", [at](const GeneralizeCell& c, size_t t) { return at(c, t).pairs ? at(c, t).model.rotation.mase_l1 : NAN; }},
-      {"auc_median_t", "AUC of median e_t over the thresholds", [auc](const GeneralizeCell& c, size_t) { return auc(c, "median_t"); }},
-      {"auc_mase_t_l1", "AUC of MASE t (L1) over the thresholds", [auc](const GeneralizeCell& c, size_t) { return auc(c, "mase_t_l1"); }},
+      {"pairs", "test pairs",
+       [at](const GeneralizeCell& c, size_t t) { return static_cast<double>(at(c, t).pairs); }},
+      {"median_t", "median e_t (m)",
+       [at](const GeneralizeCell& c, size_t t) {
+         return at(c, t).pairs ? at(c, t).model.median_t : NAN;
+       }},
+      {"median_r", "median e_R (deg)",
+       [at](const GeneralizeCell& c, size_t t) {
+         return at(c, t).pairs ? at(c, t).model.median_r : NAN;
+       }},
+      {"mase_t_l1", "MASE t (L1)",
+       [at](const GeneralizeCell& c, size_t t) {
+         return at(c, t).pairs ? at(c, t).model.translation.mase_l1 : NAN;
+       }},
+      {"mase_r_l1", "MASE R (L1)",
+       [at](const GeneralizeCell& c, size_t t) {
+         return at(c, t).pairs ? at(c, t).model.rotation.mase_l1 : NAN;
+       }},
+      {"auc_median_t", "AUC of median e_t over the thresholds",
+       [auc](const GeneralizeCell& c, size_t) { return auc(c, "median_t"); }},
+      {"auc_mase_t_l1", "AUC of MASE t (L1) over the thresholds",
+       [auc](const GeneralizeCell& c, size_t) { return auc(c, "mase_t_l1"); }},
   };
 }
 
@@ -834,8 +886,10 @@ std::string generalize_markdown(const GeneralizeResult& r) {
     md << "\n\n" << matrix_markdown(r, m, t) << "\n";
   }
   md << "### Descriptor cosine similarity (min / mean / max) between scenes\n\n"
-     << "Descriptors of the model trained on " << r.similarity_model << ", " << r.similarity_samples
-     << " images sampled per scene; the diagonal compares a scene's images with each other.\n\n"
+     << "Descriptors of the model trained on " << r.similarity_model << ", up to "
+     << r.similarity_samples
+     << " images sampled evenly per scene (train and test); the diagonal compares a scene's images "
+        "with each other.\n\n"
      << "| scene |";
   for (const std::string& s : r.scenes) md << ' ' << s << " |";
   md << "\n|---|";
@@ -891,8 +945,11 @@ ReportFiles write_generalize_report(const std::string& dir, const GeneralizeResu
   for (size_t i = 0; i < r.similarity.size(); ++i) {
     for (size_t j = 0; j < r.similarity[i].size(); ++j) {
       const SimilarityStats& s = r.similarity[i][j];
-      json["similarity"].push_back({{"a", r.scenes[i]}, {"b", r.scenes[j]}, {"min", number_json(s.min)},
-                                    {"mean", number_json(s.mean)}, {"max", number_json(s.max)},
+      json["similarity"].push_back({{"a", r.scenes[i]},
+                                    {"b", r.scenes[j]},
+                                    {"min", number_json(s.min)},
+                                    {"mean", number_json(s.mean)},
+                                    {"max", number_json(s.max)},
                                     {"pairs", s.pairs}});
     }
   }
@@ -909,7 +966,8 @@ ReportFiles write_generalize_report(const std::string& dir, const GeneralizeResu
           const MetricReport& m = which[0] == 'm' ? row.model : row.naive;
           csv << r.trained[i] << ',' << r.scenes[j] << ',' << csv_number(row.threshold) << ','
               << which << ',' << row.pairs << ',' << csv_number(row.subspace_diameter);
-          for (const MetricDefinition& d : defs) csv << ',' << csv_number(row.pairs ? d.value(m) : NAN);
+          for (const MetricDefinition& d : defs)
+            csv << ',' << csv_number(row.pairs ? d.value(m) : NAN);
           csv << '\n';
         }
       }
@@ -932,20 +990,30 @@ ReportFiles write_generalize_report(const std::string& dir, const GeneralizeResu
     const std::string plot_dir = join_path(dir, kPlotsDir);
     ensure_directory(plot_dir);
     const std::vector<CellMetric> metrics = cell_metrics();
-    std::ostringstream s;
-    const int width = std::max(1200, 400 * 2 + static_cast<int>(r.scenes.size()) * 120);
-    s << terminal(width, 500 + 60 * static_cast<int>(r.trained.size())) << "set output 'generalize_heatmap.png'\n"
-      << "set multiplot layout 1,3 title "
-      << gnuplot_quote(str_cat("Trained on one scene (rows), evaluated on every scene (columns), overlap >= ",
-                               r.threshold))
-      << "\nset view map\nset palette defined (0 '#2a7f3f', 0.5 '#f7f7a0', 1 '#d0392b')\n"
-      << "set xlabel 'evaluated on'\nset ylabel 'trained on'\nset size ratio -1\n";
+    const int cols = static_cast<int>(r.scenes.size());
+    const int rows = static_cast<int>(r.trained.size());
     std::ostringstream tics_x, tics_y;
-    for (size_t j = 0; j < r.scenes.size(); ++j) tics_x << (j ? ", " : "") << gnuplot_quote(r.scenes[j]) << ' ' << j;
-    for (size_t i = 0; i < r.trained.size(); ++i) tics_y << (i ? ", " : "") << gnuplot_quote(r.trained[i]) << ' ' << i;
-    s << "set xtics (" << tics_x.str() << ") rotate by 30 right\nset ytics (" << tics_y.str() << ")\n"
-      << "set xrange [-0.5:" << r.scenes.size() - 0.5 << "]\nset yrange [-0.5:" << r.trained.size() - 0.5
-      << "] reverse\nset datafile missing 'NaN'\n";
+    for (size_t j = 0; j < r.scenes.size(); ++j)
+      tics_x << (j ? ", " : "") << gnuplot_quote(r.scenes[j]) << ' ' << j;
+    for (size_t i = 0; i < r.trained.size(); ++i)
+      tics_y << (i ? ", " : "") << gnuplot_quote(r.trained[i]) << ' ' << i;
+    // Cells are boxes coloured by value (any grid size, NaN cells left blank) with the value
+    // written in them.
+    const std::string cell_style =
+        "set style fill solid 1.0 noborder\nunset colorbox\nset tics scale 0\n";
+    std::ostringstream s;
+    s << terminal(3 * (130 * cols + 230), 90 * rows + 300)
+      << "set output 'generalize_heatmap.png'\n"
+      << "set multiplot layout 1,3 title "
+      << gnuplot_quote(
+             str_cat("Trained on one scene (rows), evaluated on every scene (columns), overlap >= ",
+                     r.threshold))
+      << "\nset palette defined (0 '#3f9f5f', 0.5 '#f7f7a0', 1 '#e0604f')\n"
+      << cell_style << "set xlabel 'evaluated on'\nset ylabel 'trained on'\n"
+      << "set xtics (" << tics_x.str() << ") rotate by 30 right\nset ytics (" << tics_y.str()
+      << ")\n"
+      << "set xrange [-0.5:" << cols - 0.5 << "]\nset yrange [" << rows - 0.5
+      << ":-0.5]\nset datafile missing 'NaN'\n";
     for (const std::string key : {"median_t", "median_r", "mase_t_l1"}) {
       const CellMetric* m = nullptr;
       for (const CellMetric& c : metrics) {
@@ -959,14 +1027,12 @@ ReportFiles write_generalize_report(const std::string& dir, const GeneralizeResu
         }
       }
       write_file(join_path(plot_dir, "generalize_" + key + ".dat"), data.str(), &files);
-      s << "set title " << gnuplot_quote(m->label) << "\n";
-      if (key == "mase_t_l1") {
-        s << "set cbrange [0:2]\n";
-      } else {
-        s << "set cbrange [*:*]\n";
-      }
-      s << "plot 'generalize_" << key << ".dat' using 1:2:3 with image notitle, '' using 1:2:4 with labels "
-           "font ',10' notitle\n";
+      s << "set title "
+        << gnuplot_quote(m->label + (key == "mase_t_l1" ? " (green < 1 < red)" : "")) << "\n"
+        << (key == "mase_t_l1" ? "set cbrange [0:2]\n" : "set cbrange [*:*]\n")
+        << "plot 'generalize_" << key
+        << ".dat' using 1:2:(0.5):(0.5):3 with boxxyerror fc palette notitle, "
+        << "'' using 1:2:4 with labels font ',11' notitle\n";
     }
     s << "unset multiplot\n";
     heatmap_png = draw(plot_dir, "generalize_heatmap", s.str(), &files);
@@ -975,32 +1041,38 @@ ReportFiles write_generalize_report(const std::string& dir, const GeneralizeResu
     for (size_t i = 0; i < r.similarity.size(); ++i) {
       for (size_t j = 0; j < r.similarity[i].size(); ++j) {
         const SimilarityStats& st = r.similarity[i][j];
-        data << j << ' ' << i << ' ' << dat_number(st.mean) << " \"" << format_metric(st.mean) << "\\n["
-             << format_metric(st.min) << ", " << format_metric(st.max) << "]\"\n";
+        data << j << ' ' << i << ' ' << dat_number(st.mean) << " \"" << format_metric(st.mean)
+             << "\" \"[" << format_metric(st.min) << ", " << format_metric(st.max) << "]\"\n";
       }
     }
     write_file(join_path(plot_dir, "similarity.dat"), data.str(), &files);
     std::ostringstream sim;
-    const int side = std::max(600, 140 * static_cast<int>(r.scenes.size()) + 250);
-    sim << terminal(side, side) << "set output 'similarity.png'\n"
-        << "set title " << gnuplot_quote(str_cat("Descriptor cosine similarity between scenes: mean [min, max] (",
-                                                  r.similarity_model, " model)"))
-        << "\nset view map\nset size ratio -1\nset palette defined (0 '#ffffff', 1 '#1f5fa8')\n"
-        << "set cbrange [-1:1]\nset xtics (" << tics_x.str() << ") rotate by 30 right\nset ytics ("
-        << tics_x.str() << ")\nset xrange [-0.5:" << r.scenes.size() - 0.5 << "]\nset yrange [-0.5:"
-        << r.scenes.size() - 0.5 << "] reverse\nset datafile missing 'NaN'\n"
-        << "plot 'similarity.dat' using 1:2:3 with image notitle, '' using 1:2:4 with labels font ',10' notitle\n";
+    sim << terminal(150 * cols + 320, 110 * cols + 260) << "set output 'similarity.png'\n"
+        << "set title "
+        << gnuplot_quote(
+               str_cat("Descriptor cosine similarity between scenes: mean and [min, max] (",
+                       r.similarity_model, " model)"))
+        << "\nset palette defined (0 '#ffffff', 1 '#5f8fd8')\n"
+        << cell_style << "set cbrange [*:*]\nset xtics (" << tics_x.str()
+        << ") rotate by 30 right\nset ytics (" << tics_x.str()
+        << ")\nset xrange [-0.5:" << cols - 0.5 << "]\nset yrange [" << cols - 0.5
+        << ":-0.5]\nset datafile missing 'NaN'\n"
+        << "plot 'similarity.dat' using 1:2:(0.5):(0.5):3 with boxxyerror fc palette notitle, "
+           "'' using 1:($2 - 0.12):4 with labels font ',12' notitle, "
+           "'' using 1:($2 + 0.18):5 with labels font ',9' notitle\n";
     similarity_png = draw(plot_dir, "similarity", sim.str(), &files);
   }
 
   std::ostringstream md;
   md << "# Cross-scene generalization\n\n"
      << "Each row is a model trained on one scene, each column a scene it is evaluated on (test x "
-        "train pairs of that scene). MASE is relative to the evaluated scene's naive model (the mean "
+        "train pairs of that scene). MASE is relative to the evaluated scene's naive model (the "
+        "mean "
         "of that scene's training labels): below 1, the model beats predicting the scene's mean "
         "relative pose.\n\n";
   for (size_t i = 0; i < r.trained.size(); ++i) {
-    md << "- " << r.trained[i] << ": `" << (i < r.checkpoints.size() ? r.checkpoints[i] : "") << "`\n";
+    md << "- " << r.trained[i] << ": `" << (i < r.checkpoints.size() ? r.checkpoints[i] : "")
+       << "`\n";
   }
   md << "- config: " << (config.empty() ? "built-in defaults" : "`" + config + "`") << "\n\n";
   if (!heatmap_png.empty()) md << "![scene x scene](" << heatmap_png << ")\n\n";
@@ -1008,7 +1080,7 @@ ReportFiles write_generalize_report(const std::string& dir, const GeneralizeResu
   if (!similarity_png.empty()) md << "![descriptor similarity](" << similarity_png << ")\n\n";
   md << "## Files\n\n- `generalize.json`, `generalize.csv`: every metric of every (train scene, "
         "evaluated scene, threshold), model and naive\n- `similarity.csv`: the similarity matrix\n"
-     << "- `scenes/<train>_on_<eval>/`: the full evaluation report of each cell\n";
+     << "- `cells/<train>_on_<eval>/`: the full evaluation report of each cell\n";
   if (!files.warnings.empty()) {
     md << "\n## Warnings\n\n";
     for (const std::string& w : files.warnings) md << "- " << w << "\n";

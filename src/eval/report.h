@@ -26,19 +26,19 @@ struct ReportFiles {
 
 // What an eval report says about its inputs.
 struct EvalReportInfo {
-  std::string scene;            // dataset name
-  std::string config;           // config file ("" for defaults)
-  std::string checkpoint;       // model checkpoint
-  std::string model;            // the model's architecture (JSON)
-  std::string naive_source;     // where the naive model came from
-  std::string pairs_source;     // pair file or "mined (test x train)"
-  size_t total_pairs = 0;       // pairs before skipping
-  size_t skipped_pairs = 0;     // pairs dropped for missing images
+  std::string scene;         // dataset name
+  std::string config;        // config file ("" for defaults)
+  std::string checkpoint;    // model checkpoint
+  std::string model;         // the model's architecture (JSON)
+  std::string naive_source;  // where the naive model came from
+  std::string pairs_source;  // pair file or "mined (test x train)"
+  size_t total_pairs = 0;    // pairs before skipping
+  size_t skipped_pairs = 0;  // pairs dropped for missing images
   std::vector<std::string> missing_images;
-  size_t images = 0;            // images through the backbone
+  size_t images = 0;  // images through the backbone
   double descriptor_seconds = 0.0;
   double decode_seconds = 0.0;
-  bool plots = true;            // draw the figures
+  bool plots = true;  // draw the figures
 };
 
 // "0.123" style for a metric (4 significant digits), "n/a" for NaN.
@@ -64,9 +64,9 @@ struct RelocReportInfo {
   std::string scene;
   std::string config;
   std::string checkpoint;
-  std::string naive_source;      // "" when no naive model was evaluated
-  std::string fusion;            // fusion method of k > 1
-  std::string retrieval_method;  // exact | faiss_ivf
+  std::string naive_source;                 // "" when no naive model was evaluated
+  std::string fusion;                       // fusion method of k > 1
+  std::string retrieval_method;             // exact | faiss_ivf
   std::vector<std::string> missing_images;  // skipped frames
   bool plots = true;
 };

@@ -52,8 +52,9 @@ std::vector<MetricDefinition> metric_definitions(const MetricOptions& options) {
     const auto [metres, degrees] = options.thresholds[i];
     char label[64];
     std::snprintf(label, sizeof(label), "within %g m, %g deg", metres, degrees);
-    defs.push_back({"within_" + within_key(metres, degrees), label, "fraction", false,
-                    [i](const MetricReport& r) { return i < r.within.size() ? r.within[i] : NAN; }});
+    defs.push_back(
+        {"within_" + within_key(metres, degrees), label, "fraction", false,
+         [i](const MetricReport& r) { return i < r.within.size() ? r.within[i] : NAN; }});
   }
   const auto add_normalised = [&](const std::string& q, const std::string& name,
                                   const NormalisedMetrics MetricReport::*member) {
@@ -93,9 +94,8 @@ SweepResult sweep_thresholds(const std::vector<PairPrediction>& predictions,
     ThresholdRow row;
     row.threshold = tau;
     row.pairs = truth.size();
-    row.reference = options.mase_reference == MaseReference::kTrain || truth.empty()
-                        ? naive
-                        : fit_naive(truth);
+    row.reference =
+        options.mase_reference == MaseReference::kTrain || truth.empty() ? naive : fit_naive(truth);
     row.model = compute_metrics(truth, model, row.reference, options.metrics);
     row.naive = compute_metrics(truth, naive_poses, row.reference, options.metrics);
     row.subspace_diameter = row.model.subspace_diameter;

@@ -39,9 +39,10 @@ MaseReference parse_mase_reference(const std::string& text);
 std::string to_string(MaseReference reference);
 
 struct SweepOptions {
-  std::vector<double> thresholds = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};  // tau,
-                                               // strictly increasing, each in [0, 1]
-  MetricOptions metrics;                       // "within" thresholds and the MAPE epsilon
+  std::vector<double> thresholds = {
+      0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};      // tau,
+                                                         // strictly increasing, each in [0, 1]
+  MetricOptions metrics;                                 // "within" thresholds and the MAPE epsilon
   MaseReference mase_reference = MaseReference::kTrain;  // where t_bar comes from
 
   // Throws ConfigError naming the field ("thresholds must be strictly increasing ...").
@@ -52,18 +53,18 @@ struct SweepOptions {
 // (reports print "n/a").
 struct ThresholdRow {
   double threshold = 0.0;
-  size_t pairs = 0;                 // pairs with score >= threshold
-  double subspace_diameter = NAN;   // of their true translations (metres)
-  NaivePrediction reference;        // the t_bar (and mean rotation) used for MASE / MAPSE
+  size_t pairs = 0;                // pairs with score >= threshold
+  double subspace_diameter = NAN;  // of their true translations (metres)
+  NaivePrediction reference;       // the t_bar (and mean rotation) used for MASE / MAPSE
   MetricReport model;
   MetricReport naive;
 };
 
 // A scalar metric of a MetricReport, with what a report needs to label it.
 struct MetricDefinition {
-  std::string key;     // machine name: "median_t", "mase_t_l1", "within_5cm_5deg", ...
-  std::string label;   // for people: "median e_t", "MASE t (L1)", ...
-  std::string unit;    // "m", "deg", "" (ratios), "fraction"
+  std::string key;    // machine name: "median_t", "mase_t_l1", "within_5cm_5deg", ...
+  std::string label;  // for people: "median e_t", "MASE t (L1)", ...
+  std::string unit;   // "m", "deg", "" (ratios), "fraction"
   bool lower_is_better = true;
   std::function<double(const MetricReport&)> value;
 };

@@ -86,6 +86,7 @@ TEST(SynthOptions, ChecksNameTheField) {
   o.frames_per_sequence = 0;
   expect_config_error(o, "frames_per_sequence must be > 0");
   o = SynthOptions();
+  o.sequences = 10;
   o.test_sequences = {11};
   expect_config_error(o, "test_sequences: sequence 11 is not in 1..10");
   o = SynthOptions();
@@ -117,6 +118,7 @@ TEST(SynthOptions, DerivedIntrinsicsFollowTheSevenScenesCamera) {
   EXPECT_DOUBLE_EQ(c.fy, 262.5);
   EXPECT_DOUBLE_EQ(c.cx, 160.0);
   EXPECT_DOUBLE_EQ(c.cy, 120.0);
+  o.sequences = 10;
   EXPECT_EQ(o.split_sequences("test"), (std::vector<int>{3, 6, 9}));
   EXPECT_EQ(o.split_sequences("train"), (std::vector<int>{1, 2, 4, 5, 7, 8, 10}));
   o.sequences = 2;  // automatic test split with fewer than three sequences: the last one
@@ -442,14 +444,14 @@ TEST(Synth, TrajectoriesAreSmoothFreeUprightAndVaried) {
   o.shadows = false;
   const SynthScene scene = make_synth_scene(o);
   const std::vector<SynthSequence> sequences = make_synth_trajectories(scene);
-  ASSERT_EQ(sequences.size(), 10u);
+  ASSERT_EQ(sequences.size(), 40u);
   bool pure_rotation = false;
   bool close_up = false;
   Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
   int quadrants = 0;
   for (const SynthSequence& sequence : sequences) {
-    EXPECT_EQ(sequence.frames.size(), 250u);
-    EXPECT_EQ(sequence.test, sequence.number % 3 == 0 && sequence.number < 10);
+    EXPECT_EQ(sequence.frames.size(), 75u);
+    EXPECT_EQ(sequence.test, sequence.number % 3 == 0);
     int still = 0;
     double turned = 0;
     for (size_t f = 0; f < sequence.frames.size(); ++f) {

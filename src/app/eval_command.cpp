@@ -1,0 +1,184 @@
+// rpr eval: relative-pose evaluation of a checkpoint on the ground-truth test x train pairs,
+// across a sweep of overlap thresholds, against the naive model (SPEC section 6), with the
+// per-pair predictions and a report.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "app/config.h"
+#include "app/eval_common.h"
+#include "app/options_io.h"
+#include "app/train_options_io.h"
+#include "data/pair_loader.h"
+#include "data/pair_mining.h"
+#include "eval/evaluate.h"
+#include "eval/predictions.h"
+#include "eval/report.h"
+#include "util/error.h"
+#include "util/files.h"
+#include "util/progress.h"
+
+namespace rpr {
+
+namespace {
+
+struct EvalFlags {
+  CommonFlags common;
+  std::string checkpoint;
+  std::string naive;
+  std::string pairs;
+  std::string out_dir = "runs/eval";
+  bool no_plots = false;
+};
+
+// The evaluation pairs: eval.pairs (checked against the splits) or mined test x train.
+PairSet evaluation_pairs(const TrainConfig& setup, const EvalRunOptions& options,
+                         const SplitFrames& train, const SplitFrames& test, bool progress,
+                         const std::string& out_dir, std::string* source) {
+  if (!options.pairs.empty()) {
+    PairSet pairs = read_pair_set(options.pairs);
+    if (pairs.info.anchor_split != "train" || pairs.info.query_split != "test") {
+      throw InputError(
+          str_cat(options.pairs,
+                  ": eval.pairs must pair train anchors with test "
+                  "queries (this file pairs ",
+                  pairs.info.anchor_split, " x ", pairs.info.query_split,
+                  "); mine them with rpr pairs --anchor-split train --query-split test"));
+    }
+    check_pairs_match_frames(pairs, train.frames, test.frames, options.pairs);
+    *source = "`" + options.pairs + "`";
+    return pairs;
+  }
+  PairMiningOptions mining = setup.mining;
+  mining.min_score = options.eval.sweep.thresholds.front();
+  mining.max_score = 1.0;
+  PairMiningStats stats;
+  Progress bar("mining test x train pairs", train.frames.size(), progress);
+  std::vector<PairRecord> records = mine_pairs(train.frames, test.frames, false, mining, &stats,
+                                               [&](uint64_t rows) { bar.add(rows); });
+  bar.finish();
+  PairSet pairs = make_pair_set(setup.dataset, train, test, mining, std::move(records), stats);
+  if (pairs.pairs.empty()) {
+    throw InputError(str_cat("no test frame of '", setup.dataset.scene_name(),
+                             "' overlaps a train frame with score >= ", mining.min_score,
+                             " (the lowest of eval.thresholds): nothing to evaluate"));
+  }
+  const std::string path = join_path(out_dir, "pairs_train_test.npy");
+  write_pair_set(path, pairs);
+  *source = str_cat("mined, overlap >= ", mining.min_score, ", written to `pairs_train_test.npy`");
+  spdlog::info("{} test x train pairs with overlap >= {} mined in {:.1f} s", pairs.pairs.size(),
+               mining.min_score, stats.seconds);
+  return pairs;
+}
+
+int run_eval(const EvalFlags& flags) {
+  setup_logging(flags.common);
+  Config config = Config::load(flags.common.config_path, flags.common.overrides);
+  const bool config_has_model = config.has("model");
+  const TrainConfig setup = read_train_config(config);
+  EvalRunOptions options = read_eval_run_options(config);
+  read_pipeline_sections(config, setup.dataset.format);
+  if (!flags.pairs.empty()) options.pairs = flags.pairs;
+  if (!flags.naive.empty()) options.naive = flags.naive;
+  if (flags.no_plots) options.plots = false;
+  config.check_unused();
+  const bool progress = !flags.common.quiet;
+
+  Model model = load_checked_model(flags.checkpoint, config_has_model, setup.model);
+  const SplitFrames train = read_split(setup.dataset, "train");
+  log_split_warnings(train);
+  const SplitFrames test = read_split(setup.dataset, "test");
+  log_split_warnings(test);
+  ensure_directory(flags.out_dir);
+  write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
+
+  std::string pairs_source;
+  const PairSet pairs =
+      evaluation_pairs(setup, options, train, test, progress, flags.out_dir, &pairs_source);
+  std::string naive_source;
+  Model naive =
+      resolve_naive(options.naive, flags.checkpoint, setup, train, progress, &naive_source);
+  spdlog::info("evaluating {} ({} model) on {} pairs of '{}' at {}x{}", flags.checkpoint,
+               to_string(model.options.type), pairs.pairs.size(), setup.dataset.scene_name(),
+               setup.validation_images.width, setup.validation_images.height);
+
+  const RelativeEvaluation result =
+      evaluate_relative(model, naive, pairs, train.frames, test.frames, setup.validation_images,
+                        options.eval, progress_callbacks(progress));
+  if (!result.missing_images.empty()) {
+    spdlog::warn("{} frames without an image; {} of {} pairs skipped (listed in {})",
+                 result.missing_images.size(), result.skipped_pairs, pairs.pairs.size(),
+                 join_path(flags.out_dir, "missing_images.txt"));
+  }
+  spdlog::info("{} images through the backbone in {:.2f} s; decoder on {} pairs in {:.2f} s",
+               result.images, result.descriptor_seconds, result.predictions.size(),
+               result.decode_seconds);
+
+  write_predictions_npy(join_path(flags.out_dir, "predictions.npy"), result.predictions);
+  if (result.predictions.size() <= options.csv_max_pairs) {
+    write_predictions_csv(join_path(flags.out_dir, "predictions.csv"), result.predictions,
+                          pairs.info.anchor_names, pairs.info.query_names);
+  } else {
+    spdlog::warn(
+        "{} pairs exceed eval.csv_max_pairs = {}: predictions.csv not written (the .npy "
+        "has every pair)",
+        result.predictions.size(), options.csv_max_pairs);
+  }
+  EvalReportInfo info;
+  info.scene = setup.dataset.scene_name();
+  info.config = flags.common.config_path;
+  info.checkpoint = flags.checkpoint;
+  info.model = model_options_json(model.options);
+  info.naive_source = naive_source;
+  info.pairs_source = pairs_source;
+  info.total_pairs = pairs.pairs.size();
+  info.skipped_pairs = result.skipped_pairs;
+  info.missing_images = result.missing_images;
+  info.images = result.images;
+  info.descriptor_seconds = result.descriptor_seconds;
+  info.decode_seconds = result.decode_seconds;
+  info.plots = options.plots;
+  const ReportFiles files = write_eval_report(flags.out_dir, result.sweep, options.eval.sweep,
+                                              result.predictions, result.naive, info);
+  log_report_warnings(files.warnings);
+
+  std::printf("%s\nAUC over the thresholds\n\n%s\n", sweep_overview_markdown(result.sweep).c_str(),
+              auc_markdown(result.sweep, options.eval.sweep).c_str());
+  std::printf("evaluation written to %s\n  report:      %s\n  predictions: %s\n",
+              flags.out_dir.c_str(), files.markdown.c_str(),
+              join_path(flags.out_dir, "predictions.npy").c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int eval_main(int argc, char** argv) {
+  CLI::App app(
+      "Evaluate a checkpoint on the ground-truth test x train pairs across overlap "
+      "thresholds (eval.thresholds), against the naive model: a table per threshold, "
+      "the AUC of every metric, per-pair predictions and a report.",
+      "rpr eval");
+  EvalFlags flags;
+  add_common_flags(app, &flags.common);
+  app.add_option("--checkpoint", flags.checkpoint,
+                 "Model checkpoint (e.g. RUN/checkpoints/best.pt)")
+      ->required();
+  app.add_option("--naive", flags.naive,
+                 "Naive-model checkpoint (config eval.naive; default: naive.pt of the checkpoint's "
+                 "run, else fit on the training pairs)");
+  app.add_option("--pairs", flags.pairs,
+                 "Test x train pair file (config eval.pairs; default: mine)");
+  app.add_option("-o,--out", flags.out_dir, "Output directory")->capture_default_str();
+  app.add_flag("--no-plots", flags.no_plots, "Skip the figures (config report.plots)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return run_guarded([&] { return run_eval(flags); });
+}
+
+}  // namespace rpr

@@ -1,0 +1,151 @@
+#include "app/eval_common.h"
+
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <memory>
+
+#include "app/options_io.h"
+#include "data/pair_mining.h"
+#include "train/train_data.h"
+#include "train/trainer.h"
+#include "util/error.h"
+#include "util/files.h"
+#include "util/progress.h"
+
+namespace rpr {
+
+Model load_checked_model(const std::string& checkpoint, bool configured_from_config,
+                         const ModelOptions& configured) {
+  if (checkpoint.empty()) throw ConfigError("--checkpoint FILE is required");
+  Model model = load_model(checkpoint);
+  // A naive checkpoint has no architecture to disagree with (it is evaluated like any model).
+  if (configured_from_config && model.siamese) {
+    check_model_matches(configured, model.options, checkpoint);
+  }
+  return model;
+}
+
+PairSet training_pairs(const TrainConfig& setup, const SplitFrames& train, bool progress) {
+  PairSet pairs;
+  std::string source = setup.pairs_file;
+  if (!setup.pairs_file.empty()) {
+    pairs = read_pair_set(setup.pairs_file);
+  } else {
+    PairMiningStats stats;
+    Progress bar("mining training pairs", train.frames.size(), progress);
+    std::vector<PairRecord> records = mine_pairs(train.frames, train.frames, true, setup.mining,
+                                                 &stats, [&](uint64_t rows) { bar.add(rows); });
+    bar.finish();
+    pairs = make_pair_set(setup.dataset, train, train, setup.mining, std::move(records), stats);
+    source = "mined train x train pairs";
+    if (pairs.pairs.empty()) {
+      throw InputError(str_cat("no pair of the train split of '", setup.dataset.scene_name(),
+                               "' has overlap in [", setup.mining.min_score, ", ",
+                               setup.mining.max_score, "]: the naive model cannot be fit"));
+    }
+  }
+  return split_train_validation(pairs, train.frames, setup.selection, setup.validation,
+                                setup.train.seed, source)
+      .train;
+}
+
+Model resolve_naive(const std::string& explicit_path, const std::string& checkpoint,
+                    const TrainConfig& setup, const SplitFrames& train, bool progress,
+                    std::string* source) {
+  if (!explicit_path.empty()) {
+    Model naive = load_model(explicit_path);
+    if (!naive.naive) {
+      throw InputError(str_cat(explicit_path,
+                               ": a Siamese checkpoint, expected a naive model "
+                               "(rpr train writes it as naive.pt in the run directory)"));
+    }
+    *source = "`" + explicit_path + "`";
+    return naive;
+  }
+  const std::filesystem::path dir = std::filesystem::path(checkpoint).parent_path();
+  for (const std::filesystem::path& candidate :
+       {dir / kNaiveCheckpointFile, dir.parent_path() / kNaiveCheckpointFile}) {
+    if (is_file(candidate.string())) {
+      Model naive = load_model(candidate.string());
+      if (naive.naive) {
+        *source = "`" + candidate.string() + "` (the checkpoint's run)";
+        return naive;
+      }
+    }
+  }
+  const PairSet pairs = training_pairs(setup, train, progress);
+  *source = str_cat("fit on ", pairs.pairs.size(), " training pairs (overlap in [",
+                    setup.selection.min_overlap, ", ", setup.selection.max_overlap, "])");
+  spdlog::info("no naive.pt beside {}: naive model {}", checkpoint, *source);
+  return fit_naive_model(pair_labels(pairs));
+}
+
+std::vector<Frame> frames_with_images(const SplitFrames& split, bool skip,
+                                      std::vector<std::string>* missing) {
+  const std::vector<size_t> without = frames_without_images(split.frames);
+  if (without.empty()) return split.frames;
+  std::string list;
+  constexpr size_t kShown = 10;
+  for (size_t i = 0; i < without.size() && i < kShown; ++i) {
+    list += (i ? ", " : "") + split.frames[without[i]].name;
+  }
+  if (without.size() > kShown) list += str_cat(" and ", without.size() - kShown, " more");
+  if (!skip) {
+    throw InputError(str_cat(split.source, ": ", without.size(), " of the ", split.frames.size(),
+                             " ", split.split, " frames have no colour image on disk: ", list,
+                             "; set eval.skip_missing_images: true to leave them out"));
+  }
+  spdlog::warn("{}: leaving out {} {} frames without an image: {}", split.source, without.size(),
+               split.split, list);
+  std::vector<Frame> kept;
+  size_t next = 0;
+  for (size_t i = 0; i < split.frames.size(); ++i) {
+    if (next < without.size() && without[next] == i) {
+      missing->push_back(split.split + " " + split.frames[i].name);
+      ++next;
+      continue;
+    }
+    kept.push_back(split.frames[i]);
+  }
+  return kept;
+}
+
+EvalCallbacks progress_callbacks(bool enabled) {
+  EvalCallbacks callbacks;
+  if (!enabled) return callbacks;
+  auto bar = std::make_shared<std::unique_ptr<Progress>>();
+  callbacks.begin = [bar](const std::string& stage, uint64_t total) {
+    *bar = std::make_unique<Progress>(stage, total, true);
+  };
+  callbacks.advance = [bar](uint64_t done) {
+    if (*bar) (*bar)->add(done);
+  };
+  callbacks.end = [bar] {
+    if (*bar) (*bar)->finish();
+    bar->reset();
+  };
+  return callbacks;
+}
+
+void read_pipeline_sections(Config& config, DatasetFormat format) {
+  if (config.has("synth")) read_synth_options(config);
+  read_eval_run_options(config);
+  read_reloc_run_options(config, format);
+}
+
+void log_split_warnings(const SplitFrames& split) {
+  constexpr size_t kMaxShown = 10;
+  for (size_t i = 0; i < split.warnings.size() && i < kMaxShown; ++i) {
+    spdlog::warn("{}", split.warnings[i]);
+  }
+  if (split.warnings.size() > kMaxShown) {
+    spdlog::warn("... and {} more warnings in {}", split.warnings.size() - kMaxShown, split.source);
+  }
+}
+
+void log_report_warnings(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) spdlog::warn("{}", w);
+}
+
+}  // namespace rpr

@@ -1,0 +1,54 @@
+#pragma once
+// Shared steps of rpr eval, reloc and generalize: loading a checkpoint checked against the
+// config, finding (or fitting) the naive model, the training pairs the way rpr train chooses
+// them, frames without images, and progress display for the evaluation drivers.
+
+#include <string>
+#include <vector>
+
+#include "app/config.h"
+#include "app/train_options_io.h"
+#include "data/dataset.h"
+#include "eval/evaluate.h"
+#include "model/model.h"
+
+namespace rpr {
+
+// Loads the checkpoint; when the config has a model section (`configured_from_config`) and the
+// checkpoint is a Siamese model, throws InputError naming the checkpoint and both architectures
+// if they differ.
+Model load_checked_model(const std::string& checkpoint, bool configured_from_config,
+                         const ModelOptions& configured);
+
+// The training pairs of the train split as rpr train selects them (train.pairs or mined with
+// the overlap settings, cut to train.min/max_overlap, validation held out).
+PairSet training_pairs(const TrainConfig& setup, const SplitFrames& train, bool progress);
+
+// The naive model: `explicit_path` when set; else naive.pt in the checkpoint's run directory
+// (beside the checkpoint or one level up, as rpr train writes checkpoints/best.pt); else fit on
+// the training pairs. *source says which, for the report.
+Model resolve_naive(const std::string& explicit_path, const std::string& checkpoint,
+                    const TrainConfig& setup, const SplitFrames& train, bool progress,
+                    std::string* source);
+
+// The frames of a split that have an image on disk. Frames without one: an InputError listing
+// them, unless `skip`, in which case they are left out and their names appended to *missing
+// ("<split> <name>").
+std::vector<Frame> frames_with_images(const SplitFrames& split, bool skip,
+                                      std::vector<std::string>* missing);
+
+// Progress bars for the evaluation stages (no-ops when disabled).
+EvalCallbacks progress_callbacks(bool enabled);
+
+// Reads (and so checks and accepts) the sections of the other pipeline commands that a shared
+// config may hold: synth.* when present, eval.*, reloc.* and report.*, so that one file serves
+// rpr synth, train, eval, reloc and generalize.
+void read_pipeline_sections(Config& config, DatasetFormat format);
+
+// Logs a split's reader warnings (at most 10, then a count).
+void log_split_warnings(const SplitFrames& split);
+
+// Logs a report's figure warnings and prints where the report is.
+void log_report_warnings(const std::vector<std::string>& warnings);
+
+}  // namespace rpr

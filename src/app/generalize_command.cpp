@@ -1,0 +1,416 @@
+// rpr generalize: cross-scene generalization. Models trained on one scene (rows; trained here
+// with rpr train's settings, or given as generalize.checkpoints) are evaluated on the test x
+// train pairs of every scene (columns), as scene x scene tables, and the descriptor cosine
+// similarity between the scenes' images is tabulated. Several synthetic scenes (rpr synth with
+// different seeds) by default; real scenes when configured.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "app/config.h"
+#include "app/eval_common.h"
+#include "app/options_io.h"
+#include "app/train_options_io.h"
+#include "data/pair_loader.h"
+#include "data/pair_mining.h"
+#include "data/synth.h"
+#include "eval/evaluate.h"
+#include "eval/generalize.h"
+#include "eval/predictions.h"
+#include "eval/report.h"
+#include "train/train_data.h"
+#include "train/trainer.h"
+#include "util/error.h"
+#include "util/files.h"
+#include "util/progress.h"
+
+namespace rpr {
+
+namespace {
+
+struct GeneralizeFlags {
+  CommonFlags common;
+  std::string out_dir = "runs/generalize";
+  bool no_plots = false;
+};
+
+// Everything rpr train reads except the dataset (the scenes replace it).
+struct SceneTrainSettings {
+  PairMiningOptions mining;
+  PairSelectionOptions selection;
+  ValidationOptions validation;
+  ImageTransformOptions train_images;
+  ImageTransformOptions eval_images;
+  LoaderOptions loader;
+  PairDatasetOptions samples;
+  ModelOptions model;
+  LossOptions loss;
+  TrainOptions train;
+};
+
+SceneTrainSettings read_scene_train_settings(Config& config) {
+  SceneTrainSettings s;
+  const bool explicit_min = config.has("pairs.min_score");
+  const bool explicit_max = config.has("pairs.max_score");
+  s.mining = read_pair_mining_options(config, DatasetFormat::kSevenScenes);
+  s.selection = read_pair_selection_options(config);
+  if (!explicit_min) s.mining.min_score = s.selection.min_overlap;
+  if (!explicit_max) s.mining.max_score = s.selection.max_overlap;
+  s.validation = read_validation_options(config);
+  s.train_images =
+      read_image_transform_options(config, "images.train", ImageTransformOptions::train());
+  s.eval_images =
+      read_image_transform_options(config, "images.eval", ImageTransformOptions::eval());
+  read_loader_options(config, &s.loader, &s.samples);
+  s.model = read_model_options(config);
+  s.loss = read_loss_options(config);
+  s.train = read_train_options(config);
+  return s;
+}
+
+struct Scene {
+  std::string name;
+  DatasetOptions dataset;
+  SplitFrames train;
+  SplitFrames test;
+  PairSet test_pairs;             // test x train, overlap >= the lowest threshold
+  TrainValidationPairs training;  // train x train, as rpr train divides them
+  Model naive;                    // fit on training.train
+};
+
+// The synth section as its own YAML file (synth.yaml of the scene), so that a scene made with
+// other settings is rendered again rather than reused.
+std::string synth_yaml(const Config& config, int seed) {
+  std::ostringstream out;
+  out << "# made by rpr generalize\nseed: " << seed << "\nsynth:\n";
+  for (const auto& [key, value] : config.resolved_values()) {
+    if (key.rfind("synth.", 0) == 0) out << "  " << key.substr(6) << ": " << value << "\n";
+  }
+  return out.str();
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Renders the synthetic scene `dir` (or reuses it when made with the same settings).
+void make_synthetic_scene(const SynthOptions& base, int seed, const std::string& yaml,
+                          const std::string& dir, bool progress) {
+  const std::string marker = join_path(dir, "synth.yaml");
+  if (is_file(marker) && read_text(marker) == yaml) {
+    spdlog::info("reusing synthetic scene {} (seed {})", dir, seed);
+    return;
+  }
+  SynthOptions options = base;
+  options.seed = static_cast<uint64_t>(seed);
+  SynthOutputOptions output;
+  output.out_dir = dir;
+  output.force = true;
+  output.config_yaml = yaml;
+  Progress bar(str_cat("rendering scene seed ", seed),
+               static_cast<uint64_t>(options.sequences) * options.frames_per_sequence, progress);
+  write_synth_scene(options, output, [&] { bar.add(1); });
+  bar.finish();
+}
+
+std::string train_scene_model(const SceneTrainSettings& s, const Scene& scene,
+                              const std::string& run_dir, const std::string& config_yaml,
+                              bool progress) {
+  const std::string last = join_path(run_dir, kLastCheckpointFile);
+  const std::string best = join_path(run_dir, kBestCheckpointFile);
+  if (is_file(last)) {
+    spdlog::info("reusing the model trained on '{}' in {} (delete it to train again)", scene.name,
+                 run_dir);
+    return is_file(best) ? best : last;
+  }
+  TrainJob job;
+  job.model = s.model;
+  job.loss = s.loss;
+  job.train = s.train;
+  job.loader = s.loader;
+  job.validation_every_epochs = s.validation.every_epochs;
+  job.run_dir = run_dir;
+  job.config_yaml = config_yaml + "# generalize: trained on " + scene.dataset.root + "\n";
+  const std::string source = scene.name + " train x train pairs";
+  job.train_pairs =
+      std::make_shared<PairDataset>(scene.training.train, scene.train.frames, scene.train.frames,
+                                    s.train_images, s.samples, source);
+  if (!scene.training.validation.pairs.empty()) {
+    PairDatasetOptions samples = s.samples;
+    samples.swap_probability = 0.0;
+    job.validation_pairs =
+        std::make_shared<PairDataset>(scene.training.validation, scene.train.frames,
+                                      scene.train.frames, s.eval_images, samples, source);
+  }
+  spdlog::info("training on '{}': {} training pairs, {} validation pairs, {} epochs", scene.name,
+               scene.training.train.pairs.size(), scene.training.validation.pairs.size(),
+               s.train.epochs);
+  TrainControl control;
+  control.progress = progress;
+  const TrainSummary summary = train(job, control);
+  return summary.best_checkpoint.empty() ? summary.last_checkpoint : summary.best_checkpoint;
+}
+
+int run_generalize(const GeneralizeFlags& flags) {
+  setup_logging(flags.common);
+  Config config = Config::load(flags.common.config_path, flags.common.overrides);
+  const bool progress = !flags.common.quiet;
+  GeneralizeOptions options = read_generalize_options(config);
+  EvalRunOptions eval = read_eval_run_options(config);
+  if (flags.no_plots) eval.plots = false;
+  const SceneTrainSettings settings = read_scene_train_settings(config);
+  read_reloc_run_options(config, DatasetFormat::kSevenScenes);  // a shared config's reloc section
+  if (config.has("distributed.timeout_s")) {  // rpr train's key, accepted in a shared config
+    double timeout = 0.0;
+    config.read("distributed.timeout_s", &timeout);
+  }
+
+  // The scenes: the dataset section, generalize.scenes, then the synthetic ones.
+  std::vector<DatasetOptions> datasets;
+  if (config.has("dataset")) datasets.push_back(read_dataset_options(config));
+  for (const std::string& root : options.scene_roots) {
+    DatasetOptions d;
+    d.format = DatasetFormat::kSevenScenes;
+    d.root = root;
+    d.check();
+    datasets.push_back(d);
+  }
+  int synthetic = options.synthetic_scenes;
+  if (synthetic < 0) {
+    synthetic = !options.synth_seeds.empty() ? static_cast<int>(options.synth_seeds.size())
+                : datasets.empty()           ? 3
+                                             : 0;
+  }
+  std::vector<int> seeds = options.synth_seeds;
+  for (int i = static_cast<int>(seeds.size()); i < synthetic; ++i) seeds.push_back(i + 1);
+  seeds.resize(synthetic);
+  const SynthOptions synth = read_synth_options(config);
+  const std::string scene_dir =
+      options.scene_dir.empty() ? join_path(flags.out_dir, "scenes") : options.scene_dir;
+  std::vector<std::string> names;
+  for (const DatasetOptions& d : datasets) names.push_back(d.scene_name());
+  for (int seed : seeds) names.push_back(str_cat("synth_s", seed));
+  if (names.empty())
+    throw ConfigError(
+        "generalize: no scene (set generalize.scenes, dataset.root or "
+        "generalize.synthetic_scenes)");
+  if (std::set<std::string>(names.begin(), names.end()).size() != names.size()) {
+    throw ConfigError(
+        "generalize: two scenes have the same name (dataset.name / directory names must differ)");
+  }
+  read_generalize_checkpoints(config, names, &options);
+  std::vector<std::string> rows = options.train_scenes;
+  if (rows.empty()) {
+    for (const std::string& name : names) {
+      if (options.checkpoints.count(name)) rows.push_back(name);
+    }
+    if (rows.empty()) rows.push_back(names.front());
+  }
+  for (const std::string& row : rows) {
+    if (std::find(names.begin(), names.end(), row) == names.end()) {
+      std::string list;
+      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw ConfigError(
+          str_cat("generalize.train_scenes: unknown scene '", row, "' (scenes: ", list, ")"));
+    }
+    if (!options.checkpoints.count(row) && !options.train) {
+      throw ConfigError(str_cat("generalize: no checkpoint for '", row,
+                                "' (generalize.checkpoints.", row,
+                                ") and generalize.train is false"));
+    }
+  }
+  GeneralizeResult result;
+  result.sweep = eval.eval.sweep;
+  result.threshold = options.threshold;
+  result.threshold_index();  // fails early when the threshold is not in the sweep
+  config.check_unused();
+  ensure_directory(flags.out_dir);
+  const std::string config_yaml = config.resolved_yaml();
+  write_text_atomic(join_path(flags.out_dir, "config.yaml"), config_yaml);
+
+  const size_t real_scenes = datasets.size();
+  for (size_t i = 0; i < seeds.size(); ++i) {
+    const std::string& name = names[real_scenes + i];
+    const std::string dir = join_path(scene_dir, name);
+    make_synthetic_scene(synth, seeds[i], synth_yaml(config, seeds[i]), dir, progress);
+    DatasetOptions d;
+    d.format = DatasetFormat::kSevenScenes;
+    d.root = dir;
+    d.name = name;
+    datasets.push_back(d);
+  }
+
+  // Per scene: splits, test x train pairs, training pairs and the naive model.
+  std::vector<Scene> scenes(datasets.size());
+  for (size_t i = 0; i < datasets.size(); ++i) {
+    Scene& s = scenes[i];
+    s.name = names[i];
+    s.dataset = datasets[i];
+    s.train = read_split(s.dataset, "train");
+    log_split_warnings(s.train);
+    s.test = read_split(s.dataset, "test");
+    log_split_warnings(s.test);
+    PairMiningOptions mining = settings.mining;
+    if (s.dataset.format == DatasetFormat::kCambridge) {
+      mining.overlap = read_overlap_options(config, DatasetFormat::kCambridge);
+    }
+    PairMiningStats stats;
+    std::vector<PairRecord> records =
+        mine_pairs(s.train.frames, s.train.frames, true, mining, &stats);
+    PairSet train_pairs =
+        make_pair_set(s.dataset, s.train, s.train, mining, std::move(records), stats);
+    if (train_pairs.pairs.empty()) {
+      throw InputError(str_cat("scene '", s.name, "': no train x train pair has overlap in [",
+                               mining.min_score, ", ", mining.max_score, "]"));
+    }
+    s.training = split_train_validation(train_pairs, s.train.frames, settings.selection,
+                                        settings.validation, settings.train.seed, s.name);
+    s.naive = fit_naive_model(pair_labels(s.training.train));
+    PairMiningOptions test_mining = mining;
+    test_mining.min_score = eval.eval.sweep.thresholds.front();
+    test_mining.max_score = 1.0;
+    records = mine_pairs(s.train.frames, s.test.frames, false, test_mining, &stats);
+    s.test_pairs =
+        make_pair_set(s.dataset, s.train, s.test, test_mining, std::move(records), stats);
+    spdlog::info("scene '{}': {} train / {} test frames, {} training pairs, {} test x train pairs",
+                 s.name, s.train.frames.size(), s.test.frames.size(), s.training.train.pairs.size(),
+                 s.test_pairs.pairs.size());
+  }
+  const auto scene_index = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(names.begin(), names.end(), name) - names.begin());
+  };
+
+  // Rows: a model per train scene.
+  for (const std::string& row : rows) {
+    std::string checkpoint;
+    if (options.checkpoints.count(row)) {
+      checkpoint = options.checkpoints.at(row);
+    } else {
+      checkpoint =
+          train_scene_model(settings, scenes[scene_index(row)],
+                            join_path(flags.out_dir, "train_" + row), config_yaml, progress);
+    }
+    result.trained.push_back(row);
+    result.checkpoints.push_back(checkpoint);
+  }
+  result.scenes = names;
+
+  std::vector<Model> models;
+  for (size_t r = 0; r < rows.size(); ++r) {
+    Model model = load_checked_model(result.checkpoints[r], config.has("model"), settings.model);
+    if (!model.siamese) {
+      throw InputError(str_cat(result.checkpoints[r],
+                               ": a naive checkpoint; generalize needs the "
+                               "Siamese model of scene '",
+                               rows[r], "'"));
+    }
+    models.push_back(model);
+    std::vector<GeneralizeCell> cells;
+    for (Scene& s : scenes) {
+      GeneralizeCell cell;
+      cell.train_scene = rows[r];
+      cell.eval_scene = s.name;
+      if (s.test_pairs.pairs.empty()) {
+        spdlog::warn("scene '{}' has no test x train pair with overlap >= {}: its column is n/a",
+                     s.name, eval.eval.sweep.thresholds.front());
+        cell.sweep = sweep_thresholds({}, naive_prediction(s.naive), eval.eval.sweep);
+        cells.push_back(cell);
+        continue;
+      }
+      spdlog::info("evaluating the model of '{}' on '{}' ({} pairs)", rows[r], s.name,
+                   s.test_pairs.pairs.size());
+      const RelativeEvaluation evaluation =
+          evaluate_relative(models.back(), s.naive, s.test_pairs, s.train.frames, s.test.frames,
+                            settings.eval_images, eval.eval, progress_callbacks(progress));
+      cell.sweep = evaluation.sweep;
+      const std::string cell_dir =
+          join_path(join_path(flags.out_dir, "cells"), rows[r] + "_on_" + s.name);
+      ensure_directory(cell_dir);
+      write_predictions_npy(join_path(cell_dir, "predictions.npy"), evaluation.predictions);
+      EvalReportInfo info;
+      info.scene = s.name;
+      info.config = flags.common.config_path;
+      info.checkpoint = result.checkpoints[r];
+      info.model = model_options_json(models.back().options);
+      info.naive_source = str_cat("fit on the ", s.training.train.pairs.size(),
+                                  " training pairs of '", s.name, "'");
+      info.pairs_source = "mined test x train pairs";
+      info.total_pairs = s.test_pairs.pairs.size();
+      info.skipped_pairs = evaluation.skipped_pairs;
+      info.missing_images = evaluation.missing_images;
+      info.images = evaluation.images;
+      info.descriptor_seconds = evaluation.descriptor_seconds;
+      info.decode_seconds = evaluation.decode_seconds;
+      info.plots = eval.plots;
+      log_report_warnings(write_eval_report(cell_dir, evaluation.sweep, eval.eval.sweep,
+                                            evaluation.predictions, evaluation.naive, info)
+                              .warnings);
+      cells.push_back(cell);
+    }
+    result.cells.push_back(cells);
+  }
+
+  // Descriptor similarity between the scenes' sampled images (the first row's model).
+  result.similarity_model = rows.front();
+  result.similarity_samples = static_cast<size_t>(options.similarity_samples);
+  std::vector<DescriptorMatrix> descriptors;
+  for (const Scene& s : scenes) {
+    std::vector<Frame> all = s.train.frames;
+    all.insert(all.end(), s.test.frames.begin(), s.test.frames.end());
+    std::vector<Frame> with_images;
+    for (size_t i = 0; i < all.size(); ++i) {
+      if (!all[i].image_path.empty() && is_file(all[i].image_path)) with_images.push_back(all[i]);
+    }
+    std::vector<Frame> sample;
+    for (size_t i : even_sample(with_images.size(), result.similarity_samples))
+      sample.push_back(with_images[i]);
+    descriptors.push_back(
+        compute_descriptors(models.front(), sample, settings.eval_images, eval.eval.inference));
+  }
+  result.similarity.assign(scenes.size(), std::vector<SimilarityStats>(scenes.size()));
+  for (size_t a = 0; a < scenes.size(); ++a) {
+    for (size_t b = 0; b < scenes.size(); ++b) {
+      result.similarity[a][b] = descriptor_similarity(descriptors[a], descriptors[b], a == b);
+    }
+  }
+
+  const ReportFiles files =
+      write_generalize_report(flags.out_dir, result, flags.common.config_path, eval.plots);
+  log_report_warnings(files.warnings);
+  std::printf("%s\ngeneralization written to %s\n  report: %s\n",
+              generalize_markdown(result).c_str(), flags.out_dir.c_str(), files.markdown.c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+int generalize_main(int argc, char** argv) {
+  CLI::App app(
+      "Cross-scene generalization: train on one scene (or take generalize.checkpoints), "
+      "evaluate on every scene, as scene x scene tables, plus the descriptor cosine "
+      "similarity between scenes. Several synthetic scenes by default.",
+      "rpr generalize");
+  GeneralizeFlags flags;
+  add_common_flags(app, &flags.common);
+  app.add_option("-o,--out", flags.out_dir, "Output directory")->capture_default_str();
+  app.add_flag("--no-plots", flags.no_plots, "Skip the figures (config report.plots)");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return run_guarded([&] { return run_generalize(flags); });
+}
+
+}  // namespace rpr

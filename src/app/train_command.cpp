@@ -1,0 +1,259 @@
+// rpr train: train the Siamese relative pose regressor from a YAML config (issue 4). Reads the
+// dataset's train split, mines (or loads) its pairs, holds out validation pairs, fits the naive
+// model, and runs the trainer (train/trainer.h) into a run directory; --resume continues a run.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "app/config.h"
+#include "app/options_io.h"
+#include "app/train_options_io.h"
+#include "data/pair_mining.h"
+#include "train/train_data.h"
+#include "train/trainer.h"
+#include "util/error.h"
+#include "util/files.h"
+#include "util/progress.h"
+
+namespace rpr {
+
+namespace {
+
+struct TrainFlags {
+  CommonFlags common;
+  std::string out_dir;
+  std::string resume_dir;
+  bool force = false;
+  bool dry_run = false;
+  int64_t stop_after = 0;
+};
+
+std::atomic<bool> g_stop_requested{false};
+
+extern "C" void on_stop_signal(int) { g_stop_requested.store(true); }
+
+// The keys whose values differ between two resolved configurations, "key: old -> new".
+std::vector<std::string> config_changes(const Config& before, const Config& after) {
+  const auto a = before.resolved_values();
+  const auto b = after.resolved_values();
+  std::vector<std::string> changes;
+  size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    if (j == b.size() || (i < a.size() && a[i].first < b[j].first)) {
+      changes.push_back(str_cat(a[i].first, ": ", a[i].second, " -> (removed)"));
+      ++i;
+    } else if (i == a.size() || b[j].first < a[i].first) {
+      changes.push_back(str_cat(b[j].first, ": (new) -> ", b[j].second));
+      ++j;
+    } else {
+      if (a[i].second != b[j].second) {
+        changes.push_back(str_cat(a[i].first, ": ", a[i].second, " -> ", b[j].second));
+      }
+      ++i;
+      ++j;
+    }
+  }
+  return changes;
+}
+
+void log_warnings(const SplitFrames& split) {
+  constexpr size_t kMaxShown = 10;
+  for (size_t i = 0; i < split.warnings.size() && i < kMaxShown; ++i) {
+    spdlog::warn("{}", split.warnings[i]);
+  }
+  if (split.warnings.size() > kMaxShown) {
+    spdlog::warn("... and {} more warnings in {}", split.warnings.size() - kMaxShown, split.source);
+  }
+}
+
+int run_train(const TrainFlags& flags) {
+  setup_logging(flags.common);
+  std::string run_dir = flags.out_dir;
+  std::string config_path = flags.common.config_path;
+  const bool resume = !flags.resume_dir.empty();
+  if (resume) {
+    if (!run_dir.empty() && run_dir != flags.resume_dir) {
+      throw ConfigError(str_cat("--out ", run_dir, " differs from --resume ", flags.resume_dir,
+                                ": a resumed run continues in its own directory"));
+    }
+    run_dir = flags.resume_dir;
+    if (config_path.empty()) config_path = join_path(run_dir, kRunConfigFile);
+  }
+  if (run_dir.empty() && !flags.dry_run) throw ConfigError("--out RUN_DIR is required");
+
+  Config config = Config::load(config_path, flags.common.overrides);
+  TrainConfig setup = read_train_config(config);
+  config.check_unused();
+
+  if (flags.dry_run) {
+    std::printf(
+        "%s: configuration is valid (dataset %s '%s', model ResNet-%d width %d, %d epochs, "
+        "lr %g, batch %d)\n",
+        config_path.empty() ? "<defaults>" : config_path.c_str(),
+        to_string(setup.dataset.format).c_str(), setup.dataset.root.c_str(),
+        setup.model.siamese.backbone.depth, setup.model.siamese.backbone.width, setup.train.epochs,
+        setup.train.lr, setup.loader.batch_size);
+    return kExitOk;
+  }
+
+  bool force = flags.force;
+  if (resume) {
+    const std::string stored_path = join_path(run_dir, kRunConfigFile);
+    Config stored = Config::load(stored_path);
+    read_train_config(stored);
+    const std::vector<std::string> changes = config_changes(stored, config);
+    if (!changes.empty()) {
+      std::string list;
+      for (const std::string& change : changes) list += "\n  " + change;
+      if (!flags.force) {
+        throw ConfigError(str_cat("--resume ", run_dir,
+                                  ": the configuration differs from the run's ", stored_path,
+                                  " in ", changes.size(), " key(s):", list,
+                                  "\nresume with the run's own configuration, or add --force to "
+                                  "continue with the new one"));
+      }
+      spdlog::warn("--force: resuming {} with a changed configuration ({} key(s)):{}", run_dir,
+                   changes.size(), list);
+    } else {
+      force = false;
+    }
+  }
+
+  const DistributedOptions distributed = distributed_options_from_env(setup.distributed_timeout_s);
+  const bool writer = distributed.rank == 0;
+  if (!writer) spdlog::set_level(spdlog::level::warn);
+
+  const SplitFrames frames = read_split(setup.dataset, "train");
+  log_warnings(frames);
+  PairSet pairs;
+  std::string pair_source;
+  if (!setup.pairs_file.empty()) {
+    pairs = read_pair_set(setup.pairs_file);
+    pair_source = setup.pairs_file;
+    spdlog::info("{} pairs read from {}", pairs.pairs.size(), pair_source);
+  } else {
+    PairMiningStats stats;
+    Progress progress("mining training pairs", frames.frames.size(), !flags.common.quiet && writer);
+    std::vector<PairRecord> records =
+        mine_pairs(frames.frames, frames.frames, true, setup.mining, &stats,
+                   [&](uint64_t rows) { progress.add(rows); });
+    progress.finish();
+    pairs = make_pair_set(setup.dataset, frames, frames, setup.mining, std::move(records), stats);
+    pair_source = join_path(run_dir, "pairs_train_train.npy");
+    spdlog::info("{} train x train pairs with overlap in [{}, {}] mined in {:.1f} s",
+                 pairs.pairs.size(), setup.mining.min_score, setup.mining.max_score, stats.seconds);
+    if (pairs.pairs.empty()) {
+      throw InputError(str_cat("no pair of the train split of '", setup.dataset.scene_name(),
+                               "' has overlap in [", setup.mining.min_score, ", ",
+                               setup.mining.max_score, "]: lower train.min_overlap"));
+    }
+  }
+  const TrainValidationPairs split = split_train_validation(
+      pairs, frames.frames, setup.selection, setup.validation, setup.train.seed, pair_source);
+  if (writer && setup.pairs_file.empty()) {
+    ensure_directory(run_dir);
+    write_pair_set(pair_source, pairs);
+  }
+  std::string held;
+  for (const std::string& s : split.held_out) held += (held.empty() ? "" : ", ") + s;
+  spdlog::info("{} training pairs, {} validation pairs ({}{}){}", split.train.pairs.size(),
+               split.validation.pairs.size(), to_string(setup.validation.mode),
+               held.empty() ? "" : ": queries from " + held,
+               split.capped ? str_cat(" (", split.capped,
+                                      " more training pairs left out by "
+                                      "train.max_pairs)")
+                            : std::string());
+
+  TrainJob job;
+  job.model = setup.model;
+  job.loss = setup.loss;
+  job.train = setup.train;
+  job.loader = setup.loader;
+  job.validation_every_epochs = setup.validation.every_epochs;
+  job.run_dir = run_dir;
+  job.config_yaml = config.resolved_yaml();
+  job.distributed = distributed;
+  job.train_pairs = std::make_shared<PairDataset>(split.train, frames.frames, frames.frames,
+                                                  setup.train_images, setup.samples, pair_source);
+  if (!split.validation.pairs.empty()) {
+    PairDatasetOptions samples = setup.samples;
+    samples.swap_probability = 0.0;
+    job.validation_pairs = std::make_shared<PairDataset>(split.validation, frames.frames,
+                                                         frames.frames, setup.validation_images,
+                                                         samples, pair_source + " (validation)");
+  }
+  spdlog::info(
+      "training ResNet-{} (width {}, {} stem) at {}x{} on {} thread(s){}, batch {} x {} "
+      "process(es), {} epochs",
+      setup.model.siamese.backbone.depth, setup.model.siamese.backbone.width,
+      to_string(setup.model.siamese.backbone.stem), setup.train_images.width,
+      setup.train_images.height, setup.train.resolved_threads(),
+      setup.train.deterministic ? " (deterministic)" : "", setup.loader.batch_size,
+      distributed.world_size, setup.train.epochs);
+
+  TrainControl control;
+  control.resume = resume;
+  control.force = force;
+  control.stop_after_steps = flags.stop_after;
+  control.stop_requested = &g_stop_requested;
+  control.progress = !flags.common.quiet && writer;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  const TrainSummary summary = train(job, control);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+
+  if (writer) {
+    std::printf("%s %s after %lld steps (%.1f s, %.1f pairs/s)\n",
+                summary.finished ? "training finished" : "training stopped", run_dir.c_str(),
+                static_cast<long long>(summary.steps), summary.seconds, summary.pairs_per_second);
+    if (!summary.epochs.empty() && summary.epochs.back().validated) {
+      const ValidationResult& v = summary.epochs.back().validation;
+      std::printf("  validation (%zu pairs): median %.3f m, %.2f deg; MASE t %.3f, MASE R %.3f\n",
+                  v.pairs, v.median_t, v.median_r, v.mase_t, v.mase_r);
+    }
+    std::printf("  checkpoint: %s\n", summary.last_checkpoint.c_str());
+    if (!summary.best_checkpoint.empty()) {
+      std::printf("  best:       %s\n", summary.best_checkpoint.c_str());
+    }
+    std::printf("  logs:       %s, %s\n", join_path(run_dir, kEpochLogFile).c_str(),
+                join_path(run_dir, kStepLogFile).c_str());
+    if (!summary.finished) std::printf("  continue with: rpr train --resume %s\n", run_dir.c_str());
+  }
+  if (summary.finished || flags.stop_after > 0) return kExitOk;
+  return g_stop_requested.load() ? 130 : kExitInputError;  // 130: stopped by SIGINT / SIGTERM
+}
+
+}  // namespace
+
+int train_main(int argc, char** argv) {
+  CLI::App app(
+      "Train the Siamese relative pose regressor (configs/quick.yaml for a quick CPU "
+      "run on a synthetic scene). Distributed: start one process per rank with RANK, "
+      "WORLD_SIZE, MASTER_ADDR, MASTER_PORT set (tools/launch_local.sh N rpr train ...).",
+      "rpr train");
+  TrainFlags flags;
+  add_common_flags(app, &flags.common);
+  app.add_option("-o,--out", flags.out_dir, "Run directory to create");
+  app.add_option("--resume", flags.resume_dir,
+                 "Continue the run in this directory from checkpoints/last.pt (its config.yaml "
+                 "unless --config is given)");
+  app.add_flag("--force", flags.force,
+               "With --resume: continue even though the configuration changed (lists the changes)");
+  app.add_flag("--dry-run", flags.dry_run, "Only read and check the configuration");
+  app.add_option("--stop-after", flags.stop_after,
+                 "Stop after this many steps in total, writing a checkpoint, as if interrupted");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return run_guarded([&] { return run_train(flags); });
+}
+
+}  // namespace rpr

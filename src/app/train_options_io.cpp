@@ -1,0 +1,140 @@
+#include "app/train_options_io.h"
+
+#include <cmath>
+
+#include "app/options_io.h"
+#include "util/error.h"
+
+namespace rpr {
+
+ModelOptions read_model_options(Config& config) {
+  ModelOptions options;
+  std::string type = to_string(options.type);
+  config.read("model.type", &type);
+  RprModelOptions& s = options.siamese;
+  config.read("model.backbone.depth", &s.backbone.depth);
+  config.read("model.backbone.width", &s.backbone.width);
+  std::string stem = to_string(s.backbone.stem);
+  config.read("model.backbone.stem", &stem);
+  config.read("model.descriptor_dim", &s.descriptor_dim);
+  std::vector<double> hidden(s.decoder_hidden.begin(), s.decoder_hidden.end());
+  config.read("model.decoder_hidden", &hidden);
+  config.read("model.pretrained", &options.pretrained);
+  check_section("model", [&] {
+    options.type = parse_model_type(type);
+    s.backbone.stem = parse_stem_type(stem);
+    s.decoder_hidden.clear();
+    for (double width : hidden) {
+      if (width != std::floor(width) || std::abs(width) > 1e9) {
+        throw ConfigError(str_cat("decoder_hidden: expected a list of integers, got ", width));
+      }
+      s.decoder_hidden.push_back(static_cast<int>(width));
+    }
+    options.check();
+  });
+  return options;
+}
+
+LossOptions read_loss_options(Config& config) {
+  LossOptions options;
+  std::string form = to_string(options.form);
+  config.read("loss.form", &form);
+  config.read("loss.init_alpha", &options.init_alpha);
+  config.read("loss.init_beta", &options.init_beta);
+  check_section("loss", [&] {
+    options.form = parse_loss_form(form);
+    options.check();
+  });
+  return options;
+}
+
+TrainOptions read_train_options(Config& config) {
+  TrainOptions options;
+  int seed = static_cast<int>(options.seed);
+  config.read("seed", &seed);
+  if (seed < 0) throw ConfigError(str_cat("seed must be >= 0 (got ", seed, ")"));
+  options.seed = static_cast<uint64_t>(seed);
+  config.read("threads", &options.threads);
+  if (options.threads < 0) {
+    throw ConfigError(str_cat("threads must be >= 0 (0: all cores) (got ", options.threads, ")"));
+  }
+  config.read("train.epochs", &options.epochs);
+  config.read("train.steps_per_epoch", &options.steps_per_epoch);
+  config.read("train.lr", &options.lr);
+  config.read("train.weight_decay", &options.weight_decay);
+  config.read("train.adam_beta1", &options.adam_beta1);
+  config.read("train.adam_beta2", &options.adam_beta2);
+  std::string schedule = to_string(options.schedule);
+  config.read("train.schedule", &schedule);
+  config.read("train.warmup_steps", &options.warmup_steps);
+  config.read("train.step_epochs", &options.step_epochs);
+  config.read("train.step_gamma", &options.step_gamma);
+  config.read("train.min_lr_factor", &options.min_lr_factor);
+  config.read("train.deterministic", &options.deterministic);
+  config.read("train.freeze_batchnorm", &options.freeze_batchnorm);
+  config.read("train.channels_last", &options.channels_last);
+  config.read("train.init_from_naive", &options.init_from_naive);
+  config.read("train.checkpoint_every_steps", &options.checkpoint_every_steps);
+  config.read("train.checkpoint_every_epochs", &options.checkpoint_every_epochs);
+  config.read("train.keep_epoch_checkpoints", &options.keep_epoch_checkpoints);
+  config.read("train.log_every", &options.log_every);
+  check_section("train", [&] {
+    options.schedule = parse_lr_schedule(schedule);
+    options.check();
+  });
+  return options;
+}
+
+ValidationOptions read_validation_options(Config& config) {
+  ValidationOptions options;
+  std::string mode = to_string(options.mode);
+  config.read("validation.mode", &mode);
+  config.read("validation.sequences", &options.sequences);
+  config.read("validation.holdout", &options.holdout);
+  config.read("validation.fraction", &options.fraction);
+  config.read("validation.max_pairs", &options.max_pairs);
+  config.read("validation.every_epochs", &options.every_epochs);
+  check_section("validation", [&] {
+    options.mode = parse_validation_mode(mode);
+    options.check();
+  });
+  return options;
+}
+
+PairSelectionOptions read_pair_selection_options(Config& config) {
+  PairSelectionOptions options;
+  config.read("train.min_overlap", &options.min_overlap);
+  config.read("train.max_overlap", &options.max_overlap);
+  config.read("train.max_pairs", &options.max_pairs);
+  check_section("train", [&] { options.check(); });
+  return options;
+}
+
+TrainConfig read_train_config(Config& config) {
+  TrainConfig out;
+  out.dataset = read_dataset_options(config);
+  const bool explicit_min = config.has("pairs.min_score");
+  const bool explicit_max = config.has("pairs.max_score");
+  out.mining = read_pair_mining_options(config, out.dataset.format);
+  config.read("train.pairs", &out.pairs_file);
+  out.selection = read_pair_selection_options(config);
+  if (!explicit_min) out.mining.min_score = out.selection.min_overlap;
+  if (!explicit_max) out.mining.max_score = out.selection.max_overlap;
+  out.validation = read_validation_options(config);
+  out.train_images =
+      read_image_transform_options(config, "images.train", ImageTransformOptions::train());
+  out.validation_images =
+      read_image_transform_options(config, "images.eval", ImageTransformOptions::eval());
+  read_loader_options(config, &out.loader, &out.samples);
+  out.model = read_model_options(config);
+  out.loss = read_loss_options(config);
+  out.train = read_train_options(config);
+  config.read("distributed.timeout_s", &out.distributed_timeout_s);
+  if (!(out.distributed_timeout_s > 0)) {
+    throw ConfigError(
+        str_cat("distributed.timeout_s must be > 0 (got ", out.distributed_timeout_s, ")"));
+  }
+  return out;
+}
+
+}  // namespace rpr

@@ -1,0 +1,57 @@
+#pragma once
+// Reads the model, loss and training option structs from a Config (the torch side of
+// app/options_io.h; built only with RPR_WITH_TORCH). Range errors name the full key path
+// ("train.lr must be > 0 (got 0)").
+
+#include <string>
+
+#include "app/config.h"
+#include "data/image.h"
+#include "data/pair_loader.h"
+#include "data/pair_mining.h"
+#include "model/loss.h"
+#include "model/model.h"
+#include "train/train_options.h"
+
+namespace rpr {
+
+// model.{type, backbone.depth, backbone.width, backbone.stem, descriptor_dim, decoder_hidden,
+// pretrained}.
+ModelOptions read_model_options(Config& config);
+
+// loss.{form, init_alpha, init_beta}.
+LossOptions read_loss_options(Config& config);
+
+// train.{epochs, steps_per_epoch, lr, weight_decay, adam_beta1, adam_beta2, schedule,
+// warmup_steps, step_epochs, step_gamma, min_lr_factor, deterministic, freeze_batchnorm,
+// channels_last, init_from_naive, checkpoint_every_steps, checkpoint_every_epochs, keep_epoch_checkpoints,
+// log_every} and the top-level seed and threads.
+TrainOptions read_train_options(Config& config);
+
+// validation.{mode, sequences, holdout, fraction, max_pairs, every_epochs}.
+ValidationOptions read_validation_options(Config& config);
+
+// train.{min_overlap, max_overlap, max_pairs}.
+PairSelectionOptions read_pair_selection_options(Config& config);
+
+// Everything `rpr train` reads.
+struct TrainConfig {
+  DatasetOptions dataset;
+  PairMiningOptions mining;            // overlap.*; its score range follows train.min/max_overlap
+                                       // unless pairs.min_score / pairs.max_score are set
+  std::string pairs_file;              // train.pairs: a pair file of the train split to use
+                                       // instead of mining; empty: mine
+  PairSelectionOptions selection;      // train.min_overlap, ...
+  ValidationOptions validation;        // validation.*
+  ImageTransformOptions train_images;  // images.train.*
+  ImageTransformOptions validation_images;  // images.eval.*
+  LoaderOptions loader;                     // loader.*
+  PairDatasetOptions samples;               // loader.swap_probability, cache, ...
+  ModelOptions model;                       // model.*
+  LossOptions loss;                         // loss.*
+  TrainOptions train;                       // train.*, seed, threads
+  double distributed_timeout_s = 300.0;     // distributed.timeout_s: collective timeout, > 0
+};
+TrainConfig read_train_config(Config& config);
+
+}  // namespace rpr

@@ -1,0 +1,13 @@
+# The training layer: options, train/validation pairs, the trainer (checkpoints, resume) and
+# distributed data-parallel on c10d (ProcessGroupGloo, when the libgloo-dev headers exist).
+rpr_add_library(NAME rpr_train
+  SRCS distributed.cpp train_data.cpp train_options.cpp trainer.cpp
+  PUBLIC_LINK rpr_model rpr_eval rpr_data rpr_geometry rpr_util ${TORCH_LIBRARIES}
+  PRIVATE_LINK spdlog::spdlog)
+target_precompile_headers(rpr_train PRIVATE <torch/torch.h>)
+if(RPR_GLOO_INCLUDE_DIR)
+  # ProcessGroupGloo.hpp compiles only with USE_C10D_GLOO; only distributed.cpp includes it.
+  set_source_files_properties(distributed.cpp PROPERTIES
+    COMPILE_DEFINITIONS "USE_C10D_GLOO;RPR_WITH_GLOO" SKIP_PRECOMPILE_HEADERS ON)
+  target_include_directories(rpr_train PRIVATE ${RPR_GLOO_INCLUDE_DIR})
+endif()

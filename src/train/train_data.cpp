@@ -1,0 +1,158 @@
+#include "train/train_data.h"
+
+#include <algorithm>
+#include <numeric>
+#include <set>
+
+#include "data/image.h"
+#include "data/pair_loader.h"
+#include "util/error.h"
+
+namespace rpr {
+
+namespace {
+
+// Stream identifiers for mix_seed, so the subsets do not correlate with the loader's order.
+constexpr uint64_t kFractionStream = 0x7661'6c69'6461'7465ULL;
+constexpr uint64_t kSubsampleStream = 0x7375'6273'616d'706cULL;
+
+PairSet with_pairs(const PairSet& like, std::vector<PairRecord> pairs) {
+  PairSet set;
+  set.info = like.info;
+  set.pairs = std::move(pairs);
+  return set;
+}
+
+}  // namespace
+
+PairSet subsample_pairs(const PairSet& pairs, size_t max_pairs, uint64_t seed) {
+  if (max_pairs == 0 || pairs.pairs.size() <= max_pairs) return pairs;
+  std::vector<uint32_t> order(pairs.pairs.size());
+  std::iota(order.begin(), order.end(), 0u);
+  Rng rng(mix_seed(seed, kSubsampleStream, pairs.pairs.size(), max_pairs));
+  for (size_t i = 0; i < max_pairs; ++i) {  // partial Fisher-Yates
+    std::swap(order[i], order[i + rng.below(order.size() - i)]);
+  }
+  order.resize(max_pairs);
+  std::sort(order.begin(), order.end());
+  std::vector<PairRecord> kept;
+  kept.reserve(max_pairs);
+  for (uint32_t i : order) kept.push_back(pairs.pairs[i]);
+  return with_pairs(pairs, std::move(kept));
+}
+
+std::vector<Rigid3> pair_labels(const PairSet& pairs) {
+  std::vector<Rigid3> labels;
+  labels.reserve(pairs.pairs.size());
+  for (const PairRecord& record : pairs.pairs) labels.push_back(record.anchor_from_query());
+  return labels;
+}
+
+TrainValidationPairs split_train_validation(const PairSet& pairs, const std::vector<Frame>& frames,
+                                            const PairSelectionOptions& selection,
+                                            const ValidationOptions& validation, uint64_t seed,
+                                            const std::string& pair_file) {
+  if (!pairs.info.same_split()) {
+    throw InputError(str_cat(pair_file,
+                             ": training pairs must lie within one split (this file "
+                             "pairs split '",
+                             pairs.info.anchor_split, "' with split '", pairs.info.query_split,
+                             "')"));
+  }
+  check_pairs_match_frames(pairs, frames, frames, pair_file);
+
+  TrainValidationPairs out;
+  std::vector<PairRecord> in_range;
+  for (const PairRecord& record : pairs.pairs) {
+    if (record.score >= selection.min_overlap && record.score <= selection.max_overlap) {
+      in_range.push_back(record);
+    } else {
+      ++out.outside_overlap;
+    }
+  }
+
+  std::vector<PairRecord> train;
+  std::vector<PairRecord> held;
+  if (validation.mode == ValidationMode::kSequences) {
+    std::vector<std::string> sequences;  // in order of first appearance
+    for (const Frame& frame : frames) {
+      if (std::find(sequences.begin(), sequences.end(), frame.sequence) == sequences.end()) {
+        sequences.push_back(frame.sequence);
+      }
+    }
+    if (sequences.size() < 2) {
+      throw InputError(str_cat(pair_file,
+                               ": validation.mode sequences needs at least two "
+                               "sequences in the train split (it has ",
+                               sequences.size(), "); use validation.mode fraction or none"));
+    }
+    std::vector<std::string> names = validation.sequences;
+    if (names.empty()) {
+      if (static_cast<size_t>(validation.holdout) >= sequences.size()) {
+        throw ConfigError(
+            str_cat("validation.holdout must be below the number of train "
+                    "sequences (",
+                    sequences.size(), ") (got ", validation.holdout, ")"));
+      }
+      names.assign(sequences.end() - validation.holdout, sequences.end());
+    }
+    std::string available;
+    for (const std::string& s : sequences) available += (available.empty() ? "" : ", ") + s;
+    for (const std::string& name : names) {
+      if (std::find(sequences.begin(), sequences.end(), name) == sequences.end()) {
+        throw ConfigError(str_cat("validation.sequences: '", name,
+                                  "' is not a sequence of the train split (", available, ")"));
+      }
+    }
+    if (names.size() >= sequences.size()) {
+      throw ConfigError(str_cat("validation.sequences: holding out every train sequence (",
+                                available, ") leaves nothing to train on"));
+    }
+    const std::set<std::string> held_out(names.begin(), names.end());
+    std::vector<uint8_t> is_held(frames.size());
+    for (size_t i = 0; i < frames.size(); ++i) is_held[i] = held_out.count(frames[i].sequence);
+    for (const PairRecord& record : in_range) {
+      const bool anchor_held = is_held[record.anchor] != 0;
+      const bool query_held = is_held[record.query] != 0;
+      if (!anchor_held && !query_held) {
+        train.push_back(record);
+      } else if (!anchor_held && query_held) {
+        held.push_back(record);
+      } else {
+        ++out.dropped;
+      }
+    }
+    out.held_out = names;
+  } else if (validation.mode == ValidationMode::kFraction) {
+    for (size_t i = 0; i < in_range.size(); ++i) {
+      Rng rng(mix_seed(seed, kFractionStream, in_range[i].anchor, in_range[i].query));
+      (rng.uniform() < validation.fraction ? held : train).push_back(in_range[i]);
+    }
+  } else {
+    train = std::move(in_range);
+  }
+
+  if (train.empty()) {
+    throw InputError(str_cat(
+        pair_file, ": no training pairs remain with overlap in [", selection.min_overlap, ", ",
+        selection.max_overlap, "] (", pairs.pairs.size(), " pairs in the set, ",
+        out.outside_overlap, " outside the range",
+        validation.mode == ValidationMode::kNone ? ""
+                                                 : str_cat(", ", held.size(), " for validation"),
+        "): lower train.min_overlap"));
+  }
+  out.train = with_pairs(pairs, std::move(train));
+  if (selection.max_pairs > 0) {
+    const size_t before = out.train.pairs.size();
+    out.train = subsample_pairs(out.train, static_cast<size_t>(selection.max_pairs), seed);
+    out.capped = before - out.train.pairs.size();
+  }
+  out.validation = with_pairs(pairs, std::move(held));
+  if (validation.max_pairs > 0) {
+    out.validation =
+        subsample_pairs(out.validation, static_cast<size_t>(validation.max_pairs), seed + 1);
+  }
+  return out;
+}
+
+}  // namespace rpr

@@ -1,0 +1,48 @@
+#pragma once
+// Which pairs train and which validate (issue 4). The pairs of the train split (mined within the
+// split, or read from a pair file) are cut by overlap, then divided:
+//   sequences mode: queries from held-out sequences (anchors from the others) validate, pairs
+//                   with both frames in the other sequences train, the rest are dropped;
+//   fraction mode:  a fixed random share of the pairs validates, the others train;
+//   none:           every pair trains.
+// Both results keep the input's sidecar (frame lists), so pair indices stay valid for a
+// PairDataset built on the same train-split frames. No torch.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "data/dataset.h"
+#include "data/pair_file.h"
+#include "geometry/rigid3.h"
+#include "train/train_options.h"
+
+namespace rpr {
+
+struct TrainValidationPairs {
+  PairSet train;                      // the training pairs
+  PairSet validation;                 // the validation pairs (empty in mode none)
+  std::vector<std::string> held_out;  // sequences mode: the held-out sequence names
+  size_t outside_overlap = 0;         // pairs outside [min_overlap, max_overlap]
+  size_t dropped = 0;                 // sequences mode: pairs whose anchor is held out
+  size_t capped = 0;                  // training pairs removed by max_pairs
+};
+
+// Divides `pairs`, a within-split pair set over `frames` (checked with
+// check_pairs_match_frames, `pair_file` names it in errors). Throws InputError when the set is
+// not within one split, when no training pair remains, or (mode sequences) when the split has
+// fewer than two sequences; ConfigError when a named held-out sequence is not in the split
+// (listing the split's sequences). Random choices (fraction, max_pairs) come from `seed`.
+TrainValidationPairs split_train_validation(const PairSet& pairs, const std::vector<Frame>& frames,
+                                            const PairSelectionOptions& selection,
+                                            const ValidationOptions& validation, uint64_t seed,
+                                            const std::string& pair_file = "<pairs>");
+
+// A fixed random subset of at most `max_pairs` pairs (all when max_pairs is 0 or the set is
+// smaller), in the set's order.
+PairSet subsample_pairs(const PairSet& pairs, size_t max_pairs, uint64_t seed);
+
+// The labels anchor_from_query of the set's pairs.
+std::vector<Rigid3> pair_labels(const PairSet& pairs);
+
+}  // namespace rpr

@@ -1,0 +1,719 @@
+#include "train/trainer.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "eval/metrics.h"
+#include "model/checkpoint.h"
+#include "train/train_data.h"
+#include "util/error.h"
+#include "util/files.h"
+#include "util/progress.h"
+
+namespace rpr {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr int64_t kTrainerFormat = 1;
+constexpr const char* kStepHeader = "step,epoch,loss,loss_t,loss_q,alpha,beta,lr,pairs_per_s";
+constexpr const char* kEpochHeader =
+    "epoch,step,loss,loss_t,loss_q,alpha,beta,lr,val_pairs,val_median_t_m,val_median_r_deg,"
+    "val_mase_t,val_mase_r,val_mase_t_l2,val_mase_r_l2,seconds";
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string fmt(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.6g", value);
+  return buffer;
+}
+
+// An append-only CSV log, flushed row by row; on resume the rows past the checkpoint's step are
+// dropped (they belong to the interrupted continuation).
+class CsvLog {
+ public:
+  CsvLog(std::string path, std::string header)
+      : path_(std::move(path)), header_(std::move(header)) {}
+
+  // Fresh run: header only. Resume: keep the rows whose column `step_column` is <= max_step.
+  void open(bool resume, int64_t max_step, int step_column) {
+    std::string text = header_ + "\n";
+    if (resume && is_file(path_)) {
+      std::ifstream in(path_);
+      std::string line;
+      std::getline(in, line);  // header
+      while (std::getline(in, line)) {
+        if (line.empty()) continue;
+        std::stringstream fields(line);
+        std::string field;
+        for (int i = 0; i <= step_column && std::getline(fields, field, ','); ++i) {
+        }
+        long long step = 0;
+        if (parse_int64(field, &step) && step <= max_step) text += line + "\n";
+      }
+    }
+    write_text_atomic(path_, text);
+    out_.open(path_, std::ios::app);
+    if (!out_) throw InputError(str_cat(path_, ": cannot open for appending"));
+  }
+
+  void append(const std::string& row) {
+    out_ << row << "\n";
+    out_.flush();
+    if (!out_) throw InputError(str_cat(path_, ": write failed (disk full or not writable)"));
+  }
+
+ private:
+  static bool parse_int64(const std::string& text, long long* value) {
+    char* end = nullptr;
+    *value = std::strtoll(text.c_str(), &end, 10);
+    return end != text.c_str();
+  }
+
+  std::string path_;
+  std::string header_;
+  std::ofstream out_;
+};
+
+// The trainer's own state, saved in every checkpoint.
+struct TrainerState {
+  int64_t step = 0;                                           // optimiser steps done
+  int64_t epoch = 0;                                          // current epoch (0-based)
+  int64_t batch = 0;                                          // next batch of the current epoch
+  double epoch_loss = 0, epoch_loss_t = 0, epoch_loss_q = 0;  // sums over the epoch's steps
+  int64_t epoch_steps = 0;
+  double epoch_seconds = 0;
+  double best_score = std::numeric_limits<double>::infinity();
+  int64_t best_epoch = 0;
+};
+
+class Trainer {
+ public:
+  Trainer(const TrainJob& job, const TrainControl& control) : job_(job), control_(control) {}
+
+  TrainSummary run();
+
+ private:
+  void setup();
+  void resume_from(const std::string& path);
+  void save_checkpoint(const std::string& path);
+  void set_training(bool training);
+  void step_once(const Batch& batch, bool want_stop, bool* stop);
+  ValidationResult validate();
+  void end_epoch(TrainSummary* summary);
+  std::string path(const char* name) const { return join_path(job_.run_dir, name); }
+  bool is_writer() const { return rank_ == 0; }
+  [[noreturn]] void non_finite(double loss, double loss_t, double loss_q) const;
+
+  TrainJob job_;
+  TrainControl control_;
+  int rank_ = 0;
+  int world_ = 1;
+  std::unique_ptr<ProcessGroup> group_;
+  Model model_;
+  PoseLoss loss_{nullptr};
+  NaiveModel naive_{nullptr};
+  NaivePrediction naive_prediction_;
+  std::vector<torch::Tensor> params_;
+  std::unique_ptr<torch::optim::Adam> adam_;
+  std::unique_ptr<PairLoader> loader_;
+  std::unique_ptr<PairLoader> validation_loader_;
+  int64_t steps_per_epoch_ = 0;
+  int64_t total_steps_ = 0;
+  TrainerState state_;
+  int64_t saved_step_ = -1;  // step of the last checkpoint written
+  std::string hash_;
+  std::unique_ptr<CsvLog> step_log_;
+  std::unique_ptr<CsvLog> epoch_log_;
+  // Log window.
+  double window_loss_ = 0, window_loss_t_ = 0, window_loss_q_ = 0;
+  int64_t window_steps_ = 0;
+  Clock::time_point window_start_;
+  double last_lr_ = 0;
+};
+
+void Trainer::setup() {
+  if (job_.model.type != ModelType::kSiamese) {
+    throw ConfigError(
+        "model.type must be 'siamese' to train (the naive model is fit, not trained)");
+  }
+  if (!job_.train_pairs || job_.train_pairs->size() == 0) {
+    throw InputError("no training pairs");
+  }
+  if (job_.run_dir.empty()) throw ConfigError("the run directory (--out) must be set");
+  job_.train.check();
+  job_.distributed.check();
+  rank_ = job_.distributed.rank;
+  world_ = job_.distributed.world_size;
+  torch::set_num_threads(job_.train.resolved_threads());
+  hash_ = config_hash(job_.config_yaml);
+
+  const std::string last = path(kLastCheckpointFile);
+  if (!control_.resume && is_file(last)) {
+    throw InputError(str_cat(job_.run_dir, ": the directory already holds a run (", last,
+                             "); continue it with --resume ", job_.run_dir,
+                             " or choose another --out"));
+  }
+  if (control_.resume && !is_file(last)) {
+    throw InputError(str_cat(job_.run_dir, ": nothing to resume: ", last, " does not exist"));
+  }
+  if (is_writer()) {
+    ensure_directory(job_.run_dir);
+    ensure_directory(join_path(job_.run_dir, "checkpoints"));
+  }
+
+  // Model, loss, naive model, optimiser: all from the one seed.
+  torch::manual_seed(job_.train.seed);
+  model_ = build_model(job_.model);
+  loss_ = PoseLoss(job_.loss);
+  ModelOptions naive_options;
+  naive_options.type = ModelType::kNaive;
+  Model naive = build_model(naive_options);
+  naive.naive->fit(pair_labels(job_.train_pairs->pairs()));
+  naive_ = naive.naive;
+  {
+    const torch::Tensor t = naive_->translation();
+    const torch::Tensor q = naive_->rotation();
+    naive_prediction_.translation =
+        Eigen::Vector3d(t[0].item<double>(), t[1].item<double>(), t[2].item<double>());
+    naive_prediction_.rotation = Eigen::Quaterniond(q[0].item<double>(), q[1].item<double>(),
+                                                    q[2].item<double>(), q[3].item<double>());
+  }
+  if (job_.train.channels_last) to_channels_last(*model_.siamese);
+  if (job_.train.init_from_naive) {
+    torch::NoGradGuard no_grad;
+    model_.siamese->decoder()->set_bias(naive_->translation(), naive_->rotation());
+  }
+
+  params_ = model_.siamese->parameters();
+  for (const torch::Tensor& p : loss_->parameters()) params_.push_back(p);
+  adam_ = std::make_unique<torch::optim::Adam>(
+      params_, torch::optim::AdamOptions(job_.train.lr)
+                   .weight_decay(job_.train.weight_decay)
+                   .betas({job_.train.adam_beta1, job_.train.adam_beta2}));
+
+  LoaderOptions loader = job_.loader;
+  loader.seed = job_.train.seed;
+  loader.rank = rank_;
+  loader.world_size = world_;
+  if (world_ > 1) loader.even_shards = true;  // every rank runs the same number of steps
+  loader.check();
+  loader_ = std::make_unique<PairLoader>(job_.train_pairs, loader);
+  const int64_t batches = static_cast<int64_t>(loader_->batches_per_epoch());
+  if (batches == 0) {
+    throw InputError(str_cat(job_.train_pairs->size(), " training pairs make no batch of ",
+                             loader.batch_size, " on ", world_,
+                             " process(es) (loader.drop_last is set): lower loader.batch_size"));
+  }
+  steps_per_epoch_ = batches;
+  if (job_.train.steps_per_epoch > 0) {
+    if (job_.train.steps_per_epoch > batches) {
+      spdlog::warn(
+          "train.steps_per_epoch {} exceeds the {} batches of a pass over the training "
+          "pairs; an epoch is one pass",
+          job_.train.steps_per_epoch, batches);
+    }
+    steps_per_epoch_ = std::min<int64_t>(job_.train.steps_per_epoch, batches);
+  }
+  total_steps_ = steps_per_epoch_ * job_.train.epochs;
+
+  if (job_.validation_pairs && job_.validation_pairs->size() > 0) {
+    LoaderOptions validation = job_.loader;
+    validation.shuffle = false;
+    validation.drop_last = false;
+    validation.even_shards = false;
+    validation.rank = rank_;
+    validation.world_size = world_;
+    validation_loader_ = std::make_unique<PairLoader>(job_.validation_pairs, validation);
+  }
+
+  if (world_ > 1) group_ = std::make_unique<ProcessGroup>(job_.distributed);
+  if (control_.resume) resume_from(last);
+  if (group_) {
+    // Every rank starts from rank 0's parameters and buffers.
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> tensors = params_;
+    for (const torch::Tensor& b : model_.siamese->buffers()) tensors.push_back(b);
+    group_->broadcast(tensors, 0);
+  }
+
+  if (is_writer()) {
+    // Written once the checkpoint (on resume) was accepted, so a refused resume changes nothing.
+    write_text_atomic(path(kRunConfigFile), job_.config_yaml);
+    save_model(path(kNaiveCheckpointFile), naive);
+    step_log_ = std::make_unique<CsvLog>(path(kStepLogFile), kStepHeader);
+    epoch_log_ = std::make_unique<CsvLog>(path(kEpochLogFile), kEpochHeader);
+    step_log_->open(control_.resume, state_.step, 0);
+    epoch_log_->open(control_.resume, state_.step, 1);
+  }
+}
+
+void Trainer::save_checkpoint(const std::string& file) {
+  if (!is_writer()) return;
+  torch::serialize::OutputArchive archive;
+  write_model(archive, model_);
+  torch::serialize::OutputArchive loss_archive;
+  write_state(loss_archive, *loss_);
+  archive.write("loss", loss_archive);
+  torch::serialize::OutputArchive optimizer_archive;
+  adam_->save(optimizer_archive);
+  archive.write("optimizer", optimizer_archive);
+  torch::serialize::OutputArchive trainer;
+  trainer.write("format", c10::IValue(kTrainerFormat));
+  trainer.write("step", c10::IValue(state_.step));
+  trainer.write("epoch", c10::IValue(state_.epoch));
+  trainer.write("batch", c10::IValue(state_.batch));
+  trainer.write("epoch_loss", c10::IValue(state_.epoch_loss));
+  trainer.write("epoch_loss_t", c10::IValue(state_.epoch_loss_t));
+  trainer.write("epoch_loss_q", c10::IValue(state_.epoch_loss_q));
+  trainer.write("epoch_steps", c10::IValue(state_.epoch_steps));
+  trainer.write("epoch_seconds", c10::IValue(state_.epoch_seconds));
+  trainer.write("best_score", c10::IValue(state_.best_score));
+  trainer.write("best_epoch", c10::IValue(state_.best_epoch));
+  trainer.write("steps_per_epoch", c10::IValue(steps_per_epoch_));
+  trainer.write("world_size", c10::IValue(static_cast<int64_t>(world_)));
+  trainer.write("config_hash", c10::IValue(hash_));
+  archive.write("trainer", trainer);
+  torch::serialize::OutputArchive rng;
+  {
+    at::Generator generator = at::detail::getDefaultCPUGenerator();
+    std::lock_guard<std::mutex> lock(generator.mutex());
+    rng.write("torch_cpu", generator.get_state(), /*is_buffer=*/true);
+  }
+  archive.write("rng", rng);
+  save_archive(archive, file);
+}
+
+void Trainer::resume_from(const std::string& file) {
+  torch::serialize::InputArchive archive = open_archive(file);
+  torch::serialize::InputArchive trainer;
+  if (!archive.try_read("trainer", trainer)) {
+    throw InputError(str_cat(file,
+                             ": not a training checkpoint (no 'trainer' entry; a model "
+                             "checkpoint such as naive.pt cannot be resumed)"));
+  }
+  auto read = [&](const char* key) {
+    c10::IValue value;
+    if (!trainer.try_read(key, value)) {
+      throw InputError(str_cat(file, ": training checkpoint lacks '", key, "'"));
+    }
+    return value;
+  };
+  const std::string stored_hash = read("config_hash").toStringRef();
+  if (stored_hash != hash_ && !control_.force) {
+    throw InputError(str_cat(file,
+                             ": the checkpoint was written with another configuration "
+                             "(hash ",
+                             stored_hash, ", now ", hash_,
+                             "); resuming with a changed configuration needs --force"));
+  }
+  const int64_t stored_world = read("world_size").toInt();
+  if (stored_world != world_ && !control_.force) {
+    throw InputError(str_cat(file, ": the run was trained on ", stored_world,
+                             " process(es), this one has ", world_,
+                             " (the data order per step would differ); use --force to continue "
+                             "anyway"));
+  }
+  const int64_t stored_steps_per_epoch = read("steps_per_epoch").toInt();
+  read_model_state(archive, model_, file);
+  torch::serialize::InputArchive loss_archive;
+  archive.read("loss", loss_archive);
+  read_state(loss_archive, *loss_, file + " (loss)");
+  torch::serialize::InputArchive optimizer_archive;
+  archive.read("optimizer", optimizer_archive);
+  try {
+    adam_->load(optimizer_archive);
+  } catch (const c10::Error& e) {
+    throw InputError(str_cat(file, ": the optimizer state does not match the model (",
+                             e.what_without_backtrace(), ")"));
+  }
+  state_.step = read("step").toInt();
+  state_.epoch = read("epoch").toInt();
+  state_.batch = read("batch").toInt();
+  state_.epoch_loss = read("epoch_loss").toDouble();
+  state_.epoch_loss_t = read("epoch_loss_t").toDouble();
+  state_.epoch_loss_q = read("epoch_loss_q").toDouble();
+  state_.epoch_steps = read("epoch_steps").toInt();
+  state_.epoch_seconds = read("epoch_seconds").toDouble();
+  state_.best_score = read("best_score").toDouble();
+  state_.best_epoch = read("best_epoch").toInt();
+  if (stored_steps_per_epoch != steps_per_epoch_ && state_.batch > 0) {
+    spdlog::warn(
+        "{}: the epoch had {} steps, it now has {}; the current epoch continues at batch {}", file,
+        stored_steps_per_epoch, steps_per_epoch_, state_.batch);
+  }
+  torch::serialize::InputArchive rng;
+  torch::Tensor generator_state;
+  if (archive.try_read("rng", rng) && rng.try_read("torch_cpu", generator_state, true)) {
+    at::Generator generator = at::detail::getDefaultCPUGenerator();
+    std::lock_guard<std::mutex> lock(generator.mutex());
+    generator.set_state(generator_state);
+  }
+  saved_step_ = state_.step;
+  if (is_writer()) {
+    spdlog::info("resuming {} at step {} (epoch {}, batch {} of {})", job_.run_dir, state_.step,
+                 state_.epoch + 1, state_.batch, steps_per_epoch_);
+  }
+}
+
+void Trainer::set_training(bool training) {
+  model_.siamese->train(training);
+  if (training && job_.train.freeze_batchnorm) {
+    for (const auto& module : model_.siamese->modules()) {
+      if (module->as<torch::nn::BatchNorm2d>() != nullptr) module->eval();
+    }
+  }
+}
+
+void Trainer::non_finite(double loss, double loss_t, double loss_q) const {
+  const std::string last = path(kLastCheckpointFile);
+  throw InputError(str_cat(
+      "step ", state_.step + 1, " (epoch ", state_.epoch + 1, "): the loss is not finite (L = ",
+      fmt(loss), ", L_t = ", fmt(loss_t), ", L_q = ", fmt(loss_q), "); training stopped. ",
+      saved_step_ >= 0 ? str_cat("The last good checkpoint is ", last, " (step ", saved_step_, ")")
+                       : std::string("No checkpoint was written yet"),
+      ". Lower train.lr, check the labels of the pair file, or resume with --resume ",
+      job_.run_dir));
+}
+
+void Trainer::step_once(const Batch& batch, bool want_stop, bool* stop) {
+  const int64_t b = static_cast<int64_t>(batch.size());
+  // The loader's buffers outlive the step; from_blob does not copy.
+  torch::Tensor pairs =
+      torch::from_blob(const_cast<float*>(batch.images.data()), batch.image_shape, torch::kFloat32);
+  if (job_.train.channels_last) pairs = pairs_channels_last(pairs);
+  const torch::Tensor labels =
+      torch::from_blob(const_cast<float*>(batch.labels.data()), {b, kLabelFloats}, torch::kFloat32);
+  const torch::Tensor t_true = labels.slice(1, 0, 3);
+  const torch::Tensor q_true = labels.slice(1, 3, 7);
+
+  const double lr =
+      scheduled_lr(job_.train, state_.step, static_cast<int>(state_.epoch), total_steps_);
+  for (auto& group : adam_->param_groups()) {
+    static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+  }
+  last_lr_ = lr;
+
+  adam_->zero_grad();
+  const PosePrediction prediction = model_.siamese->forward(pairs);
+  LossOutput out = loss_->forward(prediction, t_true, q_true);
+  out.total.backward();
+
+  double loss = out.total.item<double>();
+  double loss_t = out.translation.item<double>();
+  double loss_q = out.rotation.item<double>();
+  *stop = want_stop;
+  if (group_) {
+    // One flat buffer: every gradient, then the three losses and the stop votes.
+    std::vector<torch::Tensor> pieces;
+    pieces.reserve(params_.size() + 1);
+    for (const torch::Tensor& p : params_) {
+      pieces.push_back(p.grad().defined() ? p.grad().reshape({-1}) : torch::zeros({p.numel()}));
+    }
+    pieces.push_back(torch::tensor({static_cast<float>(loss), static_cast<float>(loss_t),
+                                    static_cast<float>(loss_q), want_stop ? 1.0f : 0.0f}));
+    torch::Tensor flat = torch::cat(pieces);
+    group_->all_reduce_sum(flat);
+    const float inv = 1.0f / static_cast<float>(world_);
+    int64_t offset = 0;
+    for (torch::Tensor& p : params_) {
+      const int64_t n = p.numel();
+      torch::Tensor averaged = flat.narrow(0, offset, n).view(p.sizes()).mul_(inv);
+      if (p.grad().defined()) {
+        p.mutable_grad().copy_(averaged);
+      } else {
+        p.mutable_grad() = averaged.clone();
+      }
+      offset += n;
+    }
+    const torch::Tensor extras = flat.narrow(0, offset, 4);
+    loss = extras[0].item<double>() * inv;
+    loss_t = extras[1].item<double>() * inv;
+    loss_q = extras[2].item<double>() * inv;
+    *stop = extras[3].item<double>() > 0;
+  }
+  if (!std::isfinite(loss) || !std::isfinite(loss_t) || !std::isfinite(loss_q)) {
+    non_finite(loss, loss_t, loss_q);
+  }
+  adam_->step();
+
+  ++state_.step;
+  ++state_.batch;
+  state_.epoch_loss += loss;
+  state_.epoch_loss_t += loss_t;
+  state_.epoch_loss_q += loss_q;
+  ++state_.epoch_steps;
+  window_loss_ += loss;
+  window_loss_t_ += loss_t;
+  window_loss_q_ += loss_q;
+  ++window_steps_;
+  if (control_.on_step) control_.on_step({state_.step, static_cast<int>(state_.epoch), loss});
+
+  if (state_.step % job_.train.log_every == 0 && window_steps_ > 0) {
+    const double seconds = seconds_since(window_start_);
+    const double rate = seconds > 0 ? window_steps_ * b * world_ / seconds : 0.0;
+    const double n = static_cast<double>(window_steps_);
+    const double alpha = loss_->alpha().item<double>();
+    const double beta = loss_->beta().item<double>();
+    if (is_writer()) {
+      step_log_->append(str_cat(state_.step, ",", state_.epoch + 1, ",", fmt(window_loss_ / n), ",",
+                                fmt(window_loss_t_ / n), ",", fmt(window_loss_q_ / n), ",",
+                                fmt(alpha), ",", fmt(beta), ",", fmt(lr), ",", fmt(rate)));
+      spdlog::info(
+          "epoch {}/{} step {}/{}: loss {:.4f} (L_t {:.4f} m, L_q {:.4f}, alpha {:.3f}, "
+          "beta {:.3f}), lr {:.3g}, {:.1f} pairs/s, ETA {}",
+          state_.epoch + 1, job_.train.epochs, state_.step, total_steps_, window_loss_ / n,
+          window_loss_t_ / n, window_loss_q_ / n, alpha, beta, lr, rate,
+          Progress::format_duration(rate > 0 ? (total_steps_ - state_.step) * b * world_ / rate
+                                             : NAN));
+    }
+    window_loss_ = window_loss_t_ = window_loss_q_ = 0;
+    window_steps_ = 0;
+    window_start_ = Clock::now();
+  }
+}
+
+ValidationResult Trainer::validate() {
+  torch::NoGradGuard no_grad;
+  set_training(false);
+  const size_t n = job_.validation_pairs->size();
+  // Rows: tx ty tz qw qx qy qz of each pair's prediction, filled by the rank that evaluated it
+  // and summed over the ranks (the others hold zeros).
+  torch::Tensor predicted = torch::zeros({static_cast<int64_t>(n), kLabelFloats});
+  torch::Tensor truth = torch::zeros({static_cast<int64_t>(n), kLabelFloats});
+  validation_loader_->start_epoch(0);
+  while (std::optional<Batch> batch = validation_loader_->next()) {
+    const int64_t b = static_cast<int64_t>(batch->size());
+    torch::Tensor pairs =
+        torch::from_blob(batch->images.data(), batch->image_shape, torch::kFloat32);
+    if (job_.train.channels_last) pairs = pairs_channels_last(pairs);
+    const PosePrediction prediction = model_.siamese->forward(pairs);
+    const torch::Tensor rows =
+        torch::cat({prediction.translation, normalize_quaternion(prediction.rotation)}, 1);
+    const torch::Tensor labels =
+        torch::from_blob(batch->labels.data(), {b, kLabelFloats}, torch::kFloat32);
+    const torch::Tensor index =
+        torch::from_blob(batch->indices.data(), {b}, torch::kInt32).to(torch::kLong);
+    predicted.index_copy_(0, index, rows);
+    truth.index_copy_(0, index, labels);
+  }
+  if (group_) {
+    group_->all_reduce_sum(predicted);
+    group_->all_reduce_sum(truth);
+  }
+  set_training(true);
+
+  std::vector<Rigid3> truth_poses(n);
+  std::vector<Rigid3> predicted_poses(n);
+  auto to_pose = [](const float* row) {
+    return Rigid3(Eigen::Quaterniond(row[3], row[4], row[5], row[6]).normalized(),
+                  Eigen::Vector3d(row[0], row[1], row[2]));
+  };
+  const float* p = predicted.data_ptr<float>();
+  const float* t = truth.data_ptr<float>();
+  for (size_t i = 0; i < n; ++i) {
+    truth_poses[i] = to_pose(t + i * kLabelFloats);
+    predicted_poses[i] = to_pose(p + i * kLabelFloats);
+  }
+  const MetricReport report = compute_metrics(truth_poses, predicted_poses, naive_prediction_);
+  ValidationResult result;
+  result.pairs = n;
+  result.median_t = report.median_t;
+  result.median_r = report.median_r;
+  result.mase_t = report.translation.mase_l1;
+  result.mase_r = report.rotation.mase_l1;
+  result.mase_t_l2 = report.translation.mase_l2;
+  result.mase_r_l2 = report.rotation.mase_l2;
+  return result;
+}
+
+void Trainer::end_epoch(TrainSummary* summary) {
+  EpochRecord record;
+  record.epoch = static_cast<int>(state_.epoch + 1);
+  record.step = state_.step;
+  const double n = std::max<double>(1.0, static_cast<double>(state_.epoch_steps));
+  record.loss = state_.epoch_loss / n;
+  record.loss_t = state_.epoch_loss_t / n;
+  record.loss_q = state_.epoch_loss_q / n;
+  record.alpha = loss_->alpha().item<double>();
+  record.beta = loss_->beta().item<double>();
+  record.lr = last_lr_;
+  record.seconds = state_.epoch_seconds;
+  const bool last_epoch = state_.epoch + 1 == job_.train.epochs;
+  const int every = std::max(1, job_.validation_every_epochs);
+  if (validation_loader_ && (record.epoch % every == 0 || last_epoch)) {
+    record.validated = true;
+    record.validation = validate();
+  }
+
+  // The epoch is over: the state a checkpoint stores from here on is "next epoch, batch 0".
+  ++state_.epoch;
+  state_.batch = 0;
+  state_.epoch_loss = state_.epoch_loss_t = state_.epoch_loss_q = 0;
+  state_.epoch_steps = 0;
+  state_.epoch_seconds = 0;
+  bool new_best = false;
+  if (record.validated && record.validation.score() < state_.best_score) {
+    state_.best_score = record.validation.score();
+    state_.best_epoch = record.epoch;
+    new_best = true;
+  }
+
+  if (is_writer()) {
+    const ValidationResult& v = record.validation;
+    epoch_log_->append(str_cat(
+        record.epoch, ",", record.step, ",", fmt(record.loss), ",", fmt(record.loss_t), ",",
+        fmt(record.loss_q), ",", fmt(record.alpha), ",", fmt(record.beta), ",", fmt(record.lr), ",",
+        record.validated
+            ? str_cat(v.pairs, ",", fmt(v.median_t), ",", fmt(v.median_r), ",", fmt(v.mase_t), ",",
+                      fmt(v.mase_r), ",", fmt(v.mase_t_l2), ",", fmt(v.mase_r_l2))
+            : std::string(",,,,,,"),
+        ",", fmt(record.seconds)));
+    if (record.validated) {
+      spdlog::info(
+          "epoch {}/{}: train loss {:.4f} (L_t {:.4f} m, L_q {:.4f}); validation on {} "
+          "pairs: median {:.3f} m, {:.2f} deg, MASE t {:.3f}, MASE R {:.3f}{}",
+          record.epoch, job_.train.epochs, record.loss, record.loss_t, record.loss_q, v.pairs,
+          v.median_t, v.median_r, v.mase_t, v.mase_r, new_best ? " (best)" : "");
+    } else {
+      spdlog::info("epoch {}/{}: train loss {:.4f} (L_t {:.4f} m, L_q {:.4f})", record.epoch,
+                   job_.train.epochs, record.loss, record.loss_t, record.loss_q);
+    }
+    if (new_best) {
+      save_checkpoint(path(kBestCheckpointFile));
+      summary->best_checkpoint = path(kBestCheckpointFile);
+    }
+    if (record.epoch % job_.train.checkpoint_every_epochs == 0 || last_epoch) {
+      save_checkpoint(path(kLastCheckpointFile));
+      saved_step_ = state_.step;
+      if (job_.train.keep_epoch_checkpoints) {
+        char name[32];
+        std::snprintf(name, sizeof(name), "checkpoints/epoch_%04d.pt", record.epoch);
+        save_checkpoint(path(name));
+      }
+    }
+  }
+  summary->epochs.push_back(record);
+}
+
+TrainSummary Trainer::run() {
+  const auto start = Clock::now();
+  setup();
+  TrainSummary summary;
+  summary.resumed_from = control_.resume ? state_.step : -1;
+  summary.last_checkpoint = path(kLastCheckpointFile);
+  if (is_file(path(kBestCheckpointFile))) summary.best_checkpoint = path(kBestCheckpointFile);
+  set_training(true);
+  const int64_t first_step = state_.step;
+  window_start_ = Clock::now();
+  bool stopped = false;
+  while (state_.epoch < job_.train.epochs && !stopped) {
+    const auto epoch_start = Clock::now();
+    const double epoch_seconds_before = state_.epoch_seconds;
+    loader_->start_epoch(static_cast<uint64_t>(state_.epoch), static_cast<size_t>(state_.batch));
+    Progress progress(str_cat("epoch ", state_.epoch + 1, "/", job_.train.epochs),
+                      static_cast<uint64_t>(steps_per_epoch_), control_.progress && is_writer());
+    progress.add(static_cast<uint64_t>(state_.batch));
+    while (state_.batch < steps_per_epoch_) {
+      std::optional<Batch> batch = loader_->next();
+      if (!batch) break;
+      const bool want_stop =
+          (control_.stop_after_steps > 0 && state_.step + 1 >= control_.stop_after_steps) ||
+          (control_.stop_requested != nullptr && control_.stop_requested->load());
+      step_once(*batch, want_stop, &stopped);
+      state_.epoch_seconds = epoch_seconds_before + seconds_since(epoch_start);
+      progress.add(1);
+      if (job_.train.checkpoint_every_steps > 0 &&
+          state_.step % job_.train.checkpoint_every_steps == 0 && !stopped) {
+        save_checkpoint(path(kLastCheckpointFile));
+        saved_step_ = state_.step;
+      }
+      if (stopped) break;
+    }
+    progress.finish();
+    if (stopped && state_.batch < steps_per_epoch_) break;
+    end_epoch(&summary);
+  }
+  if (saved_step_ != state_.step) {
+    save_checkpoint(path(kLastCheckpointFile));
+    saved_step_ = state_.step;
+  }
+  if (group_) group_->barrier();
+  summary.finished = state_.epoch >= job_.train.epochs;
+  summary.steps = state_.step;
+  summary.best_score = state_.best_score;
+  summary.seconds = seconds_since(start);
+  const double pairs =
+      static_cast<double>(state_.step - first_step) * job_.loader.batch_size * world_;
+  summary.pairs_per_second = summary.seconds > 0 ? pairs / summary.seconds : 0.0;
+  if (stopped && is_writer()) {
+    spdlog::info("stopped at step {} (epoch {}); checkpoint {}; continue with --resume {}",
+                 state_.step, state_.epoch + 1, summary.last_checkpoint, job_.run_dir);
+  }
+  return summary;
+}
+
+}  // namespace
+
+std::string config_hash(const std::string& config_yaml) {
+  uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : config_yaml) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char buffer[17];
+  std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(h));
+  return buffer;
+}
+
+void to_channels_last(torch::nn::Module& module) {
+  torch::NoGradGuard no_grad;
+  for (torch::Tensor& p : module.parameters()) {
+    if (p.dim() == 4) p.set_data(p.data().contiguous(torch::MemoryFormat::ChannelsLast));
+  }
+}
+
+torch::Tensor pairs_channels_last(const torch::Tensor& pairs) {
+  return pairs.permute({0, 1, 3, 4, 2}).contiguous().permute({0, 1, 4, 2, 3});
+}
+
+double scheduled_lr(const TrainOptions& options, int64_t step, int epoch, int64_t total_steps) {
+  double factor = 1.0;
+  switch (options.schedule) {
+    case LrSchedule::kConstant:
+      break;
+    case LrSchedule::kStep:
+      factor = std::pow(options.step_gamma, epoch / options.step_epochs);
+      break;
+    case LrSchedule::kCosine: {
+      const double span =
+          static_cast<double>(std::max<int64_t>(1, total_steps - options.warmup_steps));
+      const double progress =
+          std::clamp(static_cast<double>(step - options.warmup_steps) / span, 0.0, 1.0);
+      factor = options.min_lr_factor +
+               (1.0 - options.min_lr_factor) * 0.5 * (1.0 + std::cos(std::acos(-1.0) * progress));
+      break;
+    }
+  }
+  if (step < options.warmup_steps) factor *= static_cast<double>(step + 1) / options.warmup_steps;
+  return options.lr * factor;
+}
+
+TrainSummary train(const TrainJob& job, const TrainControl& control) {
+  Trainer trainer(job, control);
+  return trainer.run();
+}
+
+}  // namespace rpr

@@ -1,0 +1,261 @@
+// The trainer: exact resume, refusals on resume, the NaN stop, checkpoints of another
+// architecture, the learning-rate schedule.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "train_test_util.h"
+#include "util/error.h"
+#include "util/files.h"
+
+namespace rpr {
+namespace {
+
+using test::TempDir;
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The CSV without its last column (seconds, which differ between runs).
+std::string without_last_column(const std::string& csv) {
+  std::stringstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+class TrainerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    data_ = new test::TinyData(test::tiny_data(test::tiny_scene_dir()));
+  }
+  static void TearDownTestSuite() { delete data_; }
+  static test::TinyData* data_;
+};
+test::TinyData* TrainerTest::data_ = nullptr;
+
+TEST_F(TrainerTest, SplitHoldsOutTheLastTrainSequence) {
+  const TrainValidationPairs& pairs = data_->pairs;
+  ASSERT_EQ(pairs.held_out, std::vector<std::string>{"seq-03"});
+  ASSERT_GT(pairs.train.pairs.size(), 20u);
+  ASSERT_GT(pairs.validation.pairs.size(), 0u);
+  const auto& frames = data_->frames.frames;
+  for (const PairRecord& r : pairs.train.pairs) {
+    EXPECT_NE(frames[r.anchor].sequence, "seq-03");
+    EXPECT_NE(frames[r.query].sequence, "seq-03");
+    EXPECT_GE(r.score, 0.2f);
+  }
+  for (const PairRecord& r : pairs.validation.pairs) {
+    EXPECT_NE(frames[r.anchor].sequence, "seq-03");
+    EXPECT_EQ(frames[r.query].sequence, "seq-03");
+  }
+}
+
+TEST_F(TrainerTest, FractionModeSharesThePairsAndCapsTheTrainingSet) {
+  const auto& frames = data_->frames.frames;
+  PairSet all = data_->pairs.train;  // a within-split set over the train frames
+  PairSelectionOptions selection;
+  selection.min_overlap = 0.2;
+  ValidationOptions validation;
+  validation.mode = ValidationMode::kFraction;
+  validation.fraction = 0.25;
+  validation.max_pairs = 0;
+  const TrainValidationPairs a = split_train_validation(all, frames, selection, validation, 5);
+  const TrainValidationPairs b = split_train_validation(all, frames, selection, validation, 5);
+  EXPECT_EQ(a.train.pairs.size() + a.validation.pairs.size(), all.pairs.size());
+  EXPECT_GT(a.validation.pairs.size(), all.pairs.size() / 8);
+  EXPECT_LT(a.validation.pairs.size(), all.pairs.size() / 2);
+  ASSERT_EQ(a.validation.pairs.size(), b.validation.pairs.size());  // the seed decides
+  for (size_t i = 0; i < a.validation.pairs.size(); ++i) {
+    EXPECT_EQ(a.validation.pairs[i].anchor, b.validation.pairs[i].anchor);
+    EXPECT_EQ(a.validation.pairs[i].query, b.validation.pairs[i].query);
+  }
+  selection.max_pairs = 5;
+  const TrainValidationPairs capped = split_train_validation(all, frames, selection, validation, 5);
+  EXPECT_EQ(capped.train.pairs.size(), 5u);
+  EXPECT_EQ(capped.capped, a.train.pairs.size() - 5);
+  PairSet none = all;
+  none.pairs.clear();
+  EXPECT_THROW(split_train_validation(none, frames, selection, validation, 5), InputError);
+}
+
+TEST_F(TrainerTest, InterruptedAndResumedRunEndsWithIdenticalWeights) {
+  TempDir dir;
+  // 2 epochs of 3 steps; the twin stops after step 4 (mid-epoch 2) and resumes.
+  const TrainSummary full = train(test::tiny_job(*data_, dir.file("full"), 2, 3, 4));
+  ASSERT_TRUE(full.finished);
+  ASSERT_EQ(full.steps, 6);
+  ASSERT_EQ(full.epochs.size(), 2u);
+  EXPECT_TRUE(full.epochs.back().validated);
+
+  TrainControl stop;
+  stop.stop_after_steps = 4;
+  const TrainSummary first = train(test::tiny_job(*data_, dir.file("twin"), 2, 3, 4), stop);
+  EXPECT_FALSE(first.finished);
+  EXPECT_EQ(first.steps, 4);
+  TrainControl resume;
+  resume.resume = true;
+  const TrainSummary second = train(test::tiny_job(*data_, dir.file("twin"), 2, 3, 4), resume);
+  EXPECT_TRUE(second.finished);
+  EXPECT_EQ(second.resumed_from, 4);
+  EXPECT_EQ(second.steps, 6);
+
+  const auto a = test::checkpoint_tensors(dir.file("full/checkpoints/last.pt"));
+  const auto b = test::checkpoint_tensors(dir.file("twin/checkpoints/last.pt"));
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].first, b[i].first);
+    EXPECT_TRUE(torch::equal(a[i].second, b[i].second)) << a[i].first << " differs";
+  }
+  // Training changed the weights (the comparison above is not of two untouched models).
+  torch::manual_seed(3);
+  Model initial = build_model(test::tiny_job(*data_, dir.file("x"), 1, 1, 1).model);
+  const torch::Tensor w0 = initial.siamese->backbone()->named_parameters()["conv1.weight"];
+  for (const auto& [name, tensor] : a) {
+    if (name == "backbone.conv1.weight") EXPECT_FALSE(torch::allclose(tensor, w0));
+  }
+  // The logs agree too: the resumed run cut the interrupted rows and appended the same ones.
+  const std::string steps = without_last_column(read_all(dir.file("full/log_steps.csv")));
+  EXPECT_EQ(std::count(steps.begin(), steps.end(), '\n'), 7) << steps;  // header + 6 steps
+  EXPECT_EQ(steps, without_last_column(read_all(dir.file("twin/log_steps.csv"))));
+  EXPECT_EQ(without_last_column(read_all(dir.file("full/log_epochs.csv"))),
+            without_last_column(read_all(dir.file("twin/log_epochs.csv"))));
+}
+
+TEST_F(TrainerTest, RefusesAnExistingRunAndAMissingOne) {
+  TempDir dir;
+  train(test::tiny_job(*data_, dir.file("run"), 1, 1, 2));
+  try {
+    train(test::tiny_job(*data_, dir.file("run"), 1, 1, 2));
+    FAIL() << "a second fresh run into the same directory must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--resume"), std::string::npos) << e.what();
+  }
+  TrainControl resume;
+  resume.resume = true;
+  EXPECT_THROW(train(test::tiny_job(*data_, dir.file("none"), 1, 1, 2), resume), InputError);
+}
+
+TEST_F(TrainerTest, ResumeWithAnotherConfigurationNeedsForce) {
+  TempDir dir;
+  TrainControl stop;
+  stop.stop_after_steps = 1;
+  train(test::tiny_job(*data_, dir.file("run"), 1, 3, 2), stop);
+  TrainJob changed = test::tiny_job(*data_, dir.file("run"), 1, 3, 2);
+  changed.config_yaml = "tiny: changed\n";
+  TrainControl resume;
+  resume.resume = true;
+  try {
+    train(changed, resume);
+    FAIL() << "resuming with another configuration must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--force"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read_all(dir.file("run/config.yaml")), "tiny: test job\n");  // left as it was
+  resume.force = true;
+  EXPECT_EQ(train(changed, resume).steps, 3);
+  EXPECT_EQ(read_all(dir.file("run/config.yaml")), "tiny: changed\n");
+}
+
+TEST_F(TrainerTest, CheckpointOfAnotherArchitectureIsRefusedWithTheKeys) {
+  TempDir dir;
+  train(test::tiny_job(*data_, dir.file("run"), 1, 1, 2));
+  TrainJob wider = test::tiny_job(*data_, dir.file("run"), 2, 1, 2);
+  wider.model.siamese.backbone.width = 8;
+  TrainControl resume;
+  resume.resume = true;
+  try {
+    train(wider, resume);
+    FAIL() << "a checkpoint of another architecture must be refused";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("backbone.conv1.weight"), std::string::npos) << message;
+    EXPECT_NE(message.find("[4, 3, 3, 3]"), std::string::npos) << message;
+  }
+}
+
+TEST_F(TrainerTest, NonFiniteLossStopsAndKeepsTheLastGoodCheckpoint) {
+  TempDir dir;
+  train(test::tiny_job(*data_, dir.file("run"), 1, 2, 2));
+  const std::string last = dir.file("run/checkpoints/last.pt");
+  const std::string before = read_all(last);
+  ASSERT_FALSE(before.empty());
+
+  // The same pairs with a NaN label: the first step of the resumed run diverges.
+  TrainValidationPairs poisoned = data_->pairs;
+  for (PairRecord& r : poisoned.train.pairs) r.tx = std::nanf("");
+  TrainJob job = test::tiny_job(*data_, dir.file("run"), 2, 2, 2);
+  PairDatasetOptions samples;
+  job.train_pairs =
+      std::make_shared<PairDataset>(poisoned.train, data_->frames.frames, data_->frames.frames,
+                                    test::tiny_transform(true), samples);
+  TrainControl resume;
+  resume.resume = true;
+  try {
+    train(job, resume);
+    FAIL() << "a NaN loss must stop training";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("step 3"), std::string::npos) << message;
+    EXPECT_NE(message.find("not finite"), std::string::npos) << message;
+    EXPECT_NE(message.find(last + " (step 2)"), std::string::npos) << message;
+  }
+  EXPECT_EQ(read_all(last), before);
+}
+
+TEST_F(TrainerTest, UnwritableRunDirectoryIsAClearError) {
+  TempDir dir;
+  test::write_file(dir.file("file"), "not a directory\n");
+  try {
+    train(test::tiny_job(*data_, dir.file("file/run"), 1, 1, 2));
+    FAIL() << "a run directory below a file must be refused";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("file/run"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Schedule, WarmupStepAndCosine) {
+  TrainOptions options;
+  options.lr = 1.0;
+  options.warmup_steps = 4;
+  EXPECT_DOUBLE_EQ(scheduled_lr(options, 0, 0, 100), 0.25);
+  EXPECT_DOUBLE_EQ(scheduled_lr(options, 3, 0, 100), 1.0);
+  EXPECT_DOUBLE_EQ(scheduled_lr(options, 50, 3, 100), 1.0);
+  options.warmup_steps = 0;
+  options.schedule = LrSchedule::kStep;
+  options.step_epochs = 2;
+  options.step_gamma = 0.5;
+  EXPECT_DOUBLE_EQ(scheduled_lr(options, 10, 1, 100), 1.0);
+  EXPECT_DOUBLE_EQ(scheduled_lr(options, 10, 2, 100), 0.5);
+  EXPECT_DOUBLE_EQ(scheduled_lr(options, 10, 5, 100), 0.25);
+  options.schedule = LrSchedule::kCosine;
+  options.min_lr_factor = 0.1;
+  EXPECT_DOUBLE_EQ(scheduled_lr(options, 0, 0, 100), 1.0);
+  EXPECT_NEAR(scheduled_lr(options, 50, 0, 100), 0.1 + 0.9 * 0.5, 1e-12);
+  EXPECT_NEAR(scheduled_lr(options, 100, 0, 100), 0.1, 1e-12);
+}
+
+TEST(TrainOptionsCheck, NamesTheField) {
+  TrainOptions options;
+  options.lr = 0;
+  try {
+    options.check();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "lr must be > 0 (got 0)");
+  }
+  PairSelectionOptions selection;
+  selection.min_overlap = 0.6;
+  selection.max_overlap = 0.5;
+  EXPECT_THROW(selection.check(), ConfigError);
+}
+
+}  // namespace
+}  // namespace rpr
