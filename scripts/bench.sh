@@ -20,3 +20,13 @@ if [ -x ./build/bench/bench_model ]; then
   echo "## Model compute (in-memory tensors)"
   ./build/bench/bench_model
 fi
+if [ -x ./build/bench/bench_eval ]; then
+  echo
+  echo "## Evaluation: pose decoder on cached descriptors"
+  ./build/bench/bench_eval
+fi
+if [ -x ./build/bench/bench_train ]; then
+  echo
+  echo "## Training throughput vs the PyTorch peer"
+  RPR_NO_BUILD=1 bash scripts/bench_train.sh "$(nproc)" 12
+fi

@@ -5,12 +5,14 @@
 #   -> evaluate across overlap thresholds 0.1 .. 0.9 against the naive model -> relocalize the
 #   test images -> cross-scene generalization on two more synthetic rooms -> report.
 # usage: scripts/main_job.sh [OUT_DIR]   (default runs/main; a rerun replaces what it made there)
+#   RPR_BUILD_DIR=DIR: use the rpr already built in DIR instead of building build/ (developers)
 # About 11 minutes on 2 free cores after the build (the build itself is longer on a clean machine).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-bash scripts/build.sh release
-rpr=./build/tools/rpr
+build_dir="${RPR_BUILD_DIR:-build}"
+if [ "$build_dir" = build ]; then bash scripts/build.sh release; fi
+rpr="./$build_dir/tools/rpr"
 out="${1:-runs/main}"
 mkdir -p "$out"
 # The stages' own outputs (a rerun trains again rather than resuming an earlier run).
@@ -19,10 +21,10 @@ start=$SECONDS
 stage() { echo; echo "== main job: $1 ($((SECONDS - start)) s so far)"; }
 
 stage "synthesize the default scene"
-"$rpr" synth --config configs/synth.yaml --out "$out/scene" --force
+"$rpr" synth --config configs/synth.yaml --out "$out/synth_s1" --force
 
 stage "train the quick config"
-"$rpr" train --config configs/quick.yaml --set dataset.root="$out/scene" --out "$out/train"
+"$rpr" train --config configs/quick.yaml --set dataset.root="$out/synth_s1" --out "$out/train"
 config="$out/train/config.yaml"
 checkpoint="$out/train/checkpoints/best.pt"
 
@@ -35,7 +37,7 @@ stage "relocalize the test images"
 stage "cross-scene generalization (the trained model on two more rooms)"
 "$rpr" generalize --config "$config" --out "$out/generalize" \
   --set generalize.synth_seeds="[2, 3]" --set generalize.scene_dir="$out/generalize_scenes" \
-  --set generalize.checkpoints.scene="$checkpoint"
+  --set generalize.checkpoints.synth_s1="$checkpoint"
 
 cat > "$out/README.md" <<EOF
 # rpr main job
@@ -43,7 +45,7 @@ cat > "$out/README.md" <<EOF
 The default synthetic scene, the quick config trained on it, and its evaluation
 ($((SECONDS - start)) s after the build).
 
-- scene: \`scene/\` (previews in \`scene/preview/\`)
+- scene: \`synth_s1/\` (previews in \`synth_s1/preview/\`)
 - training run: \`train/\` (config.yaml, log_epochs.csv, log_steps.csv, checkpoints/)
 - relative pose evaluation across overlap thresholds: [eval/report.md](eval/report.md)
 - relocalization: [reloc/report.md](reloc/report.md)

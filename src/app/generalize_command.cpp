@@ -42,40 +42,6 @@ struct GeneralizeFlags {
   bool no_plots = false;
 };
 
-// Everything rpr train reads except the dataset (the scenes replace it).
-struct SceneTrainSettings {
-  PairMiningOptions mining;
-  PairSelectionOptions selection;
-  ValidationOptions validation;
-  ImageTransformOptions train_images;
-  ImageTransformOptions eval_images;
-  LoaderOptions loader;
-  PairDatasetOptions samples;
-  ModelOptions model;
-  LossOptions loss;
-  TrainOptions train;
-};
-
-SceneTrainSettings read_scene_train_settings(Config& config) {
-  SceneTrainSettings s;
-  const bool explicit_min = config.has("pairs.min_score");
-  const bool explicit_max = config.has("pairs.max_score");
-  s.mining = read_pair_mining_options(config, DatasetFormat::kSevenScenes);
-  s.selection = read_pair_selection_options(config);
-  if (!explicit_min) s.mining.min_score = s.selection.min_overlap;
-  if (!explicit_max) s.mining.max_score = s.selection.max_overlap;
-  s.validation = read_validation_options(config);
-  s.train_images =
-      read_image_transform_options(config, "images.train", ImageTransformOptions::train());
-  s.eval_images =
-      read_image_transform_options(config, "images.eval", ImageTransformOptions::eval());
-  read_loader_options(config, &s.loader, &s.samples);
-  s.model = read_model_options(config);
-  s.loss = read_loss_options(config);
-  s.train = read_train_options(config);
-  return s;
-}
-
 struct Scene {
   std::string name;
   DatasetOptions dataset;
@@ -124,7 +90,7 @@ void make_synthetic_scene(const SynthOptions& base, int seed, const std::string&
   bar.finish();
 }
 
-std::string train_scene_model(const SceneTrainSettings& s, const Scene& scene,
+std::string train_scene_model(const TrainConfig& s, const Scene& scene,
                               const std::string& run_dir, const std::string& config_yaml,
                               bool progress) {
   const std::string last = join_path(run_dir, kLastCheckpointFile);
@@ -134,25 +100,10 @@ std::string train_scene_model(const SceneTrainSettings& s, const Scene& scene,
                  run_dir);
     return is_file(best) ? best : last;
   }
-  TrainJob job;
-  job.model = s.model;
-  job.loss = s.loss;
-  job.train = s.train;
-  job.loader = s.loader;
-  job.validation_every_epochs = s.validation.every_epochs;
-  job.run_dir = run_dir;
-  job.config_yaml = config_yaml + "# generalize: trained on " + scene.dataset.root + "\n";
-  const std::string source = scene.name + " train x train pairs";
-  job.train_pairs =
-      std::make_shared<PairDataset>(scene.training.train, scene.train.frames, scene.train.frames,
-                                    s.train_images, s.samples, source);
-  if (!scene.training.validation.pairs.empty()) {
-    PairDatasetOptions samples = s.samples;
-    samples.swap_probability = 0.0;
-    job.validation_pairs =
-        std::make_shared<PairDataset>(scene.training.validation, scene.train.frames,
-                                      scene.train.frames, s.eval_images, samples, source);
-  }
+  const TrainJob job =
+      make_train_job(s, scene.training, scene.train.frames, run_dir,
+                     config_yaml + "# generalize: trained on " + scene.dataset.root + "\n",
+                     scene.name + " train x train pairs");
   spdlog::info("training on '{}': {} training pairs, {} validation pairs, {} epochs", scene.name,
                scene.training.train.pairs.size(), scene.training.validation.pairs.size(),
                s.train.epochs);
@@ -169,12 +120,13 @@ int run_generalize(const GeneralizeFlags& flags) {
   GeneralizeOptions options = read_generalize_options(config);
   EvalRunOptions eval = read_eval_run_options(config);
   if (flags.no_plots) eval.plots = false;
-  const SceneTrainSettings settings = read_scene_train_settings(config);
-  read_reloc_run_options(config, DatasetFormat::kSevenScenes);  // a shared config's reloc section
-  if (config.has("distributed.timeout_s")) {  // rpr train's key, accepted in a shared config
-    double timeout = 0.0;
-    config.read("distributed.timeout_s", &timeout);
+  // rpr train's settings, the dataset aside (the scenes replace it).
+  const TrainConfig settings = read_train_settings(config, DatasetFormat::kSevenScenes);
+  if (!settings.pairs_file.empty()) {
+    throw ConfigError(
+        "train.pairs: rpr generalize mines each scene's own training pairs; remove the key");
   }
+  read_reloc_run_options(config, DatasetFormat::kSevenScenes);  // a shared config's reloc section
 
   // The scenes: the dataset section, generalize.scenes, then the synthetic ones.
   std::vector<DatasetOptions> datasets;
@@ -332,7 +284,7 @@ int run_generalize(const GeneralizeFlags& flags) {
                    s.test_pairs.pairs.size());
       const RelativeEvaluation evaluation =
           evaluate_relative(models.back(), s.naive, s.test_pairs, s.train.frames, s.test.frames,
-                            settings.eval_images, eval.eval, progress_callbacks(progress));
+                            settings.validation_images, eval.eval, progress_callbacks(progress));
       cell.sweep = evaluation.sweep;
       const std::string cell_dir =
           join_path(join_path(flags.out_dir, "cells"), rows[r] + "_on_" + s.name);
@@ -376,7 +328,7 @@ int run_generalize(const GeneralizeFlags& flags) {
     for (size_t i : even_sample(with_images.size(), result.similarity_samples))
       sample.push_back(with_images[i]);
     descriptors.push_back(
-        compute_descriptors(models.front(), sample, settings.eval_images, eval.eval.inference));
+        compute_descriptors(models.front(), sample, settings.validation_images, eval.eval.inference));
   }
   result.similarity.assign(scenes.size(), std::vector<SimilarityStats>(scenes.size()));
   for (size_t a = 0; a < scenes.size(); ++a) {

@@ -169,24 +169,9 @@ int run_train(const TrainFlags& flags) {
                                       "train.max_pairs)")
                             : std::string());
 
-  TrainJob job;
-  job.model = setup.model;
-  job.loss = setup.loss;
-  job.train = setup.train;
-  job.loader = setup.loader;
-  job.validation_every_epochs = setup.validation.every_epochs;
-  job.run_dir = run_dir;
-  job.config_yaml = config.resolved_yaml();
+  TrainJob job = make_train_job(setup, split, frames.frames, run_dir, config.resolved_yaml(),
+                                pair_source);
   job.distributed = distributed;
-  job.train_pairs = std::make_shared<PairDataset>(split.train, frames.frames, frames.frames,
-                                                  setup.train_images, setup.samples, pair_source);
-  if (!split.validation.pairs.empty()) {
-    PairDatasetOptions samples = setup.samples;
-    samples.swap_probability = 0.0;
-    job.validation_pairs = std::make_shared<PairDataset>(split.validation, frames.frames,
-                                                         frames.frames, setup.validation_images,
-                                                         samples, pair_source + " (validation)");
-  }
   spdlog::info(
       "training ResNet-{} (width {}, {} stem) at {}x{} on {} thread(s){}, batch {} x {} "
       "process(es), {} epochs",

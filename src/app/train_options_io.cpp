@@ -111,11 +111,18 @@ PairSelectionOptions read_pair_selection_options(Config& config) {
 }
 
 TrainConfig read_train_config(Config& config) {
+  const DatasetOptions dataset = read_dataset_options(config);
+  TrainConfig out = read_train_settings(config, dataset.format);
+  out.dataset = dataset;
+  return out;
+}
+
+TrainConfig read_train_settings(Config& config, DatasetFormat format) {
   TrainConfig out;
-  out.dataset = read_dataset_options(config);
+  out.dataset.format = format;
   const bool explicit_min = config.has("pairs.min_score");
   const bool explicit_max = config.has("pairs.max_score");
-  out.mining = read_pair_mining_options(config, out.dataset.format);
+  out.mining = read_pair_mining_options(config, format);
   config.read("train.pairs", &out.pairs_file);
   out.selection = read_pair_selection_options(config);
   if (!explicit_min) out.mining.min_score = out.selection.min_overlap;
@@ -135,6 +142,29 @@ TrainConfig read_train_config(Config& config) {
         str_cat("distributed.timeout_s must be > 0 (got ", out.distributed_timeout_s, ")"));
   }
   return out;
+}
+
+TrainJob make_train_job(const TrainConfig& setup, const TrainValidationPairs& split,
+                        const std::vector<Frame>& frames, const std::string& run_dir,
+                        const std::string& config_yaml, const std::string& pair_source) {
+  TrainJob job;
+  job.model = setup.model;
+  job.loss = setup.loss;
+  job.train = setup.train;
+  job.loader = setup.loader;
+  job.validation_every_epochs = setup.validation.every_epochs;
+  job.run_dir = run_dir;
+  job.config_yaml = config_yaml;
+  job.train_pairs = std::make_shared<PairDataset>(split.train, frames, frames, setup.train_images,
+                                                  setup.samples, pair_source);
+  if (!split.validation.pairs.empty()) {
+    PairDatasetOptions samples = setup.samples;
+    samples.swap_probability = 0.0;
+    job.validation_pairs =
+        std::make_shared<PairDataset>(split.validation, frames, frames, setup.validation_images,
+                                      samples, pair_source + " (validation)");
+  }
+  return job;
 }
 
 }  // namespace rpr

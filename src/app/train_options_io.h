@@ -11,7 +11,9 @@
 #include "data/pair_mining.h"
 #include "model/loss.h"
 #include "model/model.h"
+#include "train/train_data.h"
 #include "train/train_options.h"
+#include "train/trainer.h"
 
 namespace rpr {
 
@@ -53,5 +55,16 @@ struct TrainConfig {
   double distributed_timeout_s = 300.0;     // distributed.timeout_s: collective timeout, > 0
 };
 TrainConfig read_train_config(Config& config);
+// Everything read_train_config reads except the dataset section (left at its defaults with
+// `format`, which picks the overlap defaults): for commands whose scenes come from elsewhere.
+TrainConfig read_train_settings(Config& config, DatasetFormat format);
+
+// The trainer's job for `setup` on the divided pairs of the train split `frames`: model, loss,
+// optimiser and loader settings, the training pairs with the training transform, the validation
+// pairs (if any) with the evaluation transform and no pair swap. `pair_source` names the pairs
+// in messages. The caller sets the distributed options.
+TrainJob make_train_job(const TrainConfig& setup, const TrainValidationPairs& split,
+                        const std::vector<Frame>& frames, const std::string& run_dir,
+                        const std::string& config_yaml, const std::string& pair_source);
 
 }  // namespace rpr

@@ -178,8 +178,11 @@ TEST_F(EvalCommandTest, MissingImagesAreListedAndSkippedOnlyWhenAllowed) {
 TEST_F(EvalCommandTest, GeneralizeWithGivenCheckpointsMakesSceneBySceneTables) {
   const std::string out = fixture->dir.file("generalize");
   const std::string config = fixture->dir.file("generalize.yaml");
+  // rpr train's resolved config.yaml holds every train key, train.pairs: "" among them.
+  std::string text = config_text(fixture->scene, 8);
+  text.replace(text.find("train:\n"), 7, "train:\n  pairs: \"\"\n  epochs: 3\n");
   test::write_file(config,
-                   config_text(fixture->scene, 8) +
+                   text +
                        "synth: {width: 64, height: 48, sequences: 3, frames_per_sequence: "
                        "16, test_sequences: [2], furniture: 5, small_objects: 4, posters: 4}\n"
                        "generalize:\n  synth_seeds: [7]\n  train: false\n"
@@ -204,6 +207,14 @@ TEST_F(EvalCommandTest, GeneralizeWithGivenCheckpointsMakesSceneBySceneTables) {
   EXPECT_EQ(result.code, 2);
   const std::string& err = result.err;
   EXPECT_NE(err.find("generalize.checkpoints.nowhere"), std::string::npos) << err;
+  // A training pair file cannot serve every scene.
+  text = config_text(fixture->scene, 8);
+  text.replace(text.find("train:\n"), 7, "train:\n  pairs: mine.npy\n");
+  test::write_file(config, text + "generalize:\n  synthetic_scenes: 0\n");
+  const test::CommandResult pairs =
+      run_full(generalize_main, {"generalize", "--quiet", "--config", config, "--out", out});
+  EXPECT_EQ(pairs.code, 2);
+  EXPECT_NE(pairs.err.find("train.pairs"), std::string::npos) << pairs.err;
 }
 
 TEST(EvalConfig, KeysReachTheOptions) {
