@@ -634,6 +634,11 @@ TrainSummary Trainer::run() {
           (control_.stop_requested != nullptr && control_.stop_requested->load());
       step_once(*batch, want_stop, &stopped);
       state_.epoch_seconds = epoch_seconds_before + seconds_since(epoch_start);
+      char note[96];
+      std::snprintf(note, sizeof note, "step %lld/%lld, loss %.4f",
+                    static_cast<long long>(state_.step), static_cast<long long>(total_steps_),
+                    state_.epoch_steps > 0 ? state_.epoch_loss / state_.epoch_steps : 0.0);
+      progress.set_note(note);
       progress.add(1);
       if (job_.train.checkpoint_every_steps > 0 &&
           state_.step % job_.train.checkpoint_every_steps == 0 && !stopped) {

@@ -58,6 +58,12 @@ void Progress::finish() {
   draw(true);
 }
 
+void Progress::set_note(std::string note) {
+  if (!enabled_) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  note_ = std::move(note);
+}
+
 void Progress::draw(bool final_line) {
   const uint64_t done = std::min(done_.load(), total_ > 0 ? total_ : done_.load());
   const double elapsed =
@@ -72,13 +78,15 @@ void Progress::draw(bool final_line) {
     const int filled = static_cast<int>(fraction * kWidth);
     std::string bar(filled, '#');
     bar.resize(kWidth, '.');
-    std::fprintf(out_, "\r%s [%s] %3d%% (%llu/%llu) %s\x1b[K%s", label_.c_str(), bar.c_str(),
+    std::fprintf(out_, "\r%s [%s] %3d%% (%llu/%llu)%s%s %s\x1b[K%s", label_.c_str(), bar.c_str(),
                  static_cast<int>(100 * fraction), static_cast<unsigned long long>(done),
-                 static_cast<unsigned long long>(total_), tail.c_str(), final_line ? "\n" : "");
+                 static_cast<unsigned long long>(total_), note_.empty() ? "" : ", ",
+                 note_.c_str(), tail.c_str(), final_line ? "\n" : "");
   } else {
-    std::fprintf(out_, "%s: %d%% (%llu/%llu), %s\n", label_.c_str(),
+    std::fprintf(out_, "%s: %d%% (%llu/%llu), %s%s%s\n", label_.c_str(),
                  static_cast<int>(100 * fraction), static_cast<unsigned long long>(done),
-                 static_cast<unsigned long long>(total_), tail.c_str());
+                 static_cast<unsigned long long>(total_), note_.c_str(),
+                 note_.empty() ? "" : ", ", tail.c_str());
   }
   std::fflush(out_);
 }

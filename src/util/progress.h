@@ -24,6 +24,8 @@ class Progress {
   void add(uint64_t done = 1);
   // Draws the final state once (idempotent).
   void finish();
+  // Text shown after the counts from the next redraw on (e.g. "step 120/2400, loss 0.4618").
+  void set_note(std::string note);
 
   uint64_t done() const { return done_.load(); }
 
@@ -34,6 +36,7 @@ class Progress {
   void draw(bool final_line);
 
   std::string label_;
+  std::string note_;  // guarded by mutex_
   uint64_t total_;
   bool enabled_;
   std::FILE* out_;

@@ -68,11 +68,15 @@ TEST(Progress, PlainLinesWhenNotATerminal) {
   std::FILE* out = std::fopen(dir.file("log.txt").c_str(), "w");
   {
     Progress progress("work", 100, true, out);
-    for (int i = 0; i < 100; ++i) progress.add();
+    for (int i = 0; i < 100; ++i) {
+      if (i == 45) progress.set_note("loss 0.25");
+      progress.add();
+    }
   }
   std::fclose(out);
   const std::string log = read_all(dir.file("log.txt"));
-  EXPECT_NE(log.find("work: 50% (50/100)"), std::string::npos) << log;
+  EXPECT_NE(log.find("work: 40% (40/100), 0"), std::string::npos) << log;  // no note yet
+  EXPECT_NE(log.find("work: 50% (50/100), loss 0.25, "), std::string::npos) << log;
   EXPECT_NE(log.find("done in"), std::string::npos) << log;
   EXPECT_EQ(log.find('\r'), std::string::npos);
   EXPECT_EQ(Progress::format_duration(125), "2m05s");
