@@ -6,7 +6,7 @@
 #   test images -> cross-scene generalization on two more synthetic rooms -> report.
 # usage: scripts/main_job.sh [OUT_DIR]   (default runs/main; a rerun replaces what it made there)
 #   RPR_BUILD_DIR=DIR: use the rpr already built in DIR instead of building build/ (developers)
-# About 11 minutes on 2 free cores after the build (the build itself is longer on a clean machine).
+# About 10 minutes on 2 free cores after the build (the build itself is longer on a clean machine).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh

@@ -40,7 +40,7 @@ std::string plot_overlap_histogram(const std::vector<PairStats>& stats, const st
   const std::string png = stem + ".png";
   write_text_atomic(join_path(dir, dat), data.str());
   std::ostringstream script;
-  script << "set terminal pngcairo size 1000,600 font 'sans,11'\n"
+  script << "set terminal pngcairo noenhanced size 1000,600 font 'sans,11'\n"
          << "set output " << gnuplot_quote(png) << "\n"
          << "set title 'Pairs per overlap bin'\n"
          << "set xlabel 'overlap score'\nset ylabel 'pairs'\n"
@@ -77,7 +77,7 @@ std::string plot_score_scatter(const PairComparison& c, const std::string& dir,
         << (step > 1 ? ", every " + std::to_string(step) + "th shown" : std::string())
         << ": Pearson r = " << number(c.pearson) << ", Spearman rho = " << number(c.spearman);
   std::ostringstream script;
-  script << "set terminal pngcairo size 800,800 font 'sans,11'\n"
+  script << "set terminal pngcairo noenhanced size 800,800 font 'sans,11'\n"
          << "set output " << gnuplot_quote(png) << "\n"
          << "set title " << gnuplot_quote(title.str()) << "\n"
          << "set xlabel " << gnuplot_quote(c.label_a + " overlap") << "\n"
