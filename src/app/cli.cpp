@@ -44,4 +44,13 @@ int run_guarded(const std::function<int()>& body) {
   }
 }
 
+int parse_and_run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  return run_guarded(body);
+}
+
 }  // namespace rpr

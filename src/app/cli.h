@@ -30,6 +30,10 @@ void setup_logging(const CommonFlags& flags);
 // one "error: ..." line on stderr.
 int run_guarded(const std::function<int()>& body);
 
+// Parses the command line (--help and usage errors exit through CLI11 with its message and
+// code), then runs body() under run_guarded.
+int parse_and_run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
 // Exit codes.
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitInputError = 1;

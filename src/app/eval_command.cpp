@@ -173,12 +173,7 @@ int eval_main(int argc, char** argv) {
                  "Test x train pair file (config eval.pairs; default: mine)");
   app.add_option("-o,--out", flags.out_dir, "Output directory")->capture_default_str();
   app.add_flag("--no-plots", flags.no_plots, "Skip the figures (config report.plots)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  return run_guarded([&] { return run_eval(flags); });
+  return parse_and_run(app, argc, argv, [&] { return run_eval(flags); });
 }
 
 }  // namespace rpr

@@ -357,12 +357,7 @@ int generalize_main(int argc, char** argv) {
   add_common_flags(app, &flags.common);
   app.add_option("-o,--out", flags.out_dir, "Output directory")->capture_default_str();
   app.add_flag("--no-plots", flags.no_plots, "Skip the figures (config report.plots)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  return run_guarded([&] { return run_generalize(flags); });
+  return parse_and_run(app, argc, argv, [&] { return run_generalize(flags); });
 }
 
 }  // namespace rpr

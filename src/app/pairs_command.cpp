@@ -287,12 +287,7 @@ int pairs_main(int argc, char** argv) {
   csv_cmd->add_option("--max-rows", csv.max_rows, "Refuse larger files")->capture_default_str();
 
   app.require_subcommand(0, 1);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  return run_guarded([&] {
+  return parse_and_run(app, argc, argv, [&] {
     if (stats_cmd->parsed()) return run_stats(stats);
     if (compare_cmd->parsed()) return run_compare(compare);
     if (filter_cmd->parsed()) return run_filter(filter);

@@ -122,12 +122,7 @@ int reloc_main(int argc, char** argv) {
   app.add_option("--fusion", flags.fusion, "top1 | median | trimmed_mean (config reloc.fusion)");
   app.add_option("-o,--out", flags.out_dir, "Output directory")->capture_default_str();
   app.add_flag("--no-plots", flags.no_plots, "Skip the figures (config report.plots)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  return run_guarded([&] { return run_reloc(flags); });
+  return parse_and_run(app, argc, argv, [&] { return run_reloc(flags); });
 }
 
 }  // namespace rpr

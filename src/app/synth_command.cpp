@@ -101,12 +101,7 @@ int synth_main(int argc, char** argv) {
       "Write only synth.yaml and the previews (contact sheet of 16 frames, trajectory plot)");
   app.add_option("-j,--threads", flags.threads,
                  "Rendering threads (0 = all cores; config threads)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  return run_guarded([&] { return run_synth(flags); });
+  return parse_and_run(app, argc, argv, [&] { return run_synth(flags); });
 }
 
 }  // namespace rpr

@@ -233,12 +233,7 @@ int train_main(int argc, char** argv) {
   app.add_flag("--dry-run", flags.dry_run, "Only read and check the configuration");
   app.add_option("--stop-after", flags.stop_after,
                  "Stop after this many steps in total, writing a checkpoint, as if interrupted");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  return run_guarded([&] { return run_train(flags); });
+  return parse_and_run(app, argc, argv, [&] { return run_train(flags); });
 }
 
 }  // namespace rpr
