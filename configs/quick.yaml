@@ -2,9 +2,9 @@
 # light stem) at 96x72 with the image cache on, Adam 1e-3 with a cosine schedule, 8 epochs of
 # 300 steps (77k pairs); about 7 minutes on 2 free cores (~190 pairs/s). Validation: queries
 # from the last train sequence (an unseen trajectory), anchors from the others; MASE < 1 means
-# better than the naive model. Measured on the default scene (27 training paths, 2 cores,
-# 6 min 51 s): validation MASE t 0.489 / R 0.379; on the test split (rpr eval) MASE t 0.43-0.65
-# and R 0.45-0.60 at every overlap threshold 0.1 .. 0.9 (0.21 for t at 0.9).
+# better than the naive model. Measured on the default scene (27 training paths, 2 cores, OpenBLAS;
+# scripts/main_job.sh): 7.0-7.3 min, best validation MASE t 0.463 / R 0.437 (epoch 6 of 8); on
+# the test split (rpr eval) MASE t 0.18-0.67 and R 0.44-0.68 at every threshold 0.1 .. 0.9.
 #   rpr synth --config configs/synth.yaml --out runs/synth
 #   rpr train --config configs/quick.yaml --out runs/quick
 seed: 1
