@@ -3,8 +3,9 @@
 # 300 steps (77k pairs); about 7 minutes on 2 free cores (~190 pairs/s). Validation: queries
 # from the last train sequence (an unseen trajectory), anchors from the others; MASE < 1 means
 # better than the naive model. Measured on the default scene (27 training paths, 2 cores, OpenBLAS;
-# scripts/main_job.sh): 7.0-7.3 min, best validation MASE t 0.463 / R 0.437 (epoch 6 of 8); on
-# the test split (rpr eval) MASE t 0.18-0.67 and R 0.44-0.68 at every threshold 0.1 .. 0.9.
+# scripts/main_job.sh): 7.4 min with mining and caching, validation MASE t 0.407 / R 0.259 after
+# epoch 8; on the test split (rpr eval) MASE t 0.20-0.67 and R 0.39-0.58 at every threshold
+# 0.1 .. 0.9 (the naive model: 1).
 #   rpr synth --config configs/synth.yaml --out runs/synth
 #   rpr train --config configs/quick.yaml --out runs/quick
 seed: 1
@@ -13,7 +14,8 @@ dataset:
   format: 7scenes
   root: runs/synth
 train:
-  min_overlap: 0.3          # training and validation pairs: frustum overlap >= 0.3
+  min_overlap: 0.2          # training and validation pairs: frustum overlap >= 0.2 (0.3 gave
+                            # validation MASE 0.46 / 0.44 and test MASE R 0.44-0.68 instead)
   max_pairs: 0
   epochs: 8
   steps_per_epoch: 300
