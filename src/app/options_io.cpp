@@ -6,6 +6,15 @@
 
 namespace rpr {
 
+int read_threads(Config& config, int fallback) {
+  int threads = fallback;
+  config.read("threads", &threads);
+  if (threads < 0) {
+    throw ConfigError(str_cat("threads must be >= 0 (0: all cores) (got ", threads, ")"));
+  }
+  return threads;
+}
+
 DatasetOptions read_dataset_options(Config& config) {
   DatasetOptions options;
   std::string format = to_string(options.format);
@@ -193,10 +202,7 @@ SynthOptions read_synth_options(Config& config) {
   config.read("seed", &seed);
   if (seed < 0) throw ConfigError(str_cat("seed must be >= 0 (got ", seed, ")"));
   options.seed = static_cast<uint64_t>(seed);
-  config.read("threads", &options.threads);
-  if (options.threads < 0) {
-    throw ConfigError(str_cat("threads must be >= 0 (0: all cores) (got ", options.threads, ")"));
-  }
+  options.threads = read_threads(config, options.threads);
   check_section("synth", [&] { options.check(); });
   return options;
 }
@@ -234,10 +240,7 @@ InferenceOptions read_inference_options(Config& config) {
   config.read("eval.image_batch", &options.image_batch);
   config.read("eval.workers", &options.workers);
   config.read("eval.decode_batch", &options.decode_batch);
-  config.read("threads", &options.threads);
-  if (options.threads < 0) {
-    throw ConfigError(str_cat("threads must be >= 0 (0: all cores) (got ", options.threads, ")"));
-  }
+  options.threads = read_threads(config, options.threads);
   check_section("eval", [&] { options.check(); });
   return options;
 }

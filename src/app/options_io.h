@@ -18,6 +18,9 @@ namespace rpr {
 // rotation_tolerance, camera.{fx, fy, cx, cy, width, height}.
 DatasetOptions read_dataset_options(Config& config);
 
+// The top-level `threads` key (0: all cores), `fallback` when absent; negative is a ConfigError.
+int read_threads(Config& config, int fallback);
+
 // overlap.{near, far, grid_u, grid_v, grid_depth, max_rotation_deg, symmetric}; defaults are
 // OverlapOptions::outdoor() for Cambridge, OverlapOptions::indoor() otherwise.
 OverlapOptions read_overlap_options(Config& config, DatasetFormat format);

@@ -54,10 +54,7 @@ TrainOptions read_train_options(Config& config) {
   config.read("seed", &seed);
   if (seed < 0) throw ConfigError(str_cat("seed must be >= 0 (got ", seed, ")"));
   options.seed = static_cast<uint64_t>(seed);
-  config.read("threads", &options.threads);
-  if (options.threads < 0) {
-    throw ConfigError(str_cat("threads must be >= 0 (0: all cores) (got ", options.threads, ")"));
-  }
+  options.threads = read_threads(config, options.threads);
   config.read("train.epochs", &options.epochs);
   config.read("train.steps_per_epoch", &options.steps_per_epoch);
   config.read("train.lr", &options.lr);

@@ -578,20 +578,41 @@ Eigen::Matrix3f cube_face_rotation(int face) {
   return rotation;
 }
 
+// One camera's view of the tracer: the objects culled per kTile x kTile screen tile, and the
+// primary ray through a pixel's centre traced against its tile's list.
+class TiledView {
+ public:
+  TiledView(const Tracer& tracer, const TraceCamera& camera)
+      : tracer_(tracer), camera_(camera), tiles_x_((camera.width + kTile - 1) / kTile) {
+    tracer.cull(camera, &offsets_, &objects_);
+  }
+
+  // The hit of pixel (row, col)'s ray; *direction gets the ray's direction (world, unnormalised:
+  // unit depth along the optical axis).
+  Hit trace(int row, int col, Vector3f* direction) const {
+    const int tile = (row / kTile) * tiles_x_ + col / kTile;
+    *direction = camera_.rotation *
+                 Vector3f((static_cast<float>(col) + 0.5f - camera_.cx) / camera_.fx,
+                          (static_cast<float>(row) + 0.5f - camera_.cy) / camera_.fy, 1.0f);
+    return tracer_.trace(camera_.centre, *direction, objects_.data() + offsets_[tile],
+                         offsets_[tile + 1] - offsets_[tile]);
+  }
+
+ private:
+  const Tracer& tracer_;
+  const TraceCamera& camera_;
+  int tiles_x_;
+  std::vector<int> offsets_, objects_;
+};
+
 std::vector<float> trace_depth(const SynthScene& scene, const TraceCamera& camera) {
   const Tracer tracer(scene);
-  std::vector<int> offsets, objects;
-  tracer.cull(camera, &offsets, &objects);
-  const int tiles_x = (camera.width + kTile - 1) / kTile;
+  const TiledView view(tracer, camera);
   std::vector<float> depth(static_cast<size_t>(camera.width) * camera.height);
   for (int row = 0; row < camera.height; ++row) {
     for (int col = 0; col < camera.width; ++col) {
-      const int tile = (row / kTile) * tiles_x + col / kTile;
-      const Vector3f d = camera.rotation *
-                         Vector3f((static_cast<float>(col) + 0.5f - camera.cx) / camera.fx,
-                                  (static_cast<float>(row) + 0.5f - camera.cy) / camera.fy, 1.0f);
-      const Hit hit = tracer.trace(camera.centre, d, objects.data() + offsets[tile],
-                                   offsets[tile + 1] - offsets[tile]);
+      Vector3f d;
+      const Hit hit = view.trace(row, col, &d);
       depth[static_cast<size_t>(row) * camera.width + col] = hit.t;
     }
   }
@@ -625,12 +646,10 @@ SynthRender render_synth_frame(const SynthScene& scene, const Rigid3& world_from
   using namespace synth;
   const TraceCamera camera = trace_camera(scene, world_from_cam);
   const Tracer tracer(scene);
-  std::vector<int> offsets, objects;
-  tracer.cull(camera, &offsets, &objects);
+  const TiledView view(tracer, camera);
   const FrameShader shader(scene, camera, tracer, gain, noise_seed);
   const float near_mm = static_cast<float>(scene.options.near * 1000.0);
   const float far_mm = static_cast<float>(scene.options.far * 1000.0);
-  const int tiles_x = (camera.width + kTile - 1) / kTile;
 
   SynthRender out;
   out.width = camera.width;
@@ -639,12 +658,8 @@ SynthRender render_synth_frame(const SynthScene& scene, const Rigid3& world_from
   out.depth.assign(static_cast<size_t>(camera.width) * camera.height, kSynthNoDepth);
   for (int row = 0; row < camera.height; ++row) {
     for (int col = 0; col < camera.width; ++col) {
-      const int tile = (row / kTile) * tiles_x + col / kTile;
-      const Vector3f d = camera.rotation *
-                         Vector3f((static_cast<float>(col) + 0.5f - camera.cx) / camera.fx,
-                                  (static_cast<float>(row) + 0.5f - camera.cy) / camera.fy, 1.0f);
-      const Hit hit = tracer.trace(camera.centre, d, objects.data() + offsets[tile],
-                                   offsets[tile + 1] - offsets[tile]);
+      Vector3f d;
+      const Hit hit = view.trace(row, col, &d);
       const Vector3f p = camera.centre + hit.t * d;
       const SurfaceSample centre = tracer.sample(hit, p);
       const size_t pixel = static_cast<size_t>(row) * camera.width + col;

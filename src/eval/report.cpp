@@ -88,6 +88,23 @@ void write_file(const std::string& path, const std::string& text, ReportFiles* f
   files->files.push_back(path);
 }
 
+// The end of every report: the figure warnings, report.md, and missing_images.txt when frames
+// were skipped for want of an image.
+void finish_report(const std::string& dir, std::ostringstream& md,
+                   const std::vector<std::string>& missing_images, ReportFiles* files) {
+  if (!files->warnings.empty()) {
+    md << "\n## Warnings\n\n";
+    for (const std::string& w : files->warnings) md << "- " << w << "\n";
+  }
+  files->markdown = join_path(dir, "report.md");
+  write_file(files->markdown, md.str(), files);
+  if (!missing_images.empty()) {
+    std::string list;
+    for (const std::string& name : missing_images) list += name + "\n";
+    write_file(join_path(dir, "missing_images.txt"), list, files);
+  }
+}
+
 const MetricDefinition& find_metric(const std::vector<MetricDefinition>& defs,
                                     const std::string& key) {
   for (const MetricDefinition& d : defs) {
@@ -533,17 +550,7 @@ ReportFiles write_eval_report(const std::string& dir, const SweepResult& sweep,
         "t/q, model t/q, naive t/q); `python3 tools/recompute_metrics.py "
      << dir << "` recomputes the metrics from them\n"
      << "- `plots/`: the figures with their gnuplot data (.dat) and scripts (.gp)\n";
-  if (!files.warnings.empty()) {
-    md << "\n## Warnings\n\n";
-    for (const std::string& w : files.warnings) md << "- " << w << "\n";
-  }
-  files.markdown = join_path(dir, "report.md");
-  write_file(files.markdown, md.str(), &files);
-  if (!info.missing_images.empty()) {
-    std::string list;
-    for (const std::string& name : info.missing_images) list += name + "\n";
-    write_file(join_path(dir, "missing_images.txt"), list, &files);
-  }
+  finish_report(dir, md, info.missing_images, &files);
   return files;
 }
 
@@ -795,17 +802,7 @@ ReportFiles write_reloc_report(const std::string& dir, const RelocResult& result
      << "- `queries.csv`: one row per query: retrieved anchor(s), similarity, true overlap, the "
         "poses (world_from_query, t and q (w, x, y, z)) and errors of every estimate\n"
      << "- `plots/`: figures with their gnuplot data and scripts\n";
-  if (!files.warnings.empty()) {
-    md << "\n## Warnings\n\n";
-    for (const std::string& w : files.warnings) md << "- " << w << "\n";
-  }
-  files.markdown = join_path(dir, "report.md");
-  write_file(files.markdown, md.str(), &files);
-  if (!info.missing_images.empty()) {
-    std::string text;
-    for (const std::string& name : info.missing_images) text += name + "\n";
-    write_file(join_path(dir, "missing_images.txt"), text, &files);
-  }
+  finish_report(dir, md, info.missing_images, &files);
   return files;
 }
 
@@ -1081,12 +1078,7 @@ ReportFiles write_generalize_report(const std::string& dir, const GeneralizeResu
   md << "## Files\n\n- `generalize.json`, `generalize.csv`: every metric of every (train scene, "
         "evaluated scene, threshold), model and naive\n- `similarity.csv`: the similarity matrix\n"
      << "- `cells/<train>_on_<eval>/`: the full evaluation report of each cell\n";
-  if (!files.warnings.empty()) {
-    md << "\n## Warnings\n\n";
-    for (const std::string& w : files.warnings) md << "- " << w << "\n";
-  }
-  files.markdown = join_path(dir, "report.md");
-  write_file(files.markdown, md.str(), &files);
+  finish_report(dir, md, {}, &files);
   return files;
 }
 
