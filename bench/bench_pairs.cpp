@@ -21,8 +21,9 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) scenes.push_back(argv[i]);
   if (scenes.empty()) scenes = {"chess", "redkitchen"};
   const int all = static_cast<int>(std::thread::hardware_concurrency());
-  std::printf("| scene | frames | ordered pairs | threads | seconds | pairs/s (all ordered) | "
-              "culled | grid-tested pairs | point tests/s | kept (score > 0) |\n");
+  std::printf(
+      "| scene | frames | ordered pairs | threads | seconds | pairs/s (all ordered) | "
+      "culled | grid-tested pairs | point tests/s | kept (score > 0) |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::string& scene : scenes) {
     rpr::DatasetOptions dataset;

@@ -70,8 +70,8 @@ double compute_rate(const Preset& p, int warmup, int steps) {
   torch::optim::Adam adam(params, torch::optim::AdamOptions(1e-4));
   model.siamese->train();
   rpr::to_channels_last(*model.siamese);  // as the trainer does (train.channels_last)
-  const torch::Tensor pairs = rpr::pairs_channels_last(
-      torch::randn({p.batch, 2, 3, p.image_height, p.image_width}));
+  const torch::Tensor pairs =
+      rpr::pairs_channels_last(torch::randn({p.batch, 2, 3, p.image_height, p.image_width}));
   const torch::Tensor t = torch::randn({p.batch, 3});
   const torch::Tensor q = torch::nn::functional::normalize(
       torch::randn({p.batch, 4}), torch::nn::functional::NormalizeFuncOptions().dim(1));

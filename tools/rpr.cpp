@@ -16,7 +16,8 @@ struct Command {
 
 const std::vector<Command>& commands() {
   static const std::vector<Command> table = {
-      {"synth", rpr::synth_main, "render a synthetic indoor scene in the 7-Scenes (or Cambridge) layout"},
+      {"synth", rpr::synth_main,
+       "render a synthetic indoor scene in the 7-Scenes (or Cambridge) layout"},
 #ifdef RPR_WITH_TRAIN
       {"train", rpr::train_main, "train the Siamese relative pose regressor from a YAML config"},
 #endif
@@ -27,7 +28,8 @@ const std::vector<Command>& commands() {
       {"generalize", rpr::generalize_main, "train on one scene, evaluate on every scene"},
 #endif
       {"pairs", rpr::pairs_main,
-       "mine pairs by frustum or depth overlap; 'pairs stats|compare|filter|csv' inspect pair files"},
+       "mine pairs by frustum or depth overlap; 'pairs stats|compare|filter|csv' inspect pair "
+       "files"},
   };
   return table;
 }

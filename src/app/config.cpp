@@ -217,26 +217,26 @@ void Config::record(const std::string& key, const std::string& value) {
 void Config::check_unused() const {
   std::vector<std::string> unknown;
   // Walks the tree; a leaf (or a whole sub-map) no read consumed is unknown.
-  std::function<void(const YAML::Node&, const std::string&)> walk =
-      [&](const YAML::Node& node, const std::string& prefix) {
-        if (!prefix.empty() && impl_->used.count(prefix)) return;
-        if (node.IsMap()) {
-          bool any_used_below = prefix.empty();
-          for (const std::string& used : impl_->used) {
-            if (used.compare(0, prefix.size() + 1, prefix + ".") == 0) any_used_below = true;
-          }
-          if (!any_used_below) {
-            unknown.push_back(prefix);
-            return;
-          }
-          for (const auto& item : node) {
-            const std::string key = item.first.as<std::string>();
-            walk(item.second, prefix.empty() ? key : prefix + "." + key);
-          }
-          return;
-        }
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& node,
+                                                                        const std::string& prefix) {
+    if (!prefix.empty() && impl_->used.count(prefix)) return;
+    if (node.IsMap()) {
+      bool any_used_below = prefix.empty();
+      for (const std::string& used : impl_->used) {
+        if (used.compare(0, prefix.size() + 1, prefix + ".") == 0) any_used_below = true;
+      }
+      if (!any_used_below) {
         unknown.push_back(prefix);
-      };
+        return;
+      }
+      for (const auto& item : node) {
+        const std::string key = item.first.as<std::string>();
+        walk(item.second, prefix.empty() ? key : prefix + "." + key);
+      }
+      return;
+    }
+    unknown.push_back(prefix);
+  };
   walk(impl_->root, "");
   if (!unknown.empty()) {
     std::string list;
@@ -254,19 +254,19 @@ std::string Config::resolved_yaml() const {
 
 std::vector<std::pair<std::string, std::string>> Config::resolved_values() const {
   std::vector<std::pair<std::string, std::string>> values;
-  std::function<void(const YAML::Node&, const std::string&)> walk =
-      [&](const YAML::Node& node, const std::string& prefix) {
-        if (node.IsMap()) {
-          for (const auto& item : node) {
-            const std::string key = item.first.as<std::string>();
-            walk(item.second, prefix.empty() ? key : prefix + "." + key);
-          }
-          return;
-        }
-        YAML::Emitter out;
-        out << YAML::Flow << node;
-        values.emplace_back(prefix, out.c_str());
-      };
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& node,
+                                                                        const std::string& prefix) {
+    if (node.IsMap()) {
+      for (const auto& item : node) {
+        const std::string key = item.first.as<std::string>();
+        walk(item.second, prefix.empty() ? key : prefix + "." + key);
+      }
+      return;
+    }
+    YAML::Emitter out;
+    out << YAML::Flow << node;
+    values.emplace_back(prefix, out.c_str());
+  };
   walk(impl_->resolved, "");
   std::sort(values.begin(), values.end());
   return values;

@@ -90,9 +90,8 @@ void make_synthetic_scene(const SynthOptions& base, int seed, const std::string&
   bar.finish();
 }
 
-std::string train_scene_model(const TrainConfig& s, const Scene& scene,
-                              const std::string& run_dir, const std::string& config_yaml,
-                              bool progress) {
+std::string train_scene_model(const TrainConfig& s, const Scene& scene, const std::string& run_dir,
+                              const std::string& config_yaml, bool progress) {
   const std::string last = join_path(run_dir, kLastCheckpointFile);
   const std::string best = join_path(run_dir, kBestCheckpointFile);
   if (is_file(last)) {
@@ -327,8 +326,8 @@ int run_generalize(const GeneralizeFlags& flags) {
     std::vector<Frame> sample;
     for (size_t i : even_sample(with_images.size(), result.similarity_samples))
       sample.push_back(with_images[i]);
-    descriptors.push_back(
-        compute_descriptors(models.front(), sample, settings.validation_images, eval.eval.inference));
+    descriptors.push_back(compute_descriptors(models.front(), sample, settings.validation_images,
+                                              eval.eval.inference));
   }
   result.similarity.assign(scenes.size(), std::vector<SimilarityStats>(scenes.size()));
   for (size_t a = 0; a < scenes.size(); ++a) {

@@ -57,8 +57,8 @@ int run_mine(const MineFlags& flags) {
   if (flags.threads >= 0) mining.threads = flags.threads;
   for (const std::string* split : {&anchor_split, &query_split}) {
     if (*split != "train" && *split != "test") {
-      throw ConfigError(str_cat("pairs.anchor_split / pairs.query_split must be train or test (got '",
-                                *split, "')"));
+      throw ConfigError(str_cat(
+          "pairs.anchor_split / pairs.query_split must be train or test (got '", *split, "')"));
     }
   }
   config.check_unused();
@@ -76,10 +76,10 @@ int run_mine(const MineFlags& flags) {
                to_string(dataset.format), anchors.frames.size(), anchor_split,
                query_frames.frames.size(), query_split);
   if (mining.method == OverlapMethod::kDepth) {
-    spdlog::info("overlap.method depth: loading the depth maps at 1/{} resolution; pairs are "
-                 "culled by the frustum tests (far {} m, rotation limit {} deg) first",
-                 mining.depth.downsample, mining.overlap.frustum.far,
-                 mining.overlap.max_rotation_deg);
+    spdlog::info(
+        "overlap.method depth: loading the depth maps at 1/{} resolution; pairs are "
+        "culled by the frustum tests (far {} m, rotation limit {} deg) first",
+        mining.depth.downsample, mining.overlap.frustum.far, mining.overlap.max_rotation_deg);
   }
 
   PairMiningStats stats;
@@ -88,9 +88,11 @@ int run_mine(const MineFlags& flags) {
       mine_pairs(anchors.frames, query_frames.frames, same_split, mining, &stats,
                  [&](uint64_t rows) { progress.add(rows); });
   progress.finish();
-  spdlog::info("{} candidate pairs, {:.1f}% culled, {} scored, {} kept (score > 0) in {:.2f} s on {} threads",
-               stats.candidate_pairs, 100.0 * stats.culled_fraction(), stats.scored_pairs,
-               stats.kept_pairs, stats.seconds, stats.threads);
+  spdlog::info(
+      "{} candidate pairs, {:.1f}% culled, {} scored, {} kept (score > 0) in {:.2f} s on {} "
+      "threads",
+      stats.candidate_pairs, 100.0 * stats.culled_fraction(), stats.scored_pairs, stats.kept_pairs,
+      stats.seconds, stats.threads);
 
   PairSet set = make_pair_set(dataset, anchors, query_frames, mining, std::move(pairs), stats);
   if (set.pairs.empty()) {
@@ -101,12 +103,12 @@ int run_mine(const MineFlags& flags) {
     }
     throw InputError(str_cat("no pairs with score in [", mining.min_score, ", ", mining.max_score,
                              "] (pairs.min_score / pairs.max_score): the ", stats.nonzero_pairs,
-                             " overlapping pairs of scene '", set.info.scene,
-                             "' have scores in [", stats.lowest_score, ", ", stats.highest_score,
-                             "]"));
+                             " overlapping pairs of scene '", set.info.scene, "' have scores in [",
+                             stats.lowest_score, ", ", stats.highest_score, "]"));
   }
   ensure_directory(flags.out_dir);
-  const std::string npy = join_path(flags.out_dir, str_cat("pairs_", anchor_split, "_", query_split, ".npy"));
+  const std::string npy =
+      join_path(flags.out_dir, str_cat("pairs_", anchor_split, "_", query_split, ".npy"));
   write_pair_set(npy, set);
   write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
   if (flags.csv) write_pairs_csv(npy.substr(0, npy.size() - 4) + ".csv", set);
@@ -158,8 +160,7 @@ int run_stats(const StatsFlags& flags) {
     std::printf("\nstatistics written to %s (pair_bins.{csv,md}, subspace_diameter.{csv,md})\n",
                 flags.out_dir.c_str());
     if (flags.plot) {
-      std::printf("overlap histogram: %s\n",
-                  plot_overlap_histogram(stats, flags.out_dir).c_str());
+      std::printf("overlap histogram: %s\n", plot_overlap_histogram(stats, flags.out_dir).c_str());
     }
   }
   return kExitOk;
@@ -239,9 +240,10 @@ int run_csv(const CsvFlags& flags) {
 }  // namespace
 
 int pairs_main(int argc, char** argv) {
-  CLI::App app("Mine image pairs by frustum overlap (poses) or depth reprojection, and inspect "
-               "pair files. Without a subcommand: mine.",
-               "rpr pairs");
+  CLI::App app(
+      "Mine image pairs by frustum overlap (poses) or depth reprojection, and inspect "
+      "pair files. Without a subcommand: mine.",
+      "rpr pairs");
   MineFlags mine;
   add_common_flags(app, &mine.common);
   app.add_option("-o,--out", mine.out_dir, "Output directory")->capture_default_str();
@@ -251,17 +253,21 @@ int pairs_main(int argc, char** argv) {
   app.add_flag("--csv", mine.csv, "Also write the pairs as CSV");
 
   StatsFlags stats;
-  CLI::App* stats_cmd = app.add_subcommand("stats", "Pair counts per overlap bin and subspace "
-                                                    "diameter per threshold, one row per file");
-  stats_cmd->add_option("files", stats.files, "Pair files (.npy)")->required()->check(CLI::ExistingFile);
+  CLI::App* stats_cmd = app.add_subcommand("stats",
+                                           "Pair counts per overlap bin and subspace "
+                                           "diameter per threshold, one row per file");
+  stats_cmd->add_option("files", stats.files, "Pair files (.npy)")
+      ->required()
+      ->check(CLI::ExistingFile);
   stats_cmd->add_option("-o,--out", stats.out_dir, "Write CSV and Markdown tables here");
   stats_cmd->add_option("--thresholds", stats.thresholds, "Overlap thresholds")->delimiter(',');
   stats_cmd->add_flag("--plot", stats.plot, "Also draw overlap_histogram.png into --out (gnuplot)");
 
   CompareFlags compare;
   CLI::App* compare_cmd = app.add_subcommand(
-      "compare", "Relate the scores of two pair files of the same frames (e.g. frustum vs depth "
-                 "overlap): correlations, mean score per bin, scatter plot");
+      "compare",
+      "Relate the scores of two pair files of the same frames (e.g. frustum vs depth "
+      "overlap): correlations, mean score per bin, scatter plot");
   compare_cmd->add_option("a", compare.a, "Pair file A (.npy)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -169,8 +169,8 @@ int run_train(const TrainFlags& flags) {
                                       "train.max_pairs)")
                             : std::string());
 
-  TrainJob job = make_train_job(setup, split, frames.frames, run_dir, config.resolved_yaml(),
-                                pair_source);
+  TrainJob job =
+      make_train_job(setup, split, frames.frames, run_dir, config.resolved_yaml(), pair_source);
   job.distributed = distributed;
   spdlog::info(
       "training ResNet-{} (width {}, {} stem) at {}x{} on {} thread(s){}, batch {} x {} "

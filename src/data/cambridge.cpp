@@ -34,8 +34,8 @@ SplitFrames read_cambridge_split(const DatasetOptions& options, const std::strin
     if (fields.empty()) continue;
     const std::string where = file_line(path, static_cast<long>(i + 1));
     if (fields.size() != 8) {
-      throw InputError(str_cat(where, ": expected 8 columns 'image X Y Z W P Q R', found ",
-                               fields.size()));
+      throw InputError(
+          str_cat(where, ": expected 8 columns 'image X Y Z W P Q R', found ", fields.size()));
     }
     double v[7];
     for (int k = 0; k < 7; ++k) {
@@ -46,17 +46,16 @@ SplitFrames read_cambridge_split(const DatasetOptions& options, const std::strin
     }
     const Eigen::Vector3d centre(v[0], v[1], v[2]);
     if (centre.cwiseAbs().maxCoeff() > options.max_abs_translation) {
-      result.warnings.push_back(str_cat(where, ": dropped ", fields[0],
-                                        ": absurd camera position (", v[0], ", ", v[1], ", ", v[2],
-                                        "), beyond max_abs_translation ",
-                                        options.max_abs_translation));
+      result.warnings.push_back(
+          str_cat(where, ": dropped ", fields[0], ": absurd camera position (", v[0], ", ", v[1],
+                  ", ", v[2], "), beyond max_abs_translation ", options.max_abs_translation));
       continue;
     }
     const double norm = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
     if (!(norm > 1e-9)) throw InputError(str_cat(where, ": quaternion is zero"));
     if (std::abs(norm - 1.0) > kUnitTolerance) {
-      result.warnings.push_back(str_cat(where, ": quaternion of ", fields[0], " has norm ", norm,
-                                        "; normalised"));
+      result.warnings.push_back(
+          str_cat(where, ": quaternion of ", fields[0], " has norm ", norm, "; normalised"));
     }
     // world-to-camera rotation R; camera-to-world = (R^T, centre).
     const Rigid3 cam_from_world_rotation = Rigid3::from_wxyz(v[3], v[4], v[5], v[6], {0, 0, 0});
@@ -76,16 +75,16 @@ SplitFrames read_cambridge_split(const DatasetOptions& options, const std::strin
     result.frames.push_back(std::move(frame));
   }
   if (present_images == 0 && !result.frames.empty()) {
-    result.warnings.push_back(str_cat(path, ": no image files found under ", options.root,
-                                      " (poses only)"));
+    result.warnings.push_back(
+        str_cat(path, ": no image files found under ", options.root, " (poses only)"));
   } else if (!missing_images.empty()) {
     std::string listed;
     for (size_t k = 0; k < std::min(kMaxListedMissing, missing_images.size()); ++k) {
       listed += (k ? "; " : "") + missing_images[k];
     }
-    result.warnings.push_back(str_cat(path, ": ", missing_images.size(),
-                                      " image files named in the list are missing on disk: ",
-                                      listed, missing_images.size() > kMaxListedMissing ? "; ..." : ""));
+    result.warnings.push_back(str_cat(
+        path, ": ", missing_images.size(), " image files named in the list are missing on disk: ",
+        listed, missing_images.size() > kMaxListedMissing ? "; ..." : ""));
   }
   return result;
 }

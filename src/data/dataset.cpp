@@ -22,9 +22,12 @@ DatasetFormat parse_dataset_format(const std::string& text) {
 
 std::string to_string(DatasetFormat format) {
   switch (format) {
-    case DatasetFormat::kSevenScenes: return "7scenes";
-    case DatasetFormat::kCambridge: return "cambridge";
-    case DatasetFormat::kPoseList: return "pose_list";
+    case DatasetFormat::kSevenScenes:
+      return "7scenes";
+    case DatasetFormat::kCambridge:
+      return "cambridge";
+    case DatasetFormat::kPoseList:
+      return "pose_list";
   }
   return "?";
 }
@@ -33,9 +36,12 @@ std::string DatasetOptions::split_file(const std::string& split) const {
   const std::string& configured = split == "train" ? train_file : test_file;
   if (!configured.empty()) return configured;
   switch (format) {
-    case DatasetFormat::kSevenScenes: return split == "train" ? "TrainSplit.txt" : "TestSplit.txt";
-    case DatasetFormat::kCambridge: return "dataset_" + split + ".txt";
-    case DatasetFormat::kPoseList: return "";
+    case DatasetFormat::kSevenScenes:
+      return split == "train" ? "TrainSplit.txt" : "TestSplit.txt";
+    case DatasetFormat::kCambridge:
+      return "dataset_" + split + ".txt";
+    case DatasetFormat::kPoseList:
+      return "";
   }
   return "";
 }
@@ -79,8 +85,8 @@ Camera read_intrinsics_file(const std::string& path) {
     const auto fields = split_whitespace(line);
     const std::string where = file_line(path, static_cast<long>(i + 1));
     if (fields.size() != 6) {
-      throw InputError(str_cat(where, ": expected 6 values 'fx fy cx cy width height', found ",
-                               fields.size()));
+      throw InputError(
+          str_cat(where, ": expected 6 values 'fx fy cx cy width height', found ", fields.size()));
     }
     double v[6];
     for (int k = 0; k < 6; ++k) v[k] = parse_double_or_throw(fields[k], where, "value");
@@ -102,9 +108,15 @@ SplitFrames read_split(const DatasetOptions& options, const std::string& split) 
   }
   SplitFrames frames;
   switch (options.format) {
-    case DatasetFormat::kSevenScenes: frames = read_seven_scenes_split(options, split); break;
-    case DatasetFormat::kCambridge: frames = read_cambridge_split(options, split); break;
-    case DatasetFormat::kPoseList: frames = read_pose_list_split(options, split); break;
+    case DatasetFormat::kSevenScenes:
+      frames = read_seven_scenes_split(options, split);
+      break;
+    case DatasetFormat::kCambridge:
+      frames = read_cambridge_split(options, split);
+      break;
+    case DatasetFormat::kPoseList:
+      frames = read_pose_list_split(options, split);
+      break;
   }
   if (frames.frames.empty()) {
     throw InputError(str_cat(frames.source, ": split '", split, "' has no frames"));

@@ -19,7 +19,7 @@ DatasetFormat parse_dataset_format(const std::string& text);
 std::string to_string(DatasetFormat format);
 
 struct Frame {
-  std::string name;        // the dataset's own name, e.g. "seq-01/frame-000000", "seq2/frame00001.png"
+  std::string name;  // the dataset's own name, e.g. "seq-01/frame-000000", "seq2/frame00001.png"
   std::string sequence;    // "seq-01", "seq2", ... (empty when the format has none)
   Rigid3 world_from_cam;   // camera-to-world
   std::string image_path;  // colour image on disk; empty when the dataset has no image for it
@@ -28,19 +28,19 @@ struct Frame {
 };
 
 struct SplitFrames {
-  std::string split;                  // "train" / "test"
-  std::string source;                 // the file the split was read from
+  std::string split;   // "train" / "test"
+  std::string source;  // the file the split was read from
   std::vector<Frame> frames;
   std::vector<std::string> warnings;  // recoverable quirks, each naming file and line
 };
 
 struct DatasetOptions {
   DatasetFormat format = DatasetFormat::kSevenScenes;
-  std::string root;         // dataset (scene) directory; must exist
-  std::string name;         // scene label for tables; default: the last component of root
-  std::string train_file;   // split file of "train"; default per format (below)
-  std::string test_file;    // split file of "test"; default per format (below)
-  std::string image_root;   // pose_list: where image names are resolved; default: root
+  std::string root;        // dataset (scene) directory; must exist
+  std::string name;        // scene label for tables; default: the last component of root
+  std::string train_file;  // split file of "train"; default per format (below)
+  std::string test_file;   // split file of "test"; default per format (below)
+  std::string image_root;  // pose_list: where image names are resolved; default: root
   // Intrinsics; default per format: 7-Scenes colour camera (7scenes, pose_list; a 7scenes root
   // with an intrinsics.txt uses that), Cambridge 852x480 (cambridge). A pose list's f column
   // overrides fx = fy per frame.

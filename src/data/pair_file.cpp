@@ -71,8 +71,7 @@ void write_pair_set(const std::string& npy_path, const PairSet& set) {
   const PairSetInfo& info = set.info;
   json sidecar{{"rpr_pair_file_version", kSidecarVersion},
                {"count", set.pairs.size()},
-               {"dataset",
-                {{"scene", info.scene}, {"format", info.format}, {"root", info.root}}},
+               {"dataset", {{"scene", info.scene}, {"format", info.format}, {"root", info.root}}},
                {"anchor_split", info.anchor_split},
                {"query_split", info.query_split},
                {"anchor_source", info.anchor_source},
@@ -194,8 +193,8 @@ PairSet read_pair_set(const std::string& npy_path) {
 
 PairSet filter_pairs(const PairSet& set, double min_score, double max_score) {
   if (!(min_score <= max_score)) {
-    throw ConfigError(str_cat("min_score must be <= max_score (got ", min_score, " > ", max_score,
-                              ")"));
+    throw ConfigError(
+        str_cat("min_score must be <= max_score (got ", min_score, " > ", max_score, ")"));
   }
   PairSet out;
   out.info = set.info;
@@ -213,8 +212,8 @@ PairSet filter_pairs(const PairSet& set, double min_score, double max_score) {
       throw InputError(str_cat("no pairs with score in [", min_score, ", ", max_score,
                                "]: the pair set of scene '", set.info.scene, "' is empty"));
     }
-    throw InputError(str_cat("no pairs with score in [", min_score, ", ", max_score,
-                             "]: the ", set.pairs.size(), " pairs of scene '", set.info.scene,
+    throw InputError(str_cat("no pairs with score in [", min_score, ", ", max_score, "]: the ",
+                             set.pairs.size(), " pairs of scene '", set.info.scene,
                              "' have scores in [", lowest, ", ", highest, "]"));
   }
   return out;

@@ -19,9 +19,9 @@ namespace rpr {
 
 #pragma pack(push, 1)
 struct PairRecord {
-  uint32_t anchor = 0;  // index into PairSetInfo::anchor_names
-  uint32_t query = 0;   // index into PairSetInfo::query_names
-  float score = 0.0f;   // overlap score in (0, 1]
+  uint32_t anchor = 0;                   // index into PairSetInfo::anchor_names
+  uint32_t query = 0;                    // index into PairSetInfo::query_names
+  float score = 0.0f;                    // overlap score in (0, 1]
   float qw = 1, qx = 0, qy = 0, qz = 0;  // anchor_from_query rotation, (w, x, y, z), w >= 0
   float tx = 0, ty = 0, tz = 0;          // anchor_from_query translation, metres
 
@@ -35,20 +35,20 @@ static_assert(sizeof(PairRecord) == 40, "PairRecord must be packed to 40 bytes")
 void set_label(PairRecord* record, const Rigid3& anchor_from_query);
 
 struct PairSetInfo {
-  std::string scene;         // scene label
-  std::string format;        // dataset format: 7scenes | cambridge | pose_list | ...
-  std::string root;          // dataset root as configured
-  std::string anchor_split;  // "train"
-  std::string query_split;   // "train" (within a split) or "test"
-  std::string anchor_source; // file the anchor split was read from
+  std::string scene;          // scene label
+  std::string format;         // dataset format: 7scenes | cambridge | pose_list | ...
+  std::string root;           // dataset root as configured
+  std::string anchor_split;   // "train"
+  std::string query_split;    // "train" (within a split) or "test"
+  std::string anchor_source;  // file the anchor split was read from
   std::string query_source;
   std::vector<std::string> anchor_names;
   std::vector<std::string> query_names;
   std::string method = "frustum";  // overlap scorer: frustum | depth
   OverlapOptions overlap;
-  DepthOverlapOptions depth;       // method depth: its parameters (sidecar overlap.depth)
-  double min_score = 0.0;  // kept pairs have score >= min_score (and > 0)
-  double max_score = 1.0;  // and score <= max_score
+  DepthOverlapOptions depth;  // method depth: its parameters (sidecar overlap.depth)
+  double min_score = 0.0;     // kept pairs have score >= min_score (and > 0)
+  double max_score = 1.0;     // and score <= max_score
   // Mining statistics (informational).
   uint64_t candidate_pairs = 0;
   uint64_t scored_pairs = 0;  // pairs that reached the grid test (the rest were culled)

@@ -108,9 +108,9 @@ std::vector<PairRecord> mine_pairs(const std::vector<Frame>& anchors,
       scored[thread] += row.size();
       const Rigid3 anchor_from_world = anchors[a].world_from_cam.inverse();
       for (uint32_t q : row) {
-        const float score = static_cast<float>(
-            depth ? depth->score(depth_anchors[a], depth_query_frames[q])
-                  : overlap.score(anchor, query_cams[q]));
+        const float score =
+            static_cast<float>(depth ? depth->score(depth_anchors[a], depth_query_frames[q])
+                                     : overlap.score(anchor, query_cams[q]));
         if (!(score > 0)) continue;
         ++nonzero[thread];
         lowest[thread] = std::min(lowest[thread], score);
@@ -152,8 +152,7 @@ std::vector<PairRecord> mine_pairs(const std::vector<Frame>& anchors,
     local.kept_pairs = pairs.size();
     local.point_tests = local.scored_pairs * overlap.grid_size() *
                         (options.overlap.symmetry == OverlapSymmetry::kNone ? 1 : 2);
-    local.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     local.threads = threads;
     *stats = local;
   }

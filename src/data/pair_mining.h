@@ -27,11 +27,11 @@ std::string to_string(OverlapMethod method);
 
 struct PairMiningOptions {
   OverlapMethod method = OverlapMethod::kFrustum;  // the scorer
-  OverlapOptions overlap;   // the frustum-overlap parameters (culling for method depth)
+  OverlapOptions overlap;     // the frustum-overlap parameters (culling for method depth)
   DepthOverlapOptions depth;  // method depth: the depth-reprojection parameters
-  double min_score = 0.0;   // keep pairs with score > 0 and >= min_score
-  double max_score = 1.0;   // and score <= max_score
-  int threads = 0;          // 0 = all cores
+  double min_score = 0.0;     // keep pairs with score > 0 and >= min_score
+  double max_score = 1.0;     // and score <= max_score
+  int threads = 0;            // 0 = all cores
 
   void check() const;  // throws ConfigError naming the field
 };

@@ -19,12 +19,12 @@ std::vector<double> default_thresholds();
 
 struct PairStats {
   std::string scene;
-  uint64_t total = 0;                  // pairs in the set (all with score > 0)
-  std::array<uint64_t, 10> bins{};     // counts per bin
-  std::vector<double> thresholds;      // tau values
-  std::vector<uint64_t> count_at;      // pairs with score >= tau
-  std::vector<double> mean_t_at;       // mean |t| of those (NaN when none)
-  std::vector<double> diameter_at;     // subspace diameter of those (NaN when none)
+  uint64_t total = 0;               // pairs in the set (all with score > 0)
+  std::array<uint64_t, 10> bins{};  // counts per bin
+  std::vector<double> thresholds;   // tau values
+  std::vector<uint64_t> count_at;   // pairs with score >= tau
+  std::vector<double> mean_t_at;    // mean |t| of those (NaN when none)
+  std::vector<double> diameter_at;  // subspace diameter of those (NaN when none)
 };
 
 // Bin index of a score in (0, 1]: floor(10 s) clamped to 9.

@@ -25,7 +25,8 @@ SplitFrames read_pose_list_split(const DatasetOptions& options, const std::strin
     const auto fields = split_whitespace(line);
     const std::string where = file_line(path, static_cast<long>(i + 1));
     if (fields.size() != 8 && fields.size() != 9) {
-      throw InputError(str_cat(where, ": expected 8 or 9 columns 'name qw qx qy qz tx ty tz [f]', found ",
+      throw InputError(str_cat(where,
+                               ": expected 8 or 9 columns 'name qw qx qy qz tx ty tz [f]', found ",
                                fields.size()));
     }
     double v[8];
@@ -44,7 +45,8 @@ SplitFrames read_pose_list_split(const DatasetOptions& options, const std::strin
     frame.world_from_cam = cam_from_world.inverse();
     frame.camera = camera;
     if (fields.size() == 9) {
-      if (!(v[7] > 0)) throw InputError(str_cat(where, ": focal length must be > 0 (got ", v[7], ")"));
+      if (!(v[7] > 0))
+        throw InputError(str_cat(where, ": focal length must be > 0 (got ", v[7], ")"));
       frame.camera.fx = frame.camera.fy = v[7];
     }
     const std::string image = join_path(image_root, frame.name);

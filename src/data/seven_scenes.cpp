@@ -31,8 +31,8 @@ Rigid3 read_seven_scenes_pose(const std::string& path, double rotation_tolerance
     }
   }
   if (count != 16) {
-    throw InputError(str_cat(path, ": expected 16 numbers (a 4x4 camera-to-world matrix), found ",
-                             count));
+    throw InputError(
+        str_cat(path, ": expected 16 numbers (a 4x4 camera-to-world matrix), found ", count));
   }
   Eigen::Matrix4d matrix;
   for (int r = 0; r < 4; ++r) {
@@ -51,10 +51,11 @@ std::string sequence_directory(std::string_view entry, const std::string& where)
   } else if (digits.substr(0, 4) == "seq-") {
     digits.remove_prefix(4);
   }
-  if (digits.empty() || !std::all_of(digits.begin(), digits.end(),
-                                     [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
-    throw InputError(str_cat(where, ": expected a sequence name like 'sequence1', found '", entry,
-                             "'"));
+  if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) {
+        return std::isdigit(static_cast<unsigned char>(c));
+      })) {
+    throw InputError(
+        str_cat(where, ": expected a sequence name like 'sequence1', found '", entry, "'"));
   }
   const int number = std::stoi(std::string(digits));
   char buffer[16];

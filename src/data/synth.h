@@ -73,8 +73,8 @@ struct SynthOptions {
   double far = 15.0;  // m: surfaces farther than this get depth 65535; at most 65.534
 
   // Sequences and splits.
-  int sequences = 40;             // number of sequences (camera paths), at least 2
-  int frames_per_sequence = 75;   // frames in each sequence
+  int sequences = 40;            // number of sequences (camera paths), at least 2
+  int frames_per_sequence = 75;  // frames in each sequence
   // 1-based sequence numbers of the test split, the others are train; empty: every third
   // sequence (3, 6, 9, ...), or the last one when there are fewer than three.
   std::vector<int> test_sequences;

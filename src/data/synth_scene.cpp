@@ -89,8 +89,12 @@ void paint_abstract(Canvas& canvas, Rng& rng) {
       const float dy = y - cy;
       bool inside = false;
       switch (kind) {
-        case 0: inside = std::abs(dx) < w && std::abs(dy) < h; break;
-        case 1: inside = dx * dx + dy * dy < size * size; break;
+        case 0:
+          inside = std::abs(dx) < w && std::abs(dy) < h;
+          break;
+        case 1:
+          inside = dx * dx + dy * dy < size * size;
+          break;
         case 2: {  // triangle
           const float rx = std::cos(angle) * dx - std::sin(angle) * dy;
           const float ry = std::sin(angle) * dx + std::cos(angle) * dy;
@@ -253,12 +257,24 @@ SynthImage make_poster_image(Rng& rng, float aspect) {
   const int height = aspect >= 1 ? std::max(16, static_cast<int>(kLongSide / aspect)) : kLongSide;
   Canvas canvas(width, height);
   switch (rng.integer(0, 5)) {
-    case 0: paint_abstract(canvas, rng); break;
-    case 1: paint_landscape(canvas, rng); break;
-    case 2: paint_mondrian(canvas, rng); break;
-    case 3: paint_notice(canvas, rng); break;
-    case 4: paint_op_art(canvas, rng); break;
-    default: paint_marble(canvas, rng); break;
+    case 0:
+      paint_abstract(canvas, rng);
+      break;
+    case 1:
+      paint_landscape(canvas, rng);
+      break;
+    case 2:
+      paint_mondrian(canvas, rng);
+      break;
+    case 3:
+      paint_notice(canvas, rng);
+      break;
+    case 4:
+      paint_op_art(canvas, rng);
+      break;
+    default:
+      paint_marble(canvas, rng);
+      break;
   }
   SynthImage image = canvas.take();
   for (float& value : image.rgb) value = std::pow(clamp01(value), 2.2f);  // sRGB to linear
@@ -387,7 +403,8 @@ class Builder {
       case 3:
         return wood_material(static_cast<float>(rng_.uniform(0.4, 1.2)),
                              static_cast<float>(rng_.uniform(0.06, 0.15)));
-      case 4: return fabric_material();
+      case 4:
+        return fabric_material();
       default:
         m.kind = Kind::kTiles;
         m.scale_u = static_cast<float>(rng_.uniform(0.03, 0.12));
@@ -493,27 +510,39 @@ class Builder {
   Vector3f wall_point(int face, float u, float z, float inset) const {
     const Vector3f& s = scene_.room.size;
     switch (face) {
-      case 0: return {inset, u, z};
-      case 1: return {s.x() - inset, u, z};
-      case 2: return {u, inset, z};
-      default: return {u, s.y() - inset, z};
+      case 0:
+        return {inset, u, z};
+      case 1:
+        return {s.x() - inset, u, z};
+      case 2:
+        return {u, inset, z};
+      default:
+        return {u, s.y() - inset, z};
     }
   }
   static Vector3f wall_normal(int face) {
     switch (face) {
-      case 0: return {1, 0, 0};
-      case 1: return {-1, 0, 0};
-      case 2: return {0, 1, 0};
-      default: return {0, -1, 0};
+      case 0:
+        return {1, 0, 0};
+      case 1:
+        return {-1, 0, 0};
+      case 2:
+        return {0, 1, 0};
+      default:
+        return {0, -1, 0};
     }
   }
   // Yaw that turns a piece's local +y (its front) to face into the room from this wall.
   static float wall_yaw(int face) {
     switch (face) {
-      case 0: return -0.5f * kPi;
-      case 1: return 0.5f * kPi;
-      case 2: return 0.0f;
-      default: return kPi;
+      case 0:
+        return -0.5f * kPi;
+      case 1:
+        return 0.5f * kPi;
+      case 2:
+        return 0.0f;
+      default:
+        return kPi;
     }
   }
   bool span_free(const WallSpan& span, float gap) const {
@@ -912,15 +941,33 @@ class Builder {
                           : 8;
       }
       switch (kind) {
-        case 0: bookshelf(); break;
-        case 1: cabinet(false); break;
-        case 2: cabinet(true); break;
-        case 3: sofa(rng_.chance(0.6)); break;
-        case 4: rng_.chance(0.75) ? table(false) : round_table(); break;
-        case 5: table(true); break;
-        case 6: lamp(); break;
-        case 7: plant(); break;
-        default: crates(); break;
+        case 0:
+          bookshelf();
+          break;
+        case 1:
+          cabinet(false);
+          break;
+        case 2:
+          cabinet(true);
+          break;
+        case 3:
+          sofa(rng_.chance(0.6));
+          break;
+        case 4:
+          rng_.chance(0.75) ? table(false) : round_table();
+          break;
+        case 5:
+          table(true);
+          break;
+        case 6:
+          lamp();
+          break;
+        case 7:
+          plant();
+          break;
+        default:
+          crates();
+          break;
       }
     }
   }

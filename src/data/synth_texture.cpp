@@ -175,12 +175,18 @@ SynthColor hsv(float h, float s, float v) {
   const float q = v * (1.0f - s * f);
   const float t = v * (1.0f - s * (1.0f - f));
   switch (i) {
-    case 0: return {v, t, p};
-    case 1: return {q, v, p};
-    case 2: return {p, v, t};
-    case 3: return {p, q, v};
-    case 4: return {t, p, v};
-    default: return {v, p, q};
+    case 0:
+      return {v, t, p};
+    case 1:
+      return {q, v, p};
+    case 2:
+      return {p, v, t};
+    case 3:
+      return {p, q, v};
+    case 4:
+      return {t, p, v};
+    default:
+      return {v, p, q};
   }
 }
 
@@ -191,19 +197,32 @@ SynthColor to_linear(const SynthColor& srgb) {
 SynthColor material_albedo(const SynthScene& scene, const SynthMaterial& material, float u,
                            float v) {
   switch (material.kind) {
-    case Kind::kPlaster: return plaster(material, u, v);
-    case Kind::kTiles: return tiles(material, u, v);
-    case Kind::kWood: return wood(material, u, v);
-    case Kind::kCarpet: return carpet(material, u, v);
-    case Kind::kStripes: return stripes(material, u, v);
-    case Kind::kChecker: return checker(material, u, v);
-    case Kind::kBooks: return books(material, u, v);
-    case Kind::kPanels: return panels(material, u, v);
-    case Kind::kFabric: return fabric(material, u, v);
-    case Kind::kFoliage: return foliage(material, u, v);
-    case Kind::kImage: return image(scene, material, u, v);
-    case Kind::kEmissive: return material.a;
-    case Kind::kSky: return scene.sky_horizon;
+    case Kind::kPlaster:
+      return plaster(material, u, v);
+    case Kind::kTiles:
+      return tiles(material, u, v);
+    case Kind::kWood:
+      return wood(material, u, v);
+    case Kind::kCarpet:
+      return carpet(material, u, v);
+    case Kind::kStripes:
+      return stripes(material, u, v);
+    case Kind::kChecker:
+      return checker(material, u, v);
+    case Kind::kBooks:
+      return books(material, u, v);
+    case Kind::kPanels:
+      return panels(material, u, v);
+    case Kind::kFabric:
+      return fabric(material, u, v);
+    case Kind::kFoliage:
+      return foliage(material, u, v);
+    case Kind::kImage:
+      return image(scene, material, u, v);
+    case Kind::kEmissive:
+      return material.a;
+    case Kind::kSky:
+      return scene.sky_horizon;
   }
   return material.a;
 }

@@ -96,10 +96,18 @@ class PathBuilder {
       ++segments;
       const size_t before = points_.size();
       switch (kind) {
-        case Segment::kWalk: walk(rng_.integer(3, 7)); break;
-        case Segment::kOrbit: orbit(rng_.integer(5, 10)); break;
-        case Segment::kPan: pan(rng_.integer(5, 8)); break;
-        case Segment::kCloseUp: close_up(); break;
+        case Segment::kWalk:
+          walk(rng_.integer(3, 7));
+          break;
+        case Segment::kOrbit:
+          orbit(rng_.integer(5, 10));
+          break;
+        case Segment::kPan:
+          pan(rng_.integer(5, 8));
+          break;
+        case Segment::kCloseUp:
+          close_up();
+          break;
       }
       if (points_.size() == before && ++stalls > 40) return false;
     }

@@ -32,7 +32,8 @@ void MetricOptions::check() const {
   if (!(epsilon > 0)) throw ConfigError("epsilon must be > 0");
   for (const auto& [metres, degrees] : thresholds) {
     if (!(metres > 0 && degrees > 0)) {
-      throw ConfigError(str_cat("thresholds must be positive (got ", metres, " m, ", degrees, " deg)"));
+      throw ConfigError(
+          str_cat("thresholds must be positive (got ", metres, " m, ", degrees, " deg)"));
     }
   }
 }
@@ -125,13 +126,14 @@ MetricReport compute_metrics(const std::vector<Rigid3>& truth, const std::vector
                              const NaivePrediction& naive, const MetricOptions& options) {
   options.check();
   if (truth.size() != predicted.size()) {
-    throw InputError(str_cat("metrics: ", truth.size(), " true poses but ", predicted.size(),
-                             " predictions"));
+    throw InputError(
+        str_cat("metrics: ", truth.size(), " true poses but ", predicted.size(), " predictions"));
   }
   MetricReport report;
   report.count = truth.size();
   std::vector<double> e_t(truth.size()), e_r(truth.size()), norms(truth.size());
-  std::vector<Eigen::Vector3d> t(truth.size()), t_hat(truth.size()), r(truth.size()), r_hat(truth.size());
+  std::vector<Eigen::Vector3d> t(truth.size()), t_hat(truth.size()), r(truth.size()),
+      r_hat(truth.size());
   for (size_t i = 0; i < truth.size(); ++i) {
     e_t[i] = translation_error(truth[i], predicted[i]);
     e_r[i] = rotation_error_deg(truth[i], predicted[i]);
@@ -150,10 +152,9 @@ MetricReport compute_metrics(const std::vector<Rigid3>& truth, const std::vector
     for (size_t i = 0; i < truth.size(); ++i) inside += e_t[i] <= metres && e_r[i] <= degrees;
     report.within.push_back(truth.empty() ? NAN : static_cast<double>(inside) / truth.size());
   }
-  report.translation = normalised(t, t_hat, naive.translation, options.epsilon,
-                                  [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) -> Eigen::Vector3d {
-                                    return a - b;
-                                  });
+  report.translation = normalised(
+      t, t_hat, naive.translation, options.epsilon,
+      [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) -> Eigen::Vector3d { return a - b; });
   report.rotation = normalised(r, r_hat, euler_angles_deg(naive.rotation.toRotationMatrix()),
                                options.epsilon, euler_difference_deg);
   report.subspace_diameter = rpr::subspace_diameter(norms);

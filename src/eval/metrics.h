@@ -43,7 +43,7 @@ struct MetricOptions {
 
 // Normalised metrics for one quantity (translation in metres or Euler angles in degrees).
 struct NormalisedMetrics {
-  double mape_l1 = 0, mape_l2 = 0;    // of the model
+  double mape_l1 = 0, mape_l2 = 0;  // of the model
   double mase_l1 = 0, mase_l2 = 0;
   double mapse_l1 = 0, mapse_l2 = 0;
   double naive_mape_l1 = 0, naive_mape_l2 = 0;
@@ -56,11 +56,11 @@ struct MetricReport {
   double median_r = 0, mean_r = 0;  // degrees
   std::vector<double> within;       // fraction within each MetricOptions::thresholds entry
   NormalisedMetrics translation;
-  NormalisedMetrics rotation;       // on Euler angles
-  double subspace_diameter = 0;     // of the true translations
+  NormalisedMetrics rotation;    // on Euler angles
+  double subspace_diameter = 0;  // of the true translations
 };
 
-double translation_error(const Rigid3& truth, const Rigid3& predicted);  // metres
+double translation_error(const Rigid3& truth, const Rigid3& predicted);   // metres
 double rotation_error_deg(const Rigid3& truth, const Rigid3& predicted);  // degrees, [0, 180]
 
 // Median (mean of the two middle values for an even count); NaN for an empty set.

@@ -21,7 +21,8 @@ void RetrievalOptions::check() const {
     throw ConfigError(str_cat("method must be exact or faiss_ivf (got '", method, "')"));
   }
   if (method == "faiss_ivf" && !faiss_available()) {
-    throw ConfigError("method faiss_ivf needs a build with FAISS (libfaiss-dev, -DRPR_WITH_FAISS=ON)");
+    throw ConfigError(
+        "method faiss_ivf needs a build with FAISS (libfaiss-dev, -DRPR_WITH_FAISS=ON)");
   }
   if (k < 1) throw ConfigError(str_cat("k must be >= 1 (got ", k, ")"));
   if (threads < 0) throw ConfigError(str_cat("threads must be >= 0 (got ", threads, ")"));
@@ -56,7 +57,8 @@ struct DescriptorDatabase::FaissIndex {
 struct DescriptorDatabase::FaissIndex {};
 #endif
 
-DescriptorDatabase::DescriptorDatabase(DescriptorMatrix descriptors, const RetrievalOptions& options)
+DescriptorDatabase::DescriptorDatabase(DescriptorMatrix descriptors,
+                                       const RetrievalOptions& options)
     : descriptors_(std::move(descriptors)), options_(options) {
   options_.check();
   if (descriptors_.rows() == 0) throw InputError("descriptor database is empty (no map images)");
@@ -83,12 +85,12 @@ DescriptorDatabase::DescriptorDatabase(DescriptorDatabase&&) noexcept = default;
 
 Neighbours DescriptorDatabase::search(const DescriptorMatrix& queries, int k) const {
   if (k < 1 || k > size()) {
-    throw ConfigError(str_cat("retrieval k = ", k, " must be in [1, ", size(),
-                              "] (the database size)"));
+    throw ConfigError(
+        str_cat("retrieval k = ", k, " must be in [1, ", size(), "] (the database size)"));
   }
   if (queries.cols() != dim()) {
-    throw InputError(str_cat("query descriptors have ", queries.cols(), " dimensions, the database ",
-                             dim()));
+    throw InputError(
+        str_cat("query descriptors have ", queries.cols(), " dimensions, the database ", dim()));
   }
 #ifdef RPR_WITH_FAISS
   if (faiss_) {
@@ -98,7 +100,8 @@ Neighbours DescriptorDatabase::search(const DescriptorMatrix& queries, int k) co
     out.k = k;
     std::vector<faiss::Index::idx_t> labels(static_cast<size_t>(queries.rows()) * k);
     out.similarity.resize(labels.size());
-    faiss_->index->search(queries.rows(), normalised.data(), k, out.similarity.data(), labels.data());
+    faiss_->index->search(queries.rows(), normalised.data(), k, out.similarity.data(),
+                          labels.data());
     out.index.assign(labels.begin(), labels.end());
     return out;
   }
@@ -127,8 +130,8 @@ Neighbours DescriptorDatabase::search_exact(const DescriptorMatrix& queries, int
       const Eigen::Index q_count = std::min(kQueryBlock, nq - q0);
       for (Eigen::Index d0 = 0; d0 < n; d0 += kDatabaseBlock) {
         const Eigen::Index d_count = std::min(kDatabaseBlock, n - d0);
-        scores.noalias() = normalised.middleRows(q0, q_count) *
-                           descriptors_.middleRows(d0, d_count).transpose();
+        scores.noalias() =
+            normalised.middleRows(q0, q_count) * descriptors_.middleRows(d0, d_count).transpose();
         for (Eigen::Index q = 0; q < q_count; ++q) {
           float* best = &out.similarity[static_cast<size_t>(q0 + q) * k];
           int* best_index = &out.index[static_cast<size_t>(q0 + q) * k];

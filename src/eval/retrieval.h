@@ -26,8 +26,8 @@ struct RetrievalOptions {
 };
 
 struct Neighbours {
-  std::vector<int> index;        // [queries x k], database row of each neighbour, best first
-  std::vector<float> similarity; // [queries x k], cosine similarity
+  std::vector<int> index;         // [queries x k], database row of each neighbour, best first
+  std::vector<float> similarity;  // [queries x k], cosine similarity
   int k = 0;
 };
 

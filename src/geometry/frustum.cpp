@@ -32,9 +32,12 @@ OverlapSymmetry parse_overlap_symmetry(const std::string& text) {
 
 std::string to_string(OverlapSymmetry symmetry) {
   switch (symmetry) {
-    case OverlapSymmetry::kNone: return "none";
-    case OverlapSymmetry::kMean: return "mean";
-    case OverlapSymmetry::kMin: return "min";
+    case OverlapSymmetry::kNone:
+      return "none";
+    case OverlapSymmetry::kMean:
+      return "mean";
+    case OverlapSymmetry::kMin:
+      return "min";
   }
   return "none";
 }
@@ -54,8 +57,7 @@ void OverlapOptions::check() const {
     throw ConfigError(str_cat("grid_v must be <= 256 (got ", frustum.grid_v, ")"));
   }
   if (!(max_rotation_deg > 0 && max_rotation_deg <= 180)) {
-    throw ConfigError(
-        str_cat("max_rotation_deg must be in (0, 180] (got ", max_rotation_deg, ")"));
+    throw ConfigError(str_cat("max_rotation_deg must be in (0, 180] (got ", max_rotation_deg, ")"));
   }
 }
 
@@ -138,8 +140,7 @@ std::vector<Eigen::Vector3d> frustum_corners(const Camera& camera, double near, 
 }
 
 FrustumOverlap::FrustumOverlap(const OverlapOptions& options)
-    : options_(options),
-      cos_half_limit_(std::cos(options.max_rotation_deg * M_PI / 360.0)) {
+    : options_(options), cos_half_limit_(std::cos(options.max_rotation_deg * M_PI / 360.0)) {
   options_.check();
 }
 
@@ -263,16 +264,18 @@ double FrustumOverlap::directed(const PreparedCamera& a, const PreparedCamera& b
 double FrustumOverlap::score(const PreparedCamera& a, const PreparedCamera& b) const {
   const double ab = directed(a, b);
   switch (options_.symmetry) {
-    case OverlapSymmetry::kNone: return ab;
-    case OverlapSymmetry::kMean: return 0.5 * (ab + directed(b, a));
-    case OverlapSymmetry::kMin: return ab > 0 ? std::min(ab, directed(b, a)) : 0.0;
+    case OverlapSymmetry::kNone:
+      return ab;
+    case OverlapSymmetry::kMean:
+      return 0.5 * (ab + directed(b, a));
+    case OverlapSymmetry::kMin:
+      return ab > 0 ? std::min(ab, directed(b, a)) : 0.0;
   }
   return ab;
 }
 
-double overlap_pointwise(const Camera& camera_a, const Rigid3& world_from_a,
-                         const Camera& camera_b, const Rigid3& world_from_b,
-                         const OverlapOptions& options) {
+double overlap_pointwise(const Camera& camera_a, const Rigid3& world_from_a, const Camera& camera_b,
+                         const Rigid3& world_from_b, const OverlapOptions& options) {
   auto directed = [&](const Camera& ca, const Rigid3& wa, const Camera& cb, const Rigid3& wb) {
     if (angular_distance_deg(wa, wb) > options.max_rotation_deg) return 0.0;
     const FrustumPlanes planes = frustum_planes(ca, options.frustum.near, options.frustum.far);
@@ -284,7 +287,8 @@ double overlap_pointwise(const Camera& camera_a, const Rigid3& world_from_a,
   };
   const double ab = directed(camera_a, world_from_a, camera_b, world_from_b);
   switch (options.symmetry) {
-    case OverlapSymmetry::kNone: return ab;
+    case OverlapSymmetry::kNone:
+      return ab;
     case OverlapSymmetry::kMean:
       return 0.5 * (ab + directed(camera_b, world_from_b, camera_a, world_from_a));
     case OverlapSymmetry::kMin:

@@ -89,9 +89,9 @@ struct PreparedCamera {
   Eigen::Matrix<double, 6, 3> world_normals;  // planes in the world frame
   Eigen::Matrix<double, 6, 1> world_offsets;
   Eigen::Matrix3d world_from_cam_rotation;
-  Eigen::Vector3d centre;              // camera centre in world
-  Eigen::Quaterniond rotation;         // world_from_cam rotation
-  Eigen::Vector3d sphere_centre;       // bounding sphere of the frustum, in world
+  Eigen::Vector3d centre;         // camera centre in world
+  Eigen::Quaterniond rotation;    // world_from_cam rotation
+  Eigen::Vector3d sphere_centre;  // bounding sphere of the frustum, in world
   double sphere_radius = 0.0;
   double ray_x0 = 0.0;  // (u_0 - cx) / fx: the first grid column; x_i = ray_x0 + i ray_dx
   double ray_dx = 0.0;
@@ -100,7 +100,8 @@ struct PreparedCamera {
 };
 
 // Frustum overlap with the vectorised grid test: each grid line (fixed depth k and row j) is
-// clipped against a's six planes to an interval of columns, whose points are counted at once. Equal, point for point, to testing every grid point (see overlap_pointwise).
+// clipped against a's six planes to an interval of columns, whose points are counted at once.
+// Equal, point for point, to testing every grid point (see overlap_pointwise).
 class FrustumOverlap {
  public:
   explicit FrustumOverlap(const OverlapOptions& options);
@@ -132,8 +133,7 @@ class FrustumOverlap {
 
 // Reference implementation: every grid point of b tested against a's planes one by one
 // (slow; for tests and for checking the vectorised path).
-double overlap_pointwise(const Camera& camera_a, const Rigid3& world_from_a,
-                         const Camera& camera_b, const Rigid3& world_from_b,
-                         const OverlapOptions& options);
+double overlap_pointwise(const Camera& camera_a, const Rigid3& world_from_a, const Camera& camera_b,
+                         const Rigid3& world_from_b, const OverlapOptions& options);
 
 }  // namespace rpr

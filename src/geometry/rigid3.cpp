@@ -33,17 +33,17 @@ Rigid3 Rigid3::from_matrix(const Eigen::Matrix4d& matrix, double tolerance,
   const Eigen::RowVector4d last_row = matrix.row(3);
   const double row_deviation = (last_row - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff();
   if (row_deviation > tolerance) {
-    throw InputError(str_cat(prefix, "pose matrix last row is (", last_row,
-                             "), expected (0 0 0 1)"));
+    throw InputError(
+        str_cat(prefix, "pose matrix last row is (", last_row, "), expected (0 0 0 1)"));
   }
   const Eigen::Matrix3d m = matrix.block<3, 3>(0, 0);
   const double orthogonality =
       (m.transpose() * m - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
   const double det = m.determinant();
   if (orthogonality > tolerance || det <= 0) {
-    throw InputError(str_cat(prefix, "pose matrix is not close to a rotation: max |R^T R - I| = ",
-                             orthogonality, ", det = ", det, " (expected deviation <= ",
-                             tolerance, " and det > 0)"));
+    throw InputError(
+        str_cat(prefix, "pose matrix is not close to a rotation: max |R^T R - I| = ", orthogonality,
+                ", det = ", det, " (expected deviation <= ", tolerance, " and det > 0)"));
   }
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d r = svd.matrixU() * svd.matrixV().transpose();

@@ -40,8 +40,8 @@ struct TrainOptions {
                                     // affine parameters still trained): per-sample gradients do
                                     // not depend on the batch, e.g. for small batches or the
                                     // distributed-equivalence test
-  bool channels_last = true;   // convolution weights and image batches in NHWC memory order,
-                               // oneDNN's faster layout on CPU (10-20% here); the same maths
+  bool channels_last = true;        // convolution weights and image batches in NHWC memory order,
+                                    // oneDNN's faster layout on CPU (10-20% here); the same maths
   bool init_from_naive = true;      // start the decoder's heads at the naive model's prediction
                                     // (the mean training label), so training starts at MASE ~1
   int checkpoint_every_steps = 0;   // also write last.pt every N steps; 0: only per epoch

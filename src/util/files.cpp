@@ -58,8 +58,8 @@ void AtomicFile::commit() {
   if (ec) {
     std::remove(tmp_path_.c_str());
     committed_ = true;
-    throw InputError(str_cat(path_, ": cannot move the written file into place (", ec.message(),
-                             ")"));
+    throw InputError(
+        str_cat(path_, ": cannot move the written file into place (", ec.message(), ")"));
   }
   committed_ = true;
 }

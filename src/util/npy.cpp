@@ -17,8 +17,8 @@ std::string npy_descr(const std::vector<NpyField>& fields) {
 }
 
 std::string npy_header(const std::vector<NpyField>& fields, uint64_t count) {
-  std::string dict = "{'descr': " + npy_descr(fields) +
-                     ", 'fortran_order': False, 'shape': (" + std::to_string(count) + ",), }";
+  std::string dict = "{'descr': " + npy_descr(fields) + ", 'fortran_order': False, 'shape': (" +
+                     std::to_string(count) + ",), }";
   // magic (6) + version (2) + length (2) + dict + '\n' must be a multiple of 64.
   const size_t unpadded = 10 + dict.size() + 1;
   dict.append((64 - unpadded % 64) % 64, ' ');
@@ -72,8 +72,7 @@ NpyHeader read_npy_header(std::istream& in, const std::string& path) {
   } else if (major == 2 || major == 3) {
     char extra[2];
     if (!in.read(extra, 2)) throw InputError(str_cat(path, ": truncated .npy header"));
-    length = static_cast<unsigned char>(prefix[8]) |
-             (static_cast<unsigned char>(prefix[9]) << 8) |
+    length = static_cast<unsigned char>(prefix[8]) | (static_cast<unsigned char>(prefix[9]) << 8) |
              (static_cast<uint32_t>(static_cast<unsigned char>(extra[0])) << 16) |
              (static_cast<uint32_t>(static_cast<unsigned char>(extra[1])) << 24);
   } else {

@@ -21,7 +21,7 @@ std::string npy_header(const std::vector<NpyField>& fields, uint64_t count);
 std::string npy_descr(const std::vector<NpyField>& fields);
 
 struct NpyHeader {
-  std::string descr;            // the 'descr' value as written
+  std::string descr;  // the 'descr' value as written
   bool fortran_order = false;
   std::vector<uint64_t> shape;  // e.g. {count}
 };

@@ -70,9 +70,9 @@ void Progress::draw(bool final_line) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double fraction = total_ > 0 ? static_cast<double>(done) / total_ : 1.0;
   const double eta = fraction > 0 ? elapsed * (1.0 - fraction) / fraction : NAN;
-  const std::string tail =
-      final_line ? "done in " + format_duration(elapsed)
-                 : format_duration(elapsed) + " elapsed, ETA " + format_duration(eta);
+  const std::string tail = final_line
+                               ? "done in " + format_duration(elapsed)
+                               : format_duration(elapsed) + " elapsed, ETA " + format_duration(eta);
   if (tty_) {
     constexpr int kWidth = 30;
     const int filled = static_cast<int>(fraction * kWidth);
@@ -80,13 +80,13 @@ void Progress::draw(bool final_line) {
     bar.resize(kWidth, '.');
     std::fprintf(out_, "\r%s [%s] %3d%% (%llu/%llu)%s%s %s\x1b[K%s", label_.c_str(), bar.c_str(),
                  static_cast<int>(100 * fraction), static_cast<unsigned long long>(done),
-                 static_cast<unsigned long long>(total_), note_.empty() ? "" : ", ",
-                 note_.c_str(), tail.c_str(), final_line ? "\n" : "");
+                 static_cast<unsigned long long>(total_), note_.empty() ? "" : ", ", note_.c_str(),
+                 tail.c_str(), final_line ? "\n" : "");
   } else {
     std::fprintf(out_, "%s: %d%% (%llu/%llu), %s%s%s\n", label_.c_str(),
                  static_cast<int>(100 * fraction), static_cast<unsigned long long>(done),
-                 static_cast<unsigned long long>(total_), note_.c_str(),
-                 note_.empty() ? "" : ", ", tail.c_str());
+                 static_cast<unsigned long long>(total_), note_.c_str(), note_.empty() ? "" : ", ",
+                 tail.c_str());
   }
   std::fflush(out_);
 }

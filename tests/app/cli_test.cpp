@@ -28,8 +28,8 @@ std::string heads_config(const test::TempDir& dir) {
 TEST(PairsCommand, MinesStatsFiltersAndExports) {
   test::TempDir dir;
   const std::string config = heads_config(dir);
-  const Result mined = run_pairs({"--config", config, "--out", dir.file("run"), "-q",
-                                  "--query-split", "test"});
+  const Result mined =
+      run_pairs({"--config", config, "--out", dir.file("run"), "-q", "--query-split", "test"});
   ASSERT_EQ(mined.code, 0) << mined.err;
   const std::string npy = dir.file("run/pairs_train_test.npy");
   EXPECT_NE(mined.out.find(npy), std::string::npos) << mined.out;
@@ -59,8 +59,8 @@ TEST(PairsCommand, MinesStatsFiltersAndExports) {
 
 TEST(PairsCommand, ThresholdLeavingNoPairsSaysWhichRangeHasPairs) {
   test::TempDir dir;
-  const Result r = run_pairs({"--config", heads_config(dir), "--out", dir.file("run"), "-q", "--set",
-                              "pairs.min_score=1.0", "--set", "overlap.far=0.5", "--set",
+  const Result r = run_pairs({"--config", heads_config(dir), "--out", dir.file("run"), "-q",
+                              "--set", "pairs.min_score=1.0", "--set", "overlap.far=0.5", "--set",
                               "overlap.max_rotation_deg=5"});
   EXPECT_EQ(r.code, kExitInputError);
   EXPECT_NE(r.err.find("no pairs with score in [1, 1]"), std::string::npos) << r.err;
@@ -72,8 +72,8 @@ TEST(PairsCommand, ThresholdLeavingNoPairsSaysWhichRangeHasPairs) {
 
 TEST(PairsCommand, BadConfigExitsTwoWithKey) {
   test::TempDir dir;
-  const Result r = run_pairs({"--config", heads_config(dir), "--out", dir.file("run"), "--set",
-                              "overlap.grid_depth=0"});
+  const Result r = run_pairs(
+      {"--config", heads_config(dir), "--out", dir.file("run"), "--set", "overlap.grid_depth=0"});
   EXPECT_EQ(r.code, kExitConfigError);
   EXPECT_NE(r.err.find("overlap.grid_depth must be >= 2"), std::string::npos) << r.err;
   const Result missing = run_pairs({"--config", dir.file("nope.yaml")});

@@ -23,7 +23,8 @@ std::string config_error(const std::string& yaml, const std::vector<std::string>
   return "";
 }
 
-const char* kBase = "dataset:\n  format: pose_list\n  root: /tmp\n  train_file: a.txt\n  test_file: b.txt\n";
+const char* kBase =
+    "dataset:\n  format: pose_list\n  root: /tmp\n  train_file: a.txt\n  test_file: b.txt\n";
 
 TEST(Config, ValidConfigAndResolvedDefaults) {
   Config config = Config::from_text(std::string(kBase) + "overlap:\n  far: 4.5\n");
@@ -73,16 +74,21 @@ TEST(Config, WrongTypeNamesKeyAndLine) {
 }
 
 TEST(Config, OutOfRangeValues) {
-  EXPECT_NE(config_error(kBase, {"overlap.near=0"}).find("overlap.near must be > 0"), std::string::npos);
-  EXPECT_NE(config_error(kBase, {"overlap.near=2", "overlap.far=1"}).find("overlap.far must be > near"),
+  EXPECT_NE(config_error(kBase, {"overlap.near=0"}).find("overlap.near must be > 0"),
             std::string::npos);
+  EXPECT_NE(
+      config_error(kBase, {"overlap.near=2", "overlap.far=1"}).find("overlap.far must be > near"),
+      std::string::npos);
   EXPECT_NE(config_error(kBase, {"overlap.grid_v=0"}).find("overlap.grid_v must be >= 1"),
             std::string::npos);
   EXPECT_NE(config_error(kBase, {"overlap.max_rotation_deg=0"}).find("overlap.max_rotation_deg"),
             std::string::npos);
-  EXPECT_NE(config_error(kBase, {"overlap.max_rotation_deg=200"}).find("(0, 180]"), std::string::npos);
-  EXPECT_NE(config_error(kBase, {"overlap.symmetric=max"}).find("overlap.symmetric"), std::string::npos);
-  EXPECT_NE(config_error(kBase, {"dataset.format=kitti"}).find("dataset.format"), std::string::npos);
+  EXPECT_NE(config_error(kBase, {"overlap.max_rotation_deg=200"}).find("(0, 180]"),
+            std::string::npos);
+  EXPECT_NE(config_error(kBase, {"overlap.symmetric=max"}).find("overlap.symmetric"),
+            std::string::npos);
+  EXPECT_NE(config_error(kBase, {"dataset.format=kitti"}).find("dataset.format"),
+            std::string::npos);
   EXPECT_NE(config_error(kBase, {"pairs.min_score=2"}).find("pairs.min_score"), std::string::npos);
   EXPECT_NE(config_error("dataset:\n  format: 7scenes\n").find("dataset.root must be set"),
             std::string::npos);

@@ -52,7 +52,7 @@ std::map<std::string, Eigen::Vector3d> csv_centres(const std::string& path, bool
 
 TEST(SevenScenesPoseList, FrameCountsMatchSources) {
   const std::map<std::string, std::pair<size_t, size_t>> counts = {
-      {"chess", {4000, 2000}}, {"fire", {2000, 2000}},    {"heads", {1000, 1000}},
+      {"chess", {4000, 2000}},  {"fire", {2000, 2000}},    {"heads", {1000, 1000}},
       {"office", {6000, 4000}}, {"pumpkin", {4000, 2000}}, {"redkitchen", {7000, 5000}},
       {"stairs", {2000, 1000}}};
   for (const auto& [scene, expected] : counts) {
@@ -101,7 +101,8 @@ TEST(SevenScenesNative, HeadsReadsAndAgreesWithCsvAndPoseList) {
     listed[f.name] = f.world_from_cam.translation;
   }
   for (const Frame& f : train.frames) {
-    const double distance = (listed.at(f.name + ".color.png") - f.world_from_cam.translation).norm();
+    const double distance =
+        (listed.at(f.name + ".color.png") - f.world_from_cam.translation).norm();
     EXPECT_LT(distance, 0.04) << f.name;
     EXPECT_GT(distance, 0.01) << f.name;
   }
@@ -109,7 +110,7 @@ TEST(SevenScenesNative, HeadsReadsAndAgreesWithCsvAndPoseList) {
 
 TEST(Cambridge, FrameCountsQuirksAndCentres) {
   const std::map<std::string, std::pair<size_t, size_t>> counts = {
-      {"GreatCourt", {1531, 760}}, {"KingsCollege", {1220, 343}}, {"OldHospital", {895, 182}},
+      {"GreatCourt", {1531, 760}}, {"KingsCollege", {1220, 343}},  {"OldHospital", {895, 182}},
       {"ShopFacade", {231, 103}},  {"StMarysChurch", {1487, 530}}, {"Street", {3015, 2923}}};
   for (const auto& [scene, expected] : counts) {
     EXPECT_EQ(read_split(cambridge(scene), "train").frames.size(), expected.first) << scene;
@@ -126,10 +127,12 @@ TEST(Cambridge, FrameCountsQuirksAndCentres) {
   // StMarysChurch train has 5 non-unit quaternions: normalised, one warning each.
   const SplitFrames st_marys = read_split(cambridge("StMarysChurch"), "train");
   int normalised = 0;
-  for (const std::string& w : st_marys.warnings) normalised += w.find("normalised") != std::string::npos;
+  for (const std::string& w : st_marys.warnings)
+    normalised += w.find("normalised") != std::string::npos;
   EXPECT_EQ(normalised, 5);
   for (const Frame& f : st_marys.frames) EXPECT_NEAR(f.world_from_cam.rotation.norm(), 1.0, 1e-12);
-  // Centres equal the CSV's XYZ; the image "down" axis points to world -Z (gravity) in KingsCollege.
+  // Centres equal the CSV's XYZ; the image "down" axis points to world -Z (gravity) in
+  // KingsCollege.
   const auto csv = csv_centres(
       poses("cambridge/KingsCollege/abs_cambridge_pose_sorted.csv_KingsCollege_test.csv"), true);
   const SplitFrames kings = read_split(cambridge("KingsCollege"), "test");
@@ -164,7 +167,9 @@ class SevenScenesBadInput : public ::testing::Test {
     write_pose("seq-01/frame-000000.pose.txt", identity_);
     write_pose("seq-01/frame-000001.pose.txt", identity_);
   }
-  void write_pose(const std::string& name, const std::string& text) { write_file(dir_.file(name), text); }
+  void write_pose(const std::string& name, const std::string& text) {
+    write_file(dir_.file(name), text);
+  }
 
   TempDir dir_;
   DatasetOptions options_;
@@ -244,7 +249,8 @@ TEST(CambridgeBadInput, QuirksAndErrors) {
   DatasetOptions options;
   options.format = DatasetFormat::kCambridge;
   options.root = dir.path();
-  const std::string header = "Visual Landmark Dataset V1\nImageFile, Camera Position [X Y Z W P Q R]\n\n";
+  const std::string header =
+      "Visual Landmark Dataset V1\nImageFile, Camera Position [X Y Z W P Q R]\n\n";
   write_file(dir.file("dataset_train.txt"),
              header + "seq1/frame00001.png 1 2 3 2 0 0 0\n" +
                  "seq1/frame00002.png 3e9 1 1 1 0 0 0\nseq1/frame00003.png 1 2 3 1 0 0 0\n");
@@ -253,7 +259,8 @@ TEST(CambridgeBadInput, QuirksAndErrors) {
   std::string all;
   for (const std::string& w : split.warnings) all += w + "\n";
   EXPECT_NE(all.find("dataset_train.txt:4: quaternion of seq1/frame00001.png has norm 2"),
-            std::string::npos) << all;
+            std::string::npos)
+      << all;
   EXPECT_NE(all.find("dataset_train.txt:5: dropped seq1/frame00002.png"), std::string::npos) << all;
   EXPECT_NE(all.find("poses only"), std::string::npos) << all;
   // Some images present, some missing: a warning listing the missing ones.
@@ -292,7 +299,8 @@ TEST(PoseListBadInput, WrongColumnCount) {
   ASSERT_EQ(split.frames.size(), 2u);
   EXPECT_DOUBLE_EQ(split.frames[0].camera.fx, 500.0);
   EXPECT_DOUBLE_EQ(split.frames[1].camera.fx, 525.0);
-  EXPECT_LT((split.frames[1].world_from_cam.translation - Eigen::Vector3d(-1, -2, -3)).norm(), 1e-12);
+  EXPECT_LT((split.frames[1].world_from_cam.translation - Eigen::Vector3d(-1, -2, -3)).norm(),
+            1e-12);
   DatasetOptions missing = options;
   missing.test_file.clear();
   EXPECT_THROW(missing.check(), ConfigError);

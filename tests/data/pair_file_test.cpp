@@ -44,7 +44,8 @@ TEST(PairFile, RoundTrip) {
   write_pair_set(dir.file("pairs.npy"), set);
   const PairSet back = read_pair_set(dir.file("pairs.npy"));
   ASSERT_EQ(back.pairs.size(), set.pairs.size());
-  EXPECT_EQ(std::memcmp(back.pairs.data(), set.pairs.data(), set.pairs.size() * sizeof(PairRecord)), 0);
+  EXPECT_EQ(std::memcmp(back.pairs.data(), set.pairs.data(), set.pairs.size() * sizeof(PairRecord)),
+            0);
   EXPECT_EQ(back.info.anchor_names, set.info.anchor_names);
   EXPECT_EQ(back.info.query_names, set.info.query_names);
   EXPECT_EQ(back.info.scene, "chess");
@@ -75,12 +76,16 @@ TEST(PairFile, NumpyReadsIt) {
                    "p = np.load(sys.argv[1])\n"
                    "side = json.load(open(sys.argv[1][:-4] + '.json'))\n"
                    "assert p.shape == (6,), p.shape\n"
-                   "assert list(p.dtype.names) == ['anchor','query','score','qw','qx','qy','qz','tx','ty','tz']\n"
+                   "assert list(p.dtype.names) == "
+                   "['anchor','query','score','qw','qx','qy','qz','tx','ty','tz']\n"
                    "assert side['count'] == 6 and side['query_frames'] == ['q0', 'q1']\n"
                    "assert side['overlap']['far'] == 4.5\n"
-                   "print(' '.join('%d %d %.9g %.9g' % (r['anchor'], r['query'], r['score'], r['tz']) for r in p))\n");
+                   "print(' '.join('%d %d %.9g %.9g' % (r['anchor'], r['query'], r['score'], "
+                   "r['tz']) for r in p))\n");
   const std::string out = dir.file("out.txt");
-  ASSERT_EQ(std::system(("/usr/bin/python3 " + script + " " + dir.file("pairs.npy") + " > " + out).c_str()), 0);
+  ASSERT_EQ(std::system(
+                ("/usr/bin/python3 " + script + " " + dir.file("pairs.npy") + " > " + out).c_str()),
+            0);
   std::ifstream in(out);
   for (const PairRecord& p : set.pairs) {
     uint32_t a, q;

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <map>
 #include <fstream>
+#include <map>
 
 #include "data/pair_file.h"
 #include "data/pair_stats.h"
@@ -27,10 +27,11 @@ std::vector<Frame> corridor(int n, double length) {
     Frame f;
     f.name = "frame-" + std::to_string(i);
     const double angle = 0.3 * jitter(test::rng());
-    const Eigen::Quaterniond q(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(0.1 * jitter(test::rng()), Eigen::Vector3d::UnitX()));
-    f.world_from_cam = Rigid3(q, Eigen::Vector3d(0.5 * jitter(test::rng()), 0.1 * jitter(test::rng()),
-                                                 length * i / n));
+    const Eigen::Quaterniond q(
+        Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()) *
+        Eigen::AngleAxisd(0.1 * jitter(test::rng()), Eigen::Vector3d::UnitX()));
+    f.world_from_cam = Rigid3(
+        q, Eigen::Vector3d(0.5 * jitter(test::rng()), 0.1 * jitter(test::rng()), length * i / n));
     frames.push_back(f);
   }
   return frames;
@@ -48,9 +49,9 @@ TEST(PairMining, EqualsBruteForceOverAllPairs) {
   for (size_t a = 0; a < frames.size(); ++a) {
     for (size_t q = 0; q < frames.size(); ++q) {
       if (a == q) continue;
-      const double expected = overlap_pointwise(frames[a].camera, frames[a].world_from_cam,
-                                                frames[q].camera, frames[q].world_from_cam,
-                                                options.overlap);
+      const double expected =
+          overlap_pointwise(frames[a].camera, frames[a].world_from_cam, frames[q].camera,
+                            frames[q].world_from_cam, options.overlap);
       const auto it = mined.find({static_cast<uint32_t>(a), static_cast<uint32_t>(q)});
       if (expected == 0) {
         EXPECT_EQ(it, mined.end()) << a << " " << q;
@@ -150,9 +151,9 @@ TEST(PairMining, RealChessSubsetMatchesIndependentCount) {
   const auto pairs = mine_pairs(frames, frames, true, options, nullptr);
   size_t checked = 0;
   for (const PairRecord& p : pairs) {
-    const double expected = overlap_pointwise(frames[p.anchor].camera, frames[p.anchor].world_from_cam,
-                                              frames[p.query].camera, frames[p.query].world_from_cam,
-                                              options.overlap);
+    const double expected =
+        overlap_pointwise(frames[p.anchor].camera, frames[p.anchor].world_from_cam,
+                          frames[p.query].camera, frames[p.query].world_from_cam, options.overlap);
     ASSERT_FLOAT_EQ(p.score, static_cast<float>(expected));
     ++checked;
   }

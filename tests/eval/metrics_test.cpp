@@ -15,8 +15,9 @@ Rigid3 translation(double x, double y, double z) {
 }
 
 Rigid3 yaw(double degrees) {
-  return Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitZ())),
-                Eigen::Vector3d::Zero());
+  return Rigid3(
+      Eigen::Quaterniond(Eigen::AngleAxisd(degrees * M_PI / 180, Eigen::Vector3d::UnitZ())),
+      Eigen::Vector3d::Zero());
 }
 
 TEST(Metrics, HandWorkedTranslation) {
@@ -29,9 +30,9 @@ TEST(Metrics, HandWorkedTranslation) {
   EXPECT_EQ(r.count, 2u);
   EXPECT_DOUBLE_EQ(r.median_t, 1.5);
   EXPECT_DOUBLE_EQ(r.mean_t, 1.5);
-  EXPECT_DOUBLE_EQ(r.translation.mape_l2, 1.0);      // mean(1/1, 2/2)
+  EXPECT_DOUBLE_EQ(r.translation.mape_l2, 1.0);  // mean(1/1, 2/2)
   EXPECT_NEAR(r.translation.mase_l2, 3.0 / (2 * std::sqrt(1.25)), 1e-12);
-  EXPECT_DOUBLE_EQ(r.translation.mase_l1, 1.0);      // (1 + 2) / (1.5 + 1.5)
+  EXPECT_DOUBLE_EQ(r.translation.mase_l1, 1.0);          // (1 + 2) / (1.5 + 1.5)
   EXPECT_DOUBLE_EQ(r.translation.naive_mape_l1, 1.125);  // mean(1.5/1, 1.5/2)
   EXPECT_NEAR(r.translation.mapse_l1, 1.0 / 1.125, 1e-12);
   // |t| = {1, 2}: mean 1.5 + 2 * 0.5.
@@ -94,7 +95,8 @@ TEST(Metrics, RotationErrorAndEulerWrap) {
   EXPECT_NEAR(rotation_error_deg(yaw(0), yaw(90)), 90.0, 1e-9);
   EXPECT_NEAR(rotation_error_deg(yaw(179), yaw(-179)), 2.0, 1e-9);
   // Euler components differ by 2 deg across the +-180 seam, not 358.
-  const Eigen::Vector3d d = euler_difference_deg(Eigen::Vector3d(0, 0, 179), Eigen::Vector3d(0, 0, -179));
+  const Eigen::Vector3d d =
+      euler_difference_deg(Eigen::Vector3d(0, 0, 179), Eigen::Vector3d(0, 0, -179));
   EXPECT_NEAR(d[2], -2.0, 1e-12);
   const std::vector<Rigid3> truth = {yaw(10), yaw(20)};
   const std::vector<Rigid3> model = {yaw(12), yaw(20)};

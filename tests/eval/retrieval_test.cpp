@@ -31,8 +31,8 @@ TEST(Retrieval, ExactTopKEqualsBruteForceSort) {
     // Independent: cosine similarity by hand, full sort.
     std::vector<std::pair<float, int>> all;
     for (int d = 0; d < 5000; ++d) {
-      const float cosine = queries.row(q).dot(database.row(d)) /
-                           (queries.row(q).norm() * database.row(d).norm());
+      const float cosine =
+          queries.row(q).dot(database.row(d)) / (queries.row(q).norm() * database.row(d).norm());
       all.emplace_back(cosine, d);
     }
     std::sort(all.begin(), all.end(), std::greater<>());

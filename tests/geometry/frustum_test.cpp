@@ -144,8 +144,8 @@ TEST(FrustumOverlap, MatchesIndependentImplementationValueForValue) {
     const Rigid3 a = random_pose(1.0);
     const Eigen::Vector3d axis = Eigen::Vector3d::Random().normalized();
     const double angle = std::uniform_real_distribution<double>(0, 0.8)(test::rng());
-    const Rigid3 b = a * Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)),
-                                Eigen::Vector3d::Random());
+    const Rigid3 b =
+        a * Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)), Eigen::Vector3d::Random());
     const Camera& cb = i % 2 ? camera : other;
     const int expected = independent_count(camera, a, cb, b, options.frustum.near,
                                            options.frustum.far, options.frustum.grid_u,
@@ -164,8 +164,10 @@ TEST(FrustumOverlap, InRangeAndInvariantUnderRigidMotionOfBoth) {
   const Camera camera = Camera::seven_scenes_color();
   for (int i = 0; i < 200; ++i) {
     const Rigid3 a = random_pose(1.0);
-    const Rigid3 b = a * Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::Random().normalized())),
-                                0.7 * Eigen::Vector3d::Random());
+    const Rigid3 b =
+        a *
+        Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d::Random().normalized())),
+               0.7 * Eigen::Vector3d::Random());
     const Rigid3 motion = random_pose(20.0);
     const double before = fast_overlap(options, camera, a, camera, b);
     const double after = fast_overlap(options, camera, motion * a, camera, motion * b);
@@ -210,7 +212,8 @@ TEST(FrustumOverlap, RotationLimit) {
   EXPECT_EQ(fast_overlap(options, camera, a, camera, rotated(31)), 0.0);
   EXPECT_EQ(overlap_pointwise(camera, a, camera, rotated(31), options), 0.0);
   const FrustumOverlap overlap(options);
-  EXPECT_FALSE(overlap.may_overlap(overlap.prepare(camera, a), overlap.prepare(camera, rotated(31))));
+  EXPECT_FALSE(
+      overlap.may_overlap(overlap.prepare(camera, a), overlap.prepare(camera, rotated(31))));
 }
 
 TEST(FrustumOverlap, SymmetricVariants) {

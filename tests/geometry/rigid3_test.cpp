@@ -96,16 +96,19 @@ TEST(Rigid3, RejectsMatrixFarFromRotationWithDeviation) {
 TEST(Rigid3, AngularDistanceOfKnownRotation) {
   const double angle = 37.0 * M_PI / 180.0;
   const Rigid3 a = random_pose();
-  const Rigid3 delta(Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d(1, 2, 3).normalized())),
-                     Eigen::Vector3d::Zero());
+  const Rigid3 delta(
+      Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d(1, 2, 3).normalized())),
+      Eigen::Vector3d::Zero());
   EXPECT_NEAR(angular_distance_deg(a, a * delta), 37.0, 1e-9);
-  EXPECT_NEAR(rotation_angle_deg(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))),
-              180.0, 1e-9);
+  EXPECT_NEAR(
+      rotation_angle_deg(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()))),
+      180.0, 1e-9);
 }
 
 TEST(Rigid3, EulerAnglesHandWorked) {
   // A pure 30 deg rotation about z is yaw 30.
-  const Eigen::Matrix3d rz = Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d rz =
+      Eigen::AngleAxisd(M_PI / 6, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const Eigen::Vector3d e = euler_angles_deg(rz);
   EXPECT_NEAR(e[0], 0.0, 1e-9);
   EXPECT_NEAR(e[1], 0.0, 1e-9);

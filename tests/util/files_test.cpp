@@ -31,7 +31,8 @@ TEST(AtomicFile, CommitReplacesAndAbortKeepsPrevious) {
   }
   EXPECT_EQ(read_all(path), "first");
   size_t entries = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir.path())) entries += !e.is_directory();
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    entries += !e.is_directory();
   EXPECT_EQ(entries, 1u);  // no temporary file left behind
 }
 
@@ -57,9 +58,10 @@ TEST(ParallelFor, CoversEveryIndexOnceAndPropagatesErrors) {
     for (size_t i = b; i < e; ++i) ++hits[i];
   });
   for (int h : hits) EXPECT_EQ(h, 1);
-  EXPECT_THROW(parallel_for(100, 2, 1, [](size_t b, size_t, int) {
-                 if (b == 50) throw InputError("boom");
-               }),
+  EXPECT_THROW(parallel_for(100, 2, 1,
+                            [](size_t b, size_t, int) {
+                              if (b == 50) throw InputError("boom");
+                            }),
                InputError);
 }
 
