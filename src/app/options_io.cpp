@@ -27,6 +27,7 @@ DatasetOptions read_dataset_options(Config& config) {
   config.read("dataset.image_root", &options.image_root);
   config.read("dataset.max_abs_translation", &options.max_abs_translation);
   config.read("dataset.rotation_tolerance", &options.rotation_tolerance);
+  config.read("dataset.scale_intrinsics", &options.scale_intrinsics);
   if (config.has("dataset.camera")) {
     Camera camera = options.default_camera();
     config.read("dataset.camera.fx", &camera.fx);

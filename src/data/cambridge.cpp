@@ -1,6 +1,7 @@
 // Cambridge Landmarks (PoseNet) dataset_{train,test}.txt: three header lines, then
 // "seqN/frameXXXXX.png X Y Z W P Q R" with XYZ the camera centre in world and WPQR the (w,x,y,z)
 // quaternion of the world-to-camera rotation (SPEC section 3).
+#include <algorithm>
 #include <cmath>
 
 #include "data/dataset.h"
@@ -11,9 +12,20 @@
 namespace rpr {
 
 namespace {
-constexpr int kHeaderLines = 3;
+
+constexpr size_t kHeaderLines = 3;
+constexpr size_t kColumns = 8;           // image X Y Z W P Q R
 constexpr double kUnitTolerance = 1e-3;  // |‖q‖ - 1| above this is reported
-constexpr size_t kMaxListedMissing = 5;
+
+// True when a header line would read as a pose row: a name and 7 numbers.
+bool looks_like_pose_row(std::string_view line) {
+  const auto fields = split_whitespace(line);
+  if (fields.size() != kColumns) return false;
+  double value = 0.0;
+  return std::all_of(fields.begin() + 1, fields.end(),
+                     [&](std::string_view field) { return parse_double(field, &value); });
+}
+
 }  // namespace
 
 SplitFrames read_cambridge_split(const DatasetOptions& options, const std::string& split) {
@@ -27,27 +39,37 @@ SplitFrames read_cambridge_split(const DatasetOptions& options, const std::strin
   }
   const Camera camera = options.default_camera();
   const std::vector<std::string> lines = read_lines(path);
-  std::vector<std::string> missing_images;
-  size_t present_images = 0;
-  for (size_t i = kHeaderLines; i < lines.size(); ++i) {
-    const auto fields = split_whitespace(lines[i]);
-    if (fields.empty()) continue;
-    const std::string where = file_line(path, static_cast<long>(i + 1));
-    if (fields.size() != 8) {
-      throw InputError(
-          str_cat(where, ": expected 8 columns 'image X Y Z W P Q R', found ", fields.size()));
+  for (size_t i = 0; i < std::min(kHeaderLines, lines.size()); ++i) {
+    if (looks_like_pose_row(lines[i])) {
+      throw InputError(str_cat(file_line(path, static_cast<long>(i + 1)),
+                               ": found a pose row where header line ", i + 1,
+                               " was expected: the 3 header lines appear to be missing (expected "
+                               "3 lines of text, then 'image X Y Z W P Q R' rows)"));
     }
+  }
+  ListedNames listed(path, "image");
+  std::vector<std::string> missing_images;
+  for (size_t i = kHeaderLines; i < lines.size(); ++i) {
+    const std::string where = file_line(path, static_cast<long>(i + 1));
+    const ListRow row = split_list_row(lines[i], where);
+    if (row.name.empty()) continue;
+    const std::vector<std::string_view>& fields = row.values;
+    if (fields.size() + 1 != kColumns) {
+      throw InputError(
+          str_cat(where, ": expected 8 columns 'image X Y Z W P Q R', found ", fields.size() + 1));
+    }
+    listed.add(row.name, static_cast<long>(i + 1));
     double v[7];
     for (int k = 0; k < 7; ++k) {
-      v[k] = parse_double_or_throw(fields[k + 1], where, "value");
+      v[k] = parse_double_or_throw(fields[k], where, "value");
       if (!std::isfinite(v[k])) {
-        throw InputError(str_cat(where, ": value '", fields[k + 1], "' is not finite (NaN/Inf)"));
+        throw InputError(str_cat(where, ": value '", fields[k], "' is not finite (NaN/Inf)"));
       }
     }
     const Eigen::Vector3d centre(v[0], v[1], v[2]);
     if (centre.cwiseAbs().maxCoeff() > options.max_abs_translation) {
       result.warnings.push_back(
-          str_cat(where, ": dropped ", fields[0], ": absurd camera position (", v[0], ", ", v[1],
+          str_cat(where, ": dropped ", row.name, ": absurd camera position (", v[0], ", ", v[1],
                   ", ", v[2], "), beyond max_abs_translation ", options.max_abs_translation));
       continue;
     }
@@ -55,12 +77,12 @@ SplitFrames read_cambridge_split(const DatasetOptions& options, const std::strin
     if (!(norm > 1e-9)) throw InputError(str_cat(where, ": quaternion is zero"));
     if (std::abs(norm - 1.0) > kUnitTolerance) {
       result.warnings.push_back(
-          str_cat(where, ": quaternion of ", fields[0], " has norm ", norm, "; normalised"));
+          str_cat(where, ": quaternion of ", row.name, " has norm ", norm, "; normalised"));
     }
     // world-to-camera rotation R; camera-to-world = (R^T, centre).
     const Rigid3 cam_from_world_rotation = Rigid3::from_wxyz(v[3], v[4], v[5], v[6], {0, 0, 0});
     Frame frame;
-    frame.name = std::string(fields[0]);
+    frame.name = row.name;
     const size_t slash = frame.name.find('/');
     frame.sequence = slash == std::string::npos ? "" : frame.name.substr(0, slash);
     frame.world_from_cam = Rigid3(cam_from_world_rotation.rotation.conjugate(), centre);
@@ -68,24 +90,13 @@ SplitFrames read_cambridge_split(const DatasetOptions& options, const std::strin
     const std::string image = join_path(options.root, frame.name);
     if (is_file(image)) {
       frame.image_path = image;
-      ++present_images;
+      fit_camera_to_images(options, where, &frame);
     } else {
       missing_images.push_back(str_cat(where, " ", frame.name));
     }
     result.frames.push_back(std::move(frame));
   }
-  if (present_images == 0 && !result.frames.empty()) {
-    result.warnings.push_back(
-        str_cat(path, ": no image files found under ", options.root, " (poses only)"));
-  } else if (!missing_images.empty()) {
-    std::string listed;
-    for (size_t k = 0; k < std::min(kMaxListedMissing, missing_images.size()); ++k) {
-      listed += (k ? "; " : "") + missing_images[k];
-    }
-    result.warnings.push_back(str_cat(
-        path, ": ", missing_images.size(), " image files named in the list are missing on disk: ",
-        listed, missing_images.size() > kMaxListedMissing ? "; ..." : ""));
-  }
+  warn_missing_images(path, options.root, missing_images, result.frames.size(), &result.warnings);
   return result;
 }
 

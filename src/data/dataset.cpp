@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+
+#include "data/image.h"
 
 #include "util/error.h"
 #include "util/files.h"
@@ -55,19 +58,20 @@ std::string DatasetOptions::scene_name() const {
 
 Camera DatasetOptions::default_camera() const {
   if (camera) return *camera;
+  const std::string intrinsics = join_path(root, kIntrinsicsFileName);
+  if (is_file(intrinsics)) return read_intrinsics_file(intrinsics);
   if (format == DatasetFormat::kCambridge) return Camera::cambridge_default();
-  if (format == DatasetFormat::kSevenScenes) {
-    const std::string intrinsics = join_path(root, kIntrinsicsFileName);
-    if (is_file(intrinsics)) return read_intrinsics_file(intrinsics);
-  }
   return Camera::seven_scenes_color();
 }
 
 void DatasetOptions::check() const {
   if (root.empty()) throw ConfigError("root must be set (the dataset's scene directory)");
   if (camera) {
-    const std::string problem = camera->check();
-    if (!problem.empty()) throw ConfigError("camera." + problem);
+    try {
+      camera->check();
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string("camera.") + e.what());
+    }
   }
   if (format == DatasetFormat::kPoseList && (train_file.empty() || test_file.empty())) {
     throw ConfigError(
@@ -79,23 +83,136 @@ void DatasetOptions::check() const {
 
 Camera read_intrinsics_file(const std::string& path) {
   const std::vector<std::string> lines = read_lines(path);
+  std::optional<Camera> camera;
+  size_t camera_line = 0;
   for (size_t i = 0; i < lines.size(); ++i) {
     std::string_view line = trim(lines[i]);
     if (line.empty() || line.front() == '#') continue;
-    const auto fields = split_whitespace(line);
     const std::string where = file_line(path, static_cast<long>(i + 1));
+    if (camera) {
+      throw InputError(str_cat(where, ": a second intrinsics line (the first is line ", camera_line,
+                               "); expected exactly one 'fx fy cx cy width height'"));
+    }
+    const auto fields = split_whitespace(line);
     if (fields.size() != 6) {
       throw InputError(
           str_cat(where, ": expected 6 values 'fx fy cx cy width height', found ", fields.size()));
     }
     double v[6];
     for (int k = 0; k < 6; ++k) v[k] = parse_double_or_throw(fields[k], where, "value");
-    Camera camera{v[0], v[1], v[2], v[3], static_cast<int>(v[4]), static_cast<int>(v[5])};
-    const std::string problem = camera.check();
-    if (!problem.empty()) throw InputError(str_cat(where, ": ", problem));
-    return camera;
+    for (int k = 4; k < 6; ++k) {
+      if (!(v[k] == std::floor(v[k]) && v[k] > 0 && v[k] <= std::numeric_limits<int>::max())) {
+        throw InputError(str_cat(where, ": ", k == 4 ? "width" : "height", " '", fields[k],
+                                 "' is not a whole number of pixels > 0"));
+      }
+    }
+    camera = Camera{v[0], v[1], v[2], v[3], static_cast<int>(v[4]), static_cast<int>(v[5])};
+    try {
+      camera->check();
+    } catch (const ConfigError& e) {
+      throw InputError(str_cat(where, ": ", e.what()));
+    }
+    camera_line = i + 1;
   }
-  throw InputError(str_cat(path, ": no intrinsics line 'fx fy cx cy width height' found"));
+  if (!camera) {
+    throw InputError(str_cat(path, ": no intrinsics line 'fx fy cx cy width height' found"));
+  }
+  return *camera;
+}
+
+namespace {
+
+std::string size_text(int width, int height) { return str_cat(width, "x", height); }
+
+}  // namespace
+
+void fit_camera_to_images(const DatasetOptions& options, const std::string& listed_at,
+                          Frame* frame) {
+  Camera& camera = frame->camera;
+  auto mismatch = [&](const std::string& path, const char* what, const ImageSize& size,
+                      const std::string& fix) {
+    return InputError(str_cat(path, ": ", what, " is ", size_text(size.width, size.height),
+                              " pixels, expected ", size_text(camera.width, camera.height),
+                              " (the camera of frame '", frame->name, "' listed at ", listed_at,
+                              "); ", fix, " or set dataset.scale_intrinsics: true to scale the ",
+                              "intrinsics to it"));
+  };
+  if (!frame->image_path.empty()) {
+    const ImageSize size = read_image_size(frame->image_path);
+    if (size.width != camera.width || size.height != camera.height) {
+      if (!options.scale_intrinsics) {
+        throw mismatch(frame->image_path, "image", size,
+                       str_cat("give the intrinsics at this size (dataset.camera or ",
+                               kIntrinsicsFileName, ")"));
+      }
+      const double sx = static_cast<double>(size.width) / camera.width;
+      const double sy = static_cast<double>(size.height) / camera.height;
+      camera.fx *= sx;
+      camera.cx *= sx;
+      camera.fy *= sy;
+      camera.cy *= sy;
+      camera.width = size.width;
+      camera.height = size.height;
+    }
+  }
+  if (!frame->depth_path.empty() && !options.scale_intrinsics) {
+    const ImageSize size = read_image_size(frame->depth_path);
+    if (size.width != camera.width || size.height != camera.height) {
+      throw mismatch(frame->depth_path, "depth map", size,
+                     "write the depth map at the camera's size (registered to the colour image)");
+    }
+  }
+}
+
+void ListedNames::add(const std::string& name, long line) {
+  const auto [first, inserted] = first_line_.emplace(name, line);
+  if (!inserted) {
+    throw InputError(str_cat(file_line(file_, line), ": ", what_, " '", name,
+                             "' already listed at line ", first->second));
+  }
+}
+
+ListRow split_list_row(std::string_view line, const std::string& where) {
+  line = trim(line);
+  ListRow row;
+  if (line.empty() || line.front() != '"') {
+    const auto fields = split_whitespace(line);
+    if (fields.empty()) return row;
+    row.name = std::string(fields[0]);
+    row.values.assign(fields.begin() + 1, fields.end());
+    return row;
+  }
+  const size_t close = line.find('"', 1);
+  if (close == std::string_view::npos) {
+    throw InputError(str_cat(where, ": unterminated quoted name (expected a closing '\"')"));
+  }
+  row.name = std::string(line.substr(1, close - 1));
+  const std::string_view rest = line.substr(close + 1);
+  if (row.name.empty()) throw InputError(str_cat(where, ": empty quoted name \"\""));
+  if (!rest.empty() && rest.front() != ' ' && rest.front() != '\t') {
+    throw InputError(str_cat(where, ": expected a space after the quoted name \"", row.name, "\""));
+  }
+  row.values = split_whitespace(rest);
+  return row;
+}
+
+void warn_missing_images(const std::string& source, const std::string& image_root,
+                         const std::vector<std::string>& missing, size_t frames,
+                         std::vector<std::string>* warnings) {
+  constexpr size_t kMaxListed = 5;
+  if (frames == 0 || missing.empty()) return;
+  if (missing.size() == frames) {
+    warnings->push_back(
+        str_cat(source, ": no image files found under ", image_root, " (poses only)"));
+    return;
+  }
+  std::string listed;
+  for (size_t k = 0; k < std::min(kMaxListed, missing.size()); ++k) {
+    listed += (k ? "; " : "") + missing[k];
+  }
+  warnings->push_back(str_cat(source, ": ", missing.size(),
+                              " image files named in the list are missing on disk: ", listed,
+                              missing.size() > kMaxListed ? "; ..." : ""));
 }
 
 SplitFrames read_split(const DatasetOptions& options, const std::string& split) {

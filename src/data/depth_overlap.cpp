@@ -77,6 +77,7 @@ DepthFrame load_depth_frame(const Frame& frame, const DepthOverlapOptions& optio
     camera.cx = 0.5 * width;
     camera.cy = 0.5 * height;
   } else if (width != camera.width || height != camera.height) {
+    // read_split lets a depth map of another size through only with dataset.scale_intrinsics.
     const double sx = static_cast<double>(width) / camera.width;
     const double sy = static_cast<double>(height) / camera.height;
     camera.fx *= sx;

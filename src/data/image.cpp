@@ -186,6 +186,86 @@ ImageU8 read_image_rgb(const std::string& path) {
   return image;
 }
 
+namespace {
+
+uint32_t big_endian(const uint8_t* p, int bytes) {
+  uint32_t value = 0;
+  for (int i = 0; i < bytes; ++i) value = (value << 8) | p[i];
+  return value;
+}
+
+// Reads `count` bytes at `offset`; false when the file ends first.
+bool read_at(std::ifstream& in, std::streamoff offset, uint8_t* out, std::streamsize count) {
+  in.clear();
+  in.seekg(offset);
+  return static_cast<bool>(in.read(reinterpret_cast<char*>(out), count));
+}
+
+// The size in a JPEG's first start-of-frame segment (SOF0..SOF15 except DHT, JPG and DAC),
+// walking the marker segments from the start of the file.
+ImageSize jpeg_size(std::ifstream& in, const std::string& path) {
+  auto corrupt = [&](const char* what) {
+    return InputError(str_cat(path, ": corrupt JPEG header (", what, ")"));
+  };
+  std::streamoff offset = 2;  // after SOI
+  uint8_t head[9];
+  while (true) {
+    if (!read_at(in, offset, head, 2)) throw corrupt("no frame header before the end of file");
+    if (head[0] != 0xff) throw corrupt("bytes between marker segments");
+    const uint8_t marker = head[1];
+    if (marker == 0xff) {  // fill byte
+      offset += 1;
+      continue;
+    }
+    if (marker == 0x01 || marker == 0xd8 || (marker >= 0xd0 && marker <= 0xd7)) {
+      offset += 2;  // markers without a length
+      continue;
+    }
+    if (marker == 0xd9 || marker == 0xda) throw corrupt("no frame header before the scan");
+    if (!read_at(in, offset + 2, head, 2)) throw corrupt("segment length cut off");
+    const uint32_t length = big_endian(head, 2);
+    if (length < 2) throw corrupt("segment length below 2");
+    const bool frame_header =
+        marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc;
+    if (frame_header) {
+      // length (2), precision (1), height (2), width (2)
+      if (length < 7 || !read_at(in, offset + 2, head, 7)) throw corrupt("frame header cut off");
+      return {static_cast<int>(big_endian(head + 5, 2)), static_cast<int>(big_endian(head + 3, 2))};
+    }
+    offset += 2 + static_cast<std::streamoff>(length);
+  }
+}
+
+}  // namespace
+
+ImageSize read_image_size(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(str_cat(path, ": image file not found or unreadable"));
+  uint8_t head[24];
+  in.read(reinterpret_cast<char*>(head), sizeof(head));
+  const std::streamsize got = in.gcount();
+  if (got == 0) throw InputError(str_cat(path, ": image file is empty (0 bytes)"));
+  ImageSize size;
+  const std::vector<uint8_t> start(head, head + got);
+  if (starts_with(start, "\x89PNG\r\n\x1a\n", 8)) {
+    // Signature (8), then the IHDR chunk: length (4), "IHDR", width (4), height (4).
+    if (got < 24 || std::memcmp(head + 12, "IHDR", 4) != 0) {
+      throw InputError(str_cat(path, ": corrupt PNG header (no IHDR chunk after the signature)"));
+    }
+    size = {static_cast<int>(big_endian(head + 16, 4)), static_cast<int>(big_endian(head + 20, 4))};
+  } else if (starts_with(start, "\xff\xd8\xff", 3)) {
+    size = jpeg_size(in, path);
+  } else {
+    const cv::Mat image = decode(path, cv::IMREAD_UNCHANGED);
+    size = {image.cols, image.rows};
+  }
+  if (size.width <= 0 || size.height <= 0) {
+    throw InputError(
+        str_cat(path, ": corrupt image header (size ", size.width, "x", size.height, ")"));
+  }
+  return size;
+}
+
 std::vector<uint16_t> read_depth_png(const std::string& path, int* width, int* height) {
   const cv::Mat depth = decode(path, cv::IMREAD_UNCHANGED);
   if (depth.type() != CV_16UC1) {

@@ -37,6 +37,15 @@ struct ImageU8 {
 // InputError naming the file and what is wrong ("truncated PNG: no IEND chunk ...").
 ImageU8 read_image_rgb(const std::string& path);
 
+// The pixel size of an image file (colour or depth), read from its header without decoding
+// the pixels: PNG (IHDR chunk) and JPEG (SOF marker); any other format is decoded. Throws
+// InputError naming the file when it is missing, empty, or its header is corrupt.
+struct ImageSize {
+  int width = 0;
+  int height = 0;
+};
+ImageSize read_image_size(const std::string& path);
+
 // Decodes a 16-bit single-channel PNG (a depth map) into row-major values, with the same
 // file checks as read_image_rgb; throws InputError when the file is not 16-bit 1-channel.
 std::vector<uint16_t> read_depth_png(const std::string& path, int* width, int* height);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "data/dataset.h"
@@ -43,6 +44,18 @@ Rigid3 read_seven_scenes_pose(const std::string& path, double rotation_tolerance
 
 namespace {
 
+constexpr const char* kPoseSuffix = ".pose.txt";
+constexpr const char* kColourSuffix = ".color.png";
+
+bool ends_with(const std::string& text, const std::string& suffix) {
+  return text.size() > suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string strip(const std::string& text, const std::string& suffix) {
+  return text.substr(0, text.size() - suffix.size());
+}
+
 // "sequence1" -> "seq-01"; also accepts "seq-01" and a bare number.
 std::string sequence_directory(std::string_view entry, const std::string& where) {
   std::string_view digits = entry;
@@ -51,7 +64,7 @@ std::string sequence_directory(std::string_view entry, const std::string& where)
   } else if (digits.substr(0, 4) == "seq-") {
     digits.remove_prefix(4);
   }
-  if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) {
+  if (digits.empty() || digits.size() > 6 || !std::all_of(digits.begin(), digits.end(), [](char c) {
         return std::isdigit(static_cast<unsigned char>(c));
       })) {
     throw InputError(
@@ -76,42 +89,60 @@ SplitFrames read_seven_scenes_split(const DatasetOptions& options, const std::st
   }
   const Camera camera = options.default_camera();
   const std::vector<std::string> lines = read_lines(split_path);
+  ListedNames listed(split_path, "sequence");
+  std::vector<std::string> missing_images;
   for (size_t line_index = 0; line_index < lines.size(); ++line_index) {
     const std::string_view entry = trim(lines[line_index]);
     if (entry.empty()) continue;
     const std::string where = file_line(split_path, static_cast<long>(line_index + 1));
     const std::string sequence = sequence_directory(entry, where);
+    listed.add(sequence, static_cast<long>(line_index + 1));
     const std::string sequence_path = join_path(options.root, sequence);
     if (!is_directory(sequence_path)) {
       throw InputError(str_cat(where, ": sequence '", entry, "' names directory ", sequence_path,
                                ", which does not exist"));
     }
     std::vector<std::string> stems;
+    std::vector<std::string> colour_stems;
     for (const auto& item : fs::directory_iterator(sequence_path)) {
       const std::string file = item.path().filename().string();
-      const std::string suffix = ".pose.txt";
-      if (file.size() > suffix.size() &&
-          file.compare(file.size() - suffix.size(), suffix.size(), suffix) == 0) {
-        stems.push_back(file.substr(0, file.size() - suffix.size()));
-      }
+      if (ends_with(file, kPoseSuffix)) stems.push_back(strip(file, kPoseSuffix));
+      if (ends_with(file, kColourSuffix)) colour_stems.push_back(strip(file, kColourSuffix));
     }
     if (stems.empty()) {
       throw InputError(str_cat(where, ": sequence directory ", sequence_path,
                                " has no frame-XXXXXX.pose.txt files"));
     }
     std::sort(stems.begin(), stems.end());
+    std::sort(colour_stems.begin(), colour_stems.end());
+    std::vector<std::string> without_pose;
+    std::set_difference(colour_stems.begin(), colour_stems.end(), stems.begin(), stems.end(),
+                        std::back_inserter(without_pose));
+    if (!without_pose.empty()) {
+      result.warnings.push_back(
+          str_cat(where, ": skipped ", without_pose.size(), " colour images in ", sequence_path,
+                  " without a pose file, e.g. ", without_pose.front(), kColourSuffix, " (expected ",
+                  without_pose.front(), kPoseSuffix, ")"));
+    }
     for (const std::string& stem : stems) {
       Frame frame;
       frame.sequence = sequence;
       frame.name = sequence + "/" + stem;
       const std::string base = join_path(sequence_path, stem);
-      frame.world_from_cam = read_seven_scenes_pose(base + ".pose.txt", options.rotation_tolerance);
-      if (is_file(base + ".color.png")) frame.image_path = base + ".color.png";
+      frame.world_from_cam = read_seven_scenes_pose(base + kPoseSuffix, options.rotation_tolerance);
+      if (is_file(base + kColourSuffix)) {
+        frame.image_path = base + kColourSuffix;
+      } else {
+        missing_images.push_back(frame.name);
+      }
       if (is_file(base + ".depth.png")) frame.depth_path = base + ".depth.png";
       frame.camera = camera;
+      fit_camera_to_images(options, where, &frame);
       result.frames.push_back(std::move(frame));
     }
   }
+  warn_missing_images(split_path, options.root, missing_images, result.frames.size(),
+                      &result.warnings);
   return result;
 }
 

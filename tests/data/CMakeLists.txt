@@ -1,4 +1,5 @@
-rpr_add_test(LAYER data NAME dataset SRCS dataset_test.cpp LINK rpr_data)
+rpr_add_test(LAYER data NAME dataset SRCS dataset_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)
+rpr_add_test(LAYER data NAME reader_errors SRCS reader_errors_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)
 rpr_add_test(LAYER data NAME pair_file SRCS pair_file_test.cpp LINK rpr_data)
 rpr_add_test(LAYER data NAME pair_mining SRCS pair_mining_test.cpp LINK rpr_data)
 rpr_add_test(LAYER data NAME image SRCS image_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)

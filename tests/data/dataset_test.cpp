@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "test_util.h"
 #include "util/error.h"
@@ -263,8 +266,12 @@ TEST(CambridgeBadInput, QuirksAndErrors) {
       << all;
   EXPECT_NE(all.find("dataset_train.txt:5: dropped seq1/frame00002.png"), std::string::npos) << all;
   EXPECT_NE(all.find("poses only"), std::string::npos) << all;
-  // Some images present, some missing: a warning listing the missing ones.
-  write_file(dir.file("seq1/frame00001.png"), "x");
+  // Some images present, some missing: a warning listing the missing ones. The image must be
+  // a real one of the camera's size (the reader checks it against the camera).
+  options.camera = Camera{40, 40, 16, 12, 32, 24};
+  std::filesystem::create_directories(dir.file("seq1"));
+  ASSERT_TRUE(
+      cv::imwrite(dir.file("seq1/frame00001.png"), cv::Mat(24, 32, CV_8UC3, cv::Scalar(0))));
   const SplitFrames partial = read_split(options, "train");
   EXPECT_FALSE(partial.frames[0].image_path.empty());
   EXPECT_TRUE(partial.frames[1].image_path.empty());
