@@ -25,5 +25,6 @@ if(TARGET rpr_train)
   add_executable(bench_train bench_train.cpp)
   target_link_libraries(bench_train PRIVATE rpr_train)
   rpr_apply_common(bench_train)
+  target_link_libraries(bench_train PRIVATE spdlog::spdlog)  # the PCH's definitions
   target_precompile_headers(bench_train REUSE_FROM rpr_train)
 endif()

@@ -105,7 +105,7 @@ double end_to_end_rate(const Preset& p, const std::string& scene, const std::str
   if (p.warm_cache) {
     std::set<uint32_t> seen;
     std::vector<float> images(data->sample_floats());
-    float label[rpr::kLabelFloats];
+    float label[rpr::kPoseValues];
     for (size_t i = 0; i < pairs.pairs.size() && seen.size() < frames.frames.size(); ++i) {
       const rpr::PairRecord& r = pairs.pairs[i];
       if (seen.insert(r.anchor).second | seen.insert(r.query).second) {

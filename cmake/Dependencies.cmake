@@ -28,3 +28,10 @@ if(faiss_FOUND)
 else()
   set(RPR_WITH_FAISS OFF)
 endif()
+# libzip (Debian libzip-dev): reading map-free's submission archives in rpr score.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
+# cmark-gfm (Debian libcmark-gfm-dev, libcmark-gfm-extensions-dev): report.md -> report.html.
+find_library(RPR_CMARK_GFM cmark-gfm REQUIRED)
+find_library(RPR_CMARK_GFM_EXTENSIONS cmark-gfm-extensions REQUIRED)
+find_path(RPR_CMARK_GFM_INCLUDE_DIR cmark-gfm.h REQUIRED)

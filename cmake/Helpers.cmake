@@ -12,6 +12,11 @@ function(rpr_apply_common target)
     # overlap kernel uses explicit vector types and does not need SLP.
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
       target_compile_options(${target} PRIVATE -fno-tree-slp-vectorize)
+      # GCC 12 reports -Wmaybe-uninitialized and -Warray-bounds inside its own AVX/AVX-512
+      # intrinsic headers (avx512fintrin.h: `__m512 __Y = __Y;`, GCC PR 105593) once libtorch's
+      # and Eigen's vector code is inlined into ours: several hundred false positives per build
+      # on an AVX-512 machine, none of them in our code. GCC 13 fixed it.
+      target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized -Wno-array-bounds)
     endif()
   endif()
   if(RPR_SANITIZE)

@@ -16,5 +16,8 @@ case "$kind" in
   *) echo "usage: $0 [release|debug|sanitize]" >&2; exit 2 ;;
 esac
 cmake -S . -B "$dir" -G Ninja "${flags[@]}" "${launcher[@]}" >/dev/null
-cmake --build "$dir" -j "$jobs"
+# The compiler's output goes to the terminal and to $dir/build.log; a warning in our own files
+# fails the build (scripts/check_warnings.sh). ccache replays the warnings of cached compiles.
+cmake --build "$dir" -j "$jobs" 2>&1 | tee "$dir/build.log"
+bash scripts/check_warnings.sh "$dir/build.log"
 echo "built $kind in $dir/"

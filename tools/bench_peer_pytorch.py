@@ -23,14 +23,20 @@ import math
 import os
 import time
 
-import numpy as np
-import torch
-import torch.nn as nn
-import torch.nn.functional as F
-import torchvision
-from PIL import Image
-from torchvision import transforms
-from torchvision.models.resnet import BasicBlock
+import sys
+
+try:
+    import numpy as np
+    import torch
+    import torch.nn as nn
+    import torch.nn.functional as F
+    import torchvision
+    from PIL import Image
+    from torchvision import transforms
+    from torchvision.models.resnet import BasicBlock
+except ImportError as error:
+    sys.exit(f"bench_peer_pytorch.py needs numpy, torch, torchvision and PIL: run it with Debian's /usr/bin/python3 (python3-numpy, python3-torch, python3-torchvision, installed by "
+             f"scripts/install_deps.sh); {sys.executable} cannot import them ({error})")
 
 # name: (backbone width, light stem, output width, output height, resize (shorter side), batch)
 PRESETS = {

@@ -21,8 +21,14 @@ Use Debian's python (/usr/bin/python3 with python3-torchvision) or any PyTorch >
 
 import argparse
 
-import torch
-import torchvision
+import sys
+
+try:
+    import torch
+    import torchvision
+except ImportError as error:
+    sys.exit(f"export_torchvision_backbone.py needs torch and torchvision: run it with Debian's /usr/bin/python3 (python3-torch, python3-torchvision, installed by "
+             f"scripts/install_deps.sh); {sys.executable} cannot import them ({error})")
 
 ARCHS = ("resnet18", "resnet34", "resnet50")
 

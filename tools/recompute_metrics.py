@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Recompute the metrics of an `rpr eval` run from its per-pair file, independently (numpy only).
 
-usage: python3 tools/recompute_metrics.py RUN_DIR [--rtol 1e-7] [--quiet]
+usage: /usr/bin/python3 tools/recompute_metrics.py RUN_DIR [--rtol 1e-7] [--quiet]
 
 Reads RUN_DIR/predictions.npy (one record per pair: anchor, query, score, the true relative pose
 tx ty tz qw qx qy qz, and the model's and the naive model's predictions model_* / naive_*) and
@@ -14,7 +14,12 @@ import math
 import os
 import sys
 
-import numpy as np
+try:
+    import numpy as np
+except ImportError:
+    sys.exit("recompute_metrics.py needs numpy: run it with Debian's /usr/bin/python3 "
+             "(package python3-numpy, installed by scripts/install_deps.sh); "
+             f"{sys.executable} has no numpy")
 
 
 def quat_to_matrix(q):
@@ -51,10 +56,13 @@ def wrap_deg(d):
 
 
 def rotation_error_deg(q, q_hat):
-    q = q / np.linalg.norm(q, axis=1, keepdims=True)
-    q_hat = q_hat / np.linalg.norm(q_hat, axis=1, keepdims=True)
-    dot = np.minimum(1.0, np.abs(np.sum(q * q_hat, axis=1)))
-    return np.degrees(2 * np.arccos(dot))
+    """Angle of M = R^T R_hat from the matrix: atan2(|vee(M - M^T)| / 2, (trace(M) - 1) / 2),
+    the stable form of acos((trace(M) - 1) / 2) (rpr computes it from quaternions instead)."""
+    m = np.einsum("nji,njk->nik", quat_to_matrix(q), quat_to_matrix(q_hat))
+    skew = np.stack([m[:, 2, 1] - m[:, 1, 2], m[:, 0, 2] - m[:, 2, 0], m[:, 1, 0] - m[:, 0, 1]], axis=1)
+    sin = np.linalg.norm(skew, axis=1) / 2
+    cos = (np.trace(m, axis1=1, axis2=2) - 1) / 2
+    return np.degrees(np.arctan2(sin, cos))
 
 
 def normalised(truth, pred, ref, eps, diff):

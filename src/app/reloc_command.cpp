@@ -14,7 +14,7 @@
 #include "app/options_io.h"
 #include "app/train_options_io.h"
 #include "eval/evaluate.h"
-#include "eval/report.h"
+#include "eval/reloc_report.h"
 #include "util/error.h"
 #include "util/files.h"
 

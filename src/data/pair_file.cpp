@@ -6,6 +6,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "data/pose_codec.h"
 #include "util/error.h"
 #include "util/files.h"
 #include "util/npy.h"
@@ -39,7 +40,14 @@ json overlap_to_json(const std::string& method, const OverlapOptions& o) {
 }  // namespace
 
 Rigid3 PairRecord::anchor_from_query() const {
-  return Rigid3::from_wxyz(qw, qx, qy, qz, Eigen::Vector3d(tx, ty, tz));
+  float values[kPoseValues];
+  label_values(values);
+  return decode_pose(values);
+}
+
+void PairRecord::label_values(float* out) const {
+  const float values[kPoseValues] = {tx, ty, tz, qw, qx, qy, qz};
+  std::copy(values, values + kPoseValues, out);
 }
 
 double PairRecord::translation_norm() const {
@@ -48,14 +56,11 @@ double PairRecord::translation_norm() const {
 }
 
 void set_label(PairRecord* record, const Rigid3& anchor_from_query) {
-  const Eigen::Vector4d q = anchor_from_query.quaternion_wxyz();
-  record->qw = static_cast<float>(q[0]);
-  record->qx = static_cast<float>(q[1]);
-  record->qy = static_cast<float>(q[2]);
-  record->qz = static_cast<float>(q[3]);
-  record->tx = static_cast<float>(anchor_from_query.translation.x());
-  record->ty = static_cast<float>(anchor_from_query.translation.y());
-  record->tz = static_cast<float>(anchor_from_query.translation.z());
+  float v[kPoseValues];
+  encode_pose(anchor_from_query, v);
+  float* fields[kPoseValues] = {&record->tx, &record->ty, &record->tz, &record->qw,
+                                &record->qx, &record->qy, &record->qz};
+  for (int k = 0; k < kPoseValues; ++k) *fields[k] = v[k];
 }
 
 std::string pair_sidecar_path(const std::string& npy_path) {

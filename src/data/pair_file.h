@@ -26,6 +26,8 @@ struct PairRecord {
   float tx = 0, ty = 0, tz = 0;          // anchor_from_query translation, metres
 
   Rigid3 anchor_from_query() const;
+  // The label in the layout of data/pose_codec.h (tx ty tz qw qx qy qz), the stored floats.
+  void label_values(float* out) const;
   double translation_norm() const;
 };
 #pragma pack(pop)

@@ -205,16 +205,10 @@ bool PairDataset::get(size_t index, uint64_t epoch, float* images, float* label)
   impl.transform.apply(*anchor_image, mix_seed(seed, epoch, index, 0),
                        images + (swap ? floats : 0));
   impl.transform.apply(*query_image, mix_seed(seed, epoch, index, 1), images + (swap ? 0 : floats));
-  Rigid3 label_pose = pair.anchor_from_query();
-  if (swap) label_pose = label_pose.inverse();
-  const Eigen::Vector4d q = label_pose.quaternion_wxyz();
-  for (int k = 0; k < 3; ++k) label[k] = static_cast<float>(label_pose.translation[k]);
-  for (int k = 0; k < 4; ++k) label[3 + k] = static_cast<float>(q[k]);
-  if (!swap) {
-    // The pair file's own numbers, bit for bit.
-    const float stored[kLabelFloats] = {pair.tx, pair.ty, pair.tz, pair.qw,
-                                        pair.qx, pair.qy, pair.qz};
-    std::copy(stored, stored + kLabelFloats, label);
+  if (swap) {
+    encode_pose(pair.anchor_from_query().inverse(), label);
+  } else {
+    pair.label_values(label);  // the pair file's own numbers, bit for bit
   }
   return swap;
 }
@@ -381,7 +375,7 @@ PairLoader::PairLoader(std::shared_ptr<const PairDataset> dataset, const LoaderO
   const ImageTransformOptions& t = dataset_->transform_options();
   const PairDataset* data = dataset_.get();
   pipeline_ = std::make_unique<BatchPipeline>(
-      std::vector<int64_t>{2, 3, t.height, t.width}, kLabelFloats,
+      std::vector<int64_t>{2, 3, t.height, t.width}, kPoseValues,
       [data](uint32_t sample, uint64_t epoch, float* images, float* label) {
         return data->get(sample, epoch, images, label);
       },

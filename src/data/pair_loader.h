@@ -19,12 +19,12 @@
 #include "data/dataset.h"
 #include "data/image.h"
 #include "data/pair_file.h"
+#include "data/pose_codec.h"
 
 namespace rpr {
 
-// Label layout of a pair, 7 floats: tx, ty, tz, qw, qx, qy, qz of anchor_from_query (the query
-// camera in the anchor's frame; quaternion (w, x, y, z) with w >= 0), as in the pair file.
-inline constexpr int kLabelFloats = 7;
+// The label of a pair is anchor_from_query (the query camera in the anchor's frame) as
+// kPoseValues floats in the layout of data/pose_codec.h.
 
 // Throws InputError naming `pair_file` when the pair set's sidecar frame names differ from the
 // frames given (a pair file from another dataset or split): counts, and the first mismatch.

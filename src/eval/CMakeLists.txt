@@ -1,9 +1,10 @@
 # Evaluation: metrics and retrieval (torch-free; FAISS optional).
 rpr_add_library(NAME rpr_eval
   SRCS metrics.cpp retrieval.cpp sweep.cpp predictions.cpp relocalization.cpp generalize.cpp
-       report.cpp eval_options.cpp
+       report_writer.cpp sweep_report.cpp eval_report.cpp reloc_report.cpp generalize_report.cpp
+       eval_options.cpp pose_file.cpp
   PUBLIC_LINK rpr_data rpr_geometry rpr_util
-  PRIVATE_LINK nlohmann_json::nlohmann_json)
+  PRIVATE_LINK nlohmann_json::nlohmann_json PkgConfig::LIBZIP)
 if(RPR_WITH_FAISS)
   target_link_libraries(rpr_eval PRIVATE faiss)
   target_compile_definitions(rpr_eval PRIVATE RPR_WITH_FAISS)

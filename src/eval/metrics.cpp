@@ -1,10 +1,10 @@
 #include "eval/metrics.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 
 #include "data/pair_stats.h"
+#include "geometry/rotation.h"
 #include "util/error.h"
 
 namespace rpr {
@@ -13,18 +13,14 @@ NaivePrediction fit_naive(const std::vector<Rigid3>& labels) {
   NaivePrediction naive;
   if (labels.empty()) return naive;
   Eigen::Vector3d t_sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix4d scatter = Eigen::Matrix4d::Zero();
+  std::vector<Eigen::Quaterniond> rotations;
+  rotations.reserve(labels.size());
   for (const Rigid3& label : labels) {
     t_sum += label.translation;
-    const Eigen::Vector4d q = label.quaternion_wxyz();
-    scatter += q * q.transpose();
+    rotations.push_back(label.rotation);
   }
   naive.translation = t_sum / static_cast<double>(labels.size());
-  // Chordal L2 mean (Markley et al. 2007): the top eigenvector of sum q q^T, sign-free.
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> solver(scatter);
-  Eigen::Vector4d q = solver.eigenvectors().col(3);
-  if (q[0] < 0) q = -q;
-  naive.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+  naive.rotation = chordal_mean(rotations);
   return naive;
 }
 
@@ -43,8 +39,7 @@ double translation_error(const Rigid3& truth, const Rigid3& predicted) {
 }
 
 double rotation_error_deg(const Rigid3& truth, const Rigid3& predicted) {
-  const double dot = std::abs(truth.rotation.normalized().dot(predicted.rotation.normalized()));
-  return 2.0 * std::acos(std::min(1.0, dot)) * 180.0 / M_PI;
+  return rotation_distance_deg(truth.rotation, predicted.rotation);
 }
 
 double median(std::vector<double> values) {

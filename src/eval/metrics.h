@@ -2,7 +2,8 @@
 // Relative-pose metrics of SPEC section 6, as free functions over plain pose types.
 //
 // For N pairs with true relative poses (t_i, R_i) and predictions (t_hat_i, R_hat_i):
-//   e_t = ||t_i - t_hat_i||_2 (m),  e_R = 2 acos |<q_i, q_hat_i>| (deg)
+//   e_t = ||t_i - t_hat_i||_2 (m),  e_R = angle of R_i^T R_hat_i (deg; geometry/rotation.h's
+//   rotation_distance_deg, the stable form of 2 acos |<q_i, q_hat_i>|)
 //   MAPE_p  = mean_i ||t_i - t_hat_i||_p / ||t_i||_p     (pairs with ||t_i||_p < epsilon excluded)
 //   MASE_p  = sum_i ||t_i - t_hat_i||_p / sum_i ||t_i - t_bar||_p   (t_bar: the naive prediction)
 //   MAPSE_p = MAPE_p(model) / MAPE_p(naive)
@@ -28,8 +29,7 @@ struct NaivePrediction {
   Rigid3 as_pose() const { return Rigid3(rotation, translation); }
 };
 
-// The mean translation, and the chordal L2 mean rotation (Markley et al. 2007: the top
-// eigenvector of sum q q^T, independent of quaternion signs and order), as model/naive_model.h.
+// The mean translation, and the chordal L2 mean rotation (geometry/rotation.h's chordal_mean).
 NaivePrediction fit_naive(const std::vector<Rigid3>& labels);
 
 struct MetricOptions {

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "data/pose_codec.h"
 #include "util/error.h"
 #include "util/files.h"
 #include "util/npy.h"
@@ -17,35 +18,17 @@ struct PredictionRecord {
   uint32_t anchor;
   uint32_t query;
   double score;
-  double pose[3][7];  // truth, model, naive: tx ty tz qw qx qy qz
+  double pose[3][kPoseValues];  // truth, model, naive, each in the layout of data/pose_codec.h
 };
 #pragma pack(pop)
 static_assert(sizeof(PredictionRecord) == 4 + 4 + 8 + 21 * 8, "PredictionRecord must be packed");
 
 std::vector<NpyField> prediction_fields() {
   std::vector<NpyField> fields = {{"anchor", "<u4"}, {"query", "<u4"}, {"score", "<f8"}};
-  const char* names[] = {"tx", "ty", "tz", "qw", "qx", "qy", "qz"};
   for (const std::string prefix : {"", "model_", "naive_"}) {
-    for (const char* name : names) fields.push_back({prefix + name, "<f8"});
+    for (const char* name : kPoseValueNames) fields.push_back({prefix + name, "<f8"});
   }
   return fields;
-}
-
-void pack(const Rigid3& pose, double* out) {
-  const Eigen::Vector4d q = pose.quaternion_wxyz();
-  out[0] = pose.translation.x();
-  out[1] = pose.translation.y();
-  out[2] = pose.translation.z();
-  for (int k = 0; k < 4; ++k) out[3 + k] = q[k];
-}
-
-// The stored numbers exactly (no second normalisation), so that write -> read -> write is the
-// identity.
-Rigid3 unpack(const double* in) {
-  Rigid3 pose;
-  pose.rotation = Eigen::Quaterniond(in[3], in[4], in[5], in[6]);
-  pose.translation = Eigen::Vector3d(in[0], in[1], in[2]);
-  return pose;
 }
 
 }  // namespace
@@ -53,9 +36,9 @@ Rigid3 unpack(const double* in) {
 Rigid3 canonical_pose(const Rigid3& pose) {
   Rigid3 normalised = pose;
   normalised.rotation.normalize();
-  double packed[7];
-  pack(normalised, packed);
-  return unpack(packed);
+  double packed[kPoseValues];
+  encode_pose(normalised, packed);
+  return decode_pose_exact(packed);
 }
 
 void write_predictions_npy(const std::string& path,
@@ -73,9 +56,9 @@ void write_predictions_npy(const std::string& path,
       r.anchor = predictions[i].anchor;
       r.query = predictions[i].query;
       r.score = predictions[i].score;
-      pack(predictions[i].truth, r.pose[0]);
-      pack(predictions[i].model, r.pose[1]);
-      pack(predictions[i].naive, r.pose[2]);
+      encode_pose(predictions[i].truth, r.pose[0]);
+      encode_pose(predictions[i].model, r.pose[1]);
+      encode_pose(predictions[i].naive, r.pose[2]);
     }
     file.stream().write(reinterpret_cast<const char*>(chunk.data()),
                         static_cast<std::streamsize>(chunk.size() * sizeof(PredictionRecord)));
@@ -104,9 +87,9 @@ std::vector<PairPrediction> read_predictions_npy(const std::string& path) {
     predictions[i].anchor = records[i].anchor;
     predictions[i].query = records[i].query;
     predictions[i].score = records[i].score;
-    predictions[i].truth = unpack(records[i].pose[0]);
-    predictions[i].model = unpack(records[i].pose[1]);
-    predictions[i].naive = unpack(records[i].pose[2]);
+    predictions[i].truth = decode_pose_exact(records[i].pose[0]);
+    predictions[i].model = decode_pose_exact(records[i].pose[1]);
+    predictions[i].naive = decode_pose_exact(records[i].pose[2]);
   }
   return predictions;
 }
@@ -118,8 +101,7 @@ void write_predictions_csv(const std::string& path, const std::vector<PairPredic
   std::ofstream& out = file.stream();
   out << "anchor,query,anchor_name,query_name,score";
   for (const std::string prefix : {"", "model_", "naive_"}) {
-    for (const char* name : {"tx", "ty", "tz", "qw", "qx", "qy", "qz"})
-      out << ',' << prefix << name;
+    for (const char* name : kPoseValueNames) out << ',' << prefix << name;
   }
   out << '\n';
   char buffer[64];
@@ -130,8 +112,8 @@ void write_predictions_csv(const std::string& path, const std::vector<PairPredic
     std::snprintf(buffer, sizeof(buffer), ",%.10g", p.score);
     out << buffer;
     for (const Rigid3* pose : {&p.truth, &p.model, &p.naive}) {
-      double packed[7];
-      pack(*pose, packed);
+      double packed[kPoseValues];
+      encode_pose(*pose, packed);
       for (double v : packed) {
         std::snprintf(buffer, sizeof(buffer), ",%.10g", v);
         out << buffer;

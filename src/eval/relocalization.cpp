@@ -1,6 +1,5 @@
 #include "eval/relocalization.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -76,20 +75,6 @@ Eigen::VectorXd geometric_median(const Eigen::MatrixXd& points, int iterations, 
   return estimate;
 }
 
-Eigen::Quaterniond chordal_mean(const std::vector<Eigen::Quaterniond>& rotations) {
-  if (rotations.empty()) throw InputError("chordal mean of an empty set of rotations");
-  Eigen::Matrix4d m = Eigen::Matrix4d::Zero();
-  for (const Eigen::Quaterniond& r : rotations) {
-    const Eigen::Quaterniond q = r.normalized();
-    const Eigen::Vector4d v(q.w(), q.x(), q.y(), q.z());
-    m += v * v.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix4d> solver(m);
-  Eigen::Vector4d top = solver.eigenvectors().col(3);  // eigenvalues ascending
-  if (top[0] < 0) top = -top;
-  return Eigen::Quaterniond(top[0], top[1], top[2], top[3]).normalized();
-}
-
 namespace {
 
 Eigen::MatrixXd centres(const std::vector<Rigid3>& poses) {
@@ -141,14 +126,6 @@ Rigid3 fuse_poses(const std::vector<Rigid3>& poses, const FusionOptions& options
     rotations.push_back(poses[order[i]].rotation);
   }
   return Rigid3(chordal_mean(rotations), sum / static_cast<double>(keep));
-}
-
-double position_error(const Rigid3& world_from_true, const Rigid3& world_from_estimate) {
-  return (world_from_true.translation - world_from_estimate.translation).norm();
-}
-
-double orientation_error_deg(const Rigid3& world_from_true, const Rigid3& world_from_estimate) {
-  return angular_distance_deg(world_from_true, world_from_estimate);
 }
 
 RelocSummary summarize_errors(const std::vector<double>& e_t, const std::vector<double>& e_r,
@@ -267,8 +244,8 @@ RelocResult relocalize_queries(const std::vector<Frame>& map, const std::vector<
     std::vector<double> e_t(n), e_r(n);
     for (size_t q = 0; q < n; ++q) {
       const RelocQuery& r = result.queries[q];
-      e_t[q] = position_error(r.truth, r.*estimate);
-      e_r[q] = orientation_error_deg(r.truth, r.*estimate);
+      e_t[q] = translation_error(r.truth, r.*estimate);
+      e_r[q] = rotation_error_deg(r.truth, r.*estimate);
     }
     return summarize_errors(e_t, e_r, options.thresholds);
   };

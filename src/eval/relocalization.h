@@ -53,10 +53,6 @@ Rigid3 compose_query_pose(const Rigid3& world_from_anchor, const Rigid3& anchor_
 Eigen::VectorXd geometric_median(const Eigen::MatrixXd& points, int iterations = 100,
                                  double tolerance = 1e-9);
 
-// The chordal L2 mean of rotations (sign of each quaternion irrelevant), w >= 0. Throws
-// InputError for an empty set.
-Eigen::Quaterniond chordal_mean(const std::vector<Eigen::Quaterniond>& rotations);
-
 // Fuses poses (world_from_query, best retrieval first). Throws InputError for an empty set.
 Rigid3 fuse_poses(const std::vector<Rigid3>& poses, const FusionOptions& options);
 
@@ -68,10 +64,9 @@ struct RelocSummary {
   std::vector<double> within;           // fraction within each (metres, degrees) threshold
 };
 
-// e_t = |c_true - c_est| (the translations of world_from_cam are the camera centres),
-// e_R = angle of R_true^T R_est, and their summary over `thresholds`.
-double position_error(const Rigid3& world_from_true, const Rigid3& world_from_estimate);
-double orientation_error_deg(const Rigid3& world_from_true, const Rigid3& world_from_estimate);
+// The summary over `thresholds` of per-query errors e_t = |c_true - c_est| and e_R = angle of
+// R_true^T R_est: eval/metrics.h's translation_error and rotation_error_deg of the world_from_cam
+// poses (whose translations are the camera centres).
 RelocSummary summarize_errors(const std::vector<double>& e_t, const std::vector<double>& e_r,
                               const std::vector<std::pair<double, double>>& thresholds);
 

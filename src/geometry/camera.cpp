@@ -10,14 +10,13 @@ Camera Camera::seven_scenes_color() { return Camera{525.0, 525.0, 320.0, 240.0, 
 
 Camera Camera::cambridge_default() { return Camera{744.375, 744.375, 426.0, 240.0, 852, 480}; }
 
-std::string Camera::check() const {
-  if (!(std::isfinite(fx) && fx > 0)) return str_cat("fx must be > 0 (got ", fx, ")");
-  if (!(std::isfinite(fy) && fy > 0)) return str_cat("fy must be > 0 (got ", fy, ")");
-  if (!std::isfinite(cx)) return "cx must be finite";
-  if (!std::isfinite(cy)) return "cy must be finite";
-  if (width <= 0) return str_cat("width must be > 0 (got ", width, ")");
-  if (height <= 0) return str_cat("height must be > 0 (got ", height, ")");
-  return "";
+void Camera::check() const {
+  if (!(std::isfinite(fx) && fx > 0)) throw ConfigError(str_cat("fx must be > 0 (got ", fx, ")"));
+  if (!(std::isfinite(fy) && fy > 0)) throw ConfigError(str_cat("fy must be > 0 (got ", fy, ")"));
+  if (!std::isfinite(cx)) throw ConfigError(str_cat("cx must be finite (got ", cx, ")"));
+  if (!std::isfinite(cy)) throw ConfigError(str_cat("cy must be finite (got ", cy, ")"));
+  if (width <= 0) throw ConfigError(str_cat("width must be > 0 (got ", width, ")"));
+  if (height <= 0) throw ConfigError(str_cat("height must be > 0 (got ", height, ")"));
 }
 
 }  // namespace rpr

@@ -22,8 +22,9 @@ struct Camera {
   // datasets ship no ground-truth intrinsics; this is the community default.
   static Camera cambridge_default();
 
-  // Empty when valid, else a message naming the violated constraint (e.g. "fx must be > 0").
-  std::string check() const;
+  // Throws ConfigError naming the violated constraint and the value (e.g. "fx must be > 0
+  // (got -1)"), like every options check().
+  void check() const;
 
   Eigen::Vector2d project(const Eigen::Vector3d& point_in_cam) const {
     return {fx * point_in_cam.x() / point_in_cam.z() + cx,

@@ -7,11 +7,6 @@
 
 namespace rpr {
 
-namespace {
-constexpr double kRadToDeg = 180.0 / M_PI;
-constexpr double kDegToRad = M_PI / 180.0;
-}  // namespace
-
 Rigid3::Rigid3(const Eigen::Quaterniond& rotation, const Eigen::Vector3d& translation)
     : rotation(rotation.normalized()), translation(translation) {}
 
@@ -81,38 +76,8 @@ Eigen::Vector3d Rigid3::operator*(const Eigen::Vector3d& point_in_a) const {
   return rotation * point_in_a + translation;
 }
 
-double rotation_angle_deg(const Eigen::Quaterniond& rotation) {
-  const Eigen::Quaterniond q = rotation.normalized();
-  const double vec = q.vec().norm();
-  return 2.0 * std::atan2(vec, std::abs(q.w())) * kRadToDeg;
-}
-
 double angular_distance_deg(const Rigid3& a, const Rigid3& b) {
-  return rotation_angle_deg(a.rotation.conjugate() * b.rotation);
-}
-
-Eigen::Vector3d euler_angles_deg(const Eigen::Matrix3d& r) {
-  // R = Rz(yaw) Ry(pitch) Rx(roll): r20 = -sin(pitch), r21 = cos(pitch) sin(roll), ...
-  const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
-  double roll = 0.0;
-  double yaw = 0.0;
-  if (std::abs(r(2, 0)) < 1.0 - 1e-12) {
-    roll = std::atan2(r(2, 1), r(2, 2));
-    yaw = std::atan2(r(1, 0), r(0, 0));
-  } else {
-    // Gimbal lock: only roll - yaw (or roll + yaw) is defined; put it all in roll.
-    yaw = 0.0;
-    roll = std::atan2(-r(1, 2), r(1, 1));
-  }
-  return Eigen::Vector3d(roll, pitch, yaw) * kRadToDeg;
-}
-
-Eigen::Matrix3d rotation_from_euler_deg(const Eigen::Vector3d& rpy) {
-  const Eigen::Vector3d rad = rpy * kDegToRad;
-  return (Eigen::AngleAxisd(rad[2], Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rad[1], Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rad[0], Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
+  return rotation_distance_deg(a.rotation, b.rotation);
 }
 
 Rigid3 relative_pose(const Rigid3& world_from_anchor, const Rigid3& world_from_query) {

@@ -7,6 +7,8 @@
 #include <Eigen/Geometry>
 #include <string>
 
+#include "geometry/rotation.h"
+
 namespace rpr {
 
 struct Rigid3 {
@@ -39,17 +41,9 @@ struct Rigid3 {
   Eigen::Vector3d operator*(const Eigen::Vector3d& point_in_a) const;
 };
 
-// Rotation angle of a unit quaternion in degrees, in [0, 180] (q and -q give the same angle).
-double rotation_angle_deg(const Eigen::Quaterniond& rotation);
-
-// Angle of the relative rotation between two transforms' rotations, degrees in [0, 180].
+// rotation_distance_deg (geometry/rotation.h) of the two transforms' rotations: the angle of
+// R_a^T R_b in degrees, [0, 180].
 double angular_distance_deg(const Rigid3& a, const Rigid3& b);
-
-// Euler angles in degrees (roll, pitch, yaw) with R = Rz(yaw) * Ry(pitch) * Rx(roll)
-// (extrinsic x-y-z, scipy's as_euler("xyz")). roll, yaw in (-180, 180], pitch in [-90, 90].
-Eigen::Vector3d euler_angles_deg(const Eigen::Matrix3d& rotation);
-// Inverse of euler_angles_deg.
-Eigen::Matrix3d rotation_from_euler_deg(const Eigen::Vector3d& roll_pitch_yaw_deg);
 
 // The pair label of SPEC section 2: anchor_from_query = inverse(world_from_anchor) *
 // world_from_query.

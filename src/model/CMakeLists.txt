@@ -5,5 +5,5 @@ rpr_add_library(NAME rpr_model
   SRCS backbone.cpp checkpoint.cpp loss.cpp model.cpp naive_model.cpp pretrained.cpp
        rpr_model.cpp
   PUBLIC_LINK rpr_geometry rpr_util ${TORCH_LIBRARIES}
-  PRIVATE_LINK nlohmann_json::nlohmann_json)
+  PRIVATE_LINK rpr_data nlohmann_json::nlohmann_json)
 target_precompile_headers(rpr_model PRIVATE <torch/torch.h>)

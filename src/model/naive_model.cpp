@@ -1,22 +1,20 @@
 #include "model/naive_model.h"
 
+#include "data/pose_codec.h"
+#include "geometry/rotation.h"
 #include "util/error.h"
 
 namespace rpr {
 
 PoseTensors pose_tensors(const std::vector<Rigid3>& anchor_from_query) {
   const int64_t n = static_cast<int64_t>(anchor_from_query.size());
-  torch::Tensor t = torch::empty({n, 3}, torch::kFloat32);
-  torch::Tensor q = torch::empty({n, 4}, torch::kFloat32);
-  auto ta = t.accessor<float, 2>();
-  auto qa = q.accessor<float, 2>();
+  torch::Tensor rows = torch::empty({n, kPoseValues}, torch::kFloat32);
+  float* data = rows.data_ptr<float>();
   for (int64_t i = 0; i < n; ++i) {
-    const Rigid3& pose = anchor_from_query[static_cast<size_t>(i)];
-    const Eigen::Vector4d wxyz = pose.quaternion_wxyz();
-    for (int k = 0; k < 3; ++k) ta[i][k] = static_cast<float>(pose.translation[k]);
-    for (int k = 0; k < 4; ++k) qa[i][k] = static_cast<float>(wxyz[k]);
+    encode_pose(anchor_from_query[static_cast<size_t>(i)], data + i * kPoseValues);
   }
-  return {t, q};
+  return {rows.narrow(1, kTranslationOffset, 3).contiguous(),
+          rows.narrow(1, kRotationOffset, 4).contiguous()};
 }
 
 NaiveModelImpl::NaiveModelImpl()
@@ -30,14 +28,15 @@ void NaiveModelImpl::fit(const torch::Tensor& translation, const torch::Tensor& 
                              translation.sizes(), " and ", rotation.sizes()));
   }
   torch::NoGradGuard no_grad;
-  const torch::Tensor q = rotation.to(torch::kFloat64);
-  const torch::Tensor m = q.t().matmul(q);                         // sum_i q_i q_i^T, 4x4
-  const auto [eigenvalues, eigenvectors] = torch::linalg_eigh(m);  // ascending eigenvalues
-  torch::Tensor mean_q = eigenvectors.select(1, 3);
-  if (mean_q[0].item<double>() < 0) mean_q = -mean_q;
-  mean_q = mean_q / mean_q.norm();
+  const torch::Tensor q = rotation.to(torch::kFloat64).contiguous();
+  const auto qa = q.accessor<double, 2>();
+  std::vector<Eigen::Quaterniond> rotations(static_cast<size_t>(n));
+  for (int64_t i = 0; i < n; ++i) {
+    rotations[static_cast<size_t>(i)] = Eigen::Quaterniond(qa[i][0], qa[i][1], qa[i][2], qa[i][3]);
+  }
+  const Eigen::Quaterniond mean_q = chordal_mean(rotations);
   translation_.copy_(translation.to(torch::kFloat64).mean(0));
-  rotation_.copy_(mean_q);
+  rotation_.copy_(torch::tensor({mean_q.w(), mean_q.x(), mean_q.y(), mean_q.z()}));
 }
 
 void NaiveModelImpl::fit(const std::vector<Rigid3>& anchor_from_query) {

@@ -4,10 +4,8 @@
 // checkpoint (model/model.h), with the same forward() and decode() as RprModel so that
 // everything that evaluates a model can evaluate it.
 //   mean translation: the arithmetic mean t_bar of the labels' translations.
-//   mean rotation: the chordal L2 mean, i.e. the rotation R minimising sum_i ||R - R_i||_F^2;
-//     computed as the eigenvector of M = sum_i q_i q_i^T with the largest eigenvalue (Markley et
-//     al. 2007, "Averaging Quaternions"), which does not depend on the sign of each q_i; the
-//     result's sign is fixed to w >= 0. Stored as (w, x, y, z).
+//   mean rotation: the chordal L2 mean (geometry/rotation.h's chordal_mean), w >= 0, stored as
+//     (w, x, y, z).
 
 #include <torch/torch.h>
 

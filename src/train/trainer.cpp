@@ -395,7 +395,7 @@ void Trainer::step_once(const Batch& batch, bool want_stop, bool* stop) {
       torch::from_blob(const_cast<float*>(batch.images.data()), batch.image_shape, torch::kFloat32);
   if (job_.train.channels_last) pairs = pairs_channels_last(pairs);
   const torch::Tensor labels =
-      torch::from_blob(const_cast<float*>(batch.labels.data()), {b, kLabelFloats}, torch::kFloat32);
+      torch::from_blob(const_cast<float*>(batch.labels.data()), {b, kPoseValues}, torch::kFloat32);
   const torch::Tensor t_true = labels.slice(1, 0, 3);
   const torch::Tensor q_true = labels.slice(1, 3, 7);
 
@@ -489,10 +489,10 @@ ValidationResult Trainer::validate() {
   torch::NoGradGuard no_grad;
   set_training(false);
   const size_t n = job_.validation_pairs->size();
-  // Rows: tx ty tz qw qx qy qz of each pair's prediction, filled by the rank that evaluated it
+  // Rows: the pose codec layout (data/pose_codec.h) of each pair's prediction, filled by the rank that evaluated it
   // and summed over the ranks (the others hold zeros).
-  torch::Tensor predicted = torch::zeros({static_cast<int64_t>(n), kLabelFloats});
-  torch::Tensor truth = torch::zeros({static_cast<int64_t>(n), kLabelFloats});
+  torch::Tensor predicted = torch::zeros({static_cast<int64_t>(n), kPoseValues});
+  torch::Tensor truth = torch::zeros({static_cast<int64_t>(n), kPoseValues});
   validation_loader_->start_epoch(0);
   while (std::optional<Batch> batch = validation_loader_->next()) {
     const int64_t b = static_cast<int64_t>(batch->size());
@@ -503,7 +503,7 @@ ValidationResult Trainer::validate() {
     const torch::Tensor rows =
         torch::cat({prediction.translation, normalize_quaternion(prediction.rotation)}, 1);
     const torch::Tensor labels =
-        torch::from_blob(batch->labels.data(), {b, kLabelFloats}, torch::kFloat32);
+        torch::from_blob(batch->labels.data(), {b, kPoseValues}, torch::kFloat32);
     const torch::Tensor index =
         torch::from_blob(batch->indices.data(), {b}, torch::kInt32).to(torch::kLong);
     predicted.index_copy_(0, index, rows);
@@ -517,15 +517,11 @@ ValidationResult Trainer::validate() {
 
   std::vector<Rigid3> truth_poses(n);
   std::vector<Rigid3> predicted_poses(n);
-  auto to_pose = [](const float* row) {
-    return Rigid3(Eigen::Quaterniond(row[3], row[4], row[5], row[6]).normalized(),
-                  Eigen::Vector3d(row[0], row[1], row[2]));
-  };
   const float* p = predicted.data_ptr<float>();
   const float* t = truth.data_ptr<float>();
   for (size_t i = 0; i < n; ++i) {
-    truth_poses[i] = to_pose(t + i * kLabelFloats);
-    predicted_poses[i] = to_pose(p + i * kLabelFloats);
+    truth_poses[i] = decode_pose(t + i * kPoseValues);
+    predicted_poses[i] = decode_pose(p + i * kPoseValues);
   }
   const MetricReport report = compute_metrics(truth_poses, predicted_poses, naive_prediction_);
   ValidationResult result;

@@ -106,7 +106,9 @@ TEST_F(EvalCommandTest, EvalWritesTablesPredictionsAndReport) {
                            "predictions.csv", "pairs_train_test.npy", "config.yaml"}) {
     EXPECT_TRUE(is_file(join_path(out, file))) << file;
   }
-  if (gnuplot_available()) EXPECT_TRUE(is_file(join_path(out, "plots/auc.png")));
+  if (gnuplot_available()) {
+    EXPECT_TRUE(is_file(join_path(out, "plots/auc.png")));
+  }
   if (std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0) {
     const std::string command =
         "/usr/bin/python3 " + test::source_dir() + "/tools/recompute_metrics.py --quiet " + out;

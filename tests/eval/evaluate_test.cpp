@@ -12,7 +12,8 @@
 #include "data/pair_mining.h"
 #include "data/synth.h"
 #include "eval/predictions.h"
-#include "eval/report.h"
+#include "eval/eval_report.h"
+#include "eval/sweep_report.h"
 #include "test_util.h"
 #include "util/error.h"
 

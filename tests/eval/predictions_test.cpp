@@ -6,7 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "eval/report.h"
+#include "eval/eval_report.h"
+#include "eval/sweep_report.h"
 #include "test_util.h"
 #include "util/error.h"
 

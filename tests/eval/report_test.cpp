@@ -1,4 +1,7 @@
-#include "eval/report.h"
+#include "eval/eval_report.h"
+#include "eval/generalize_report.h"
+#include "eval/reloc_report.h"
+#include "eval/sweep_report.h"
 
 #include <gtest/gtest.h>
 

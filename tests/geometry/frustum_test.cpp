@@ -239,7 +239,9 @@ TEST(FrustumOverlap, CullingNeverDropsOverlappingPairs) {
   for (int i = 0; i < 2000; ++i) {
     const PreparedCamera a = overlap.prepare(camera, random_pose(4.0));
     const PreparedCamera b = overlap.prepare(camera, random_pose(4.0));
-    if (!overlap.may_overlap(a, b)) EXPECT_EQ(overlap.directed(a, b), 0.0);
+    if (!overlap.may_overlap(a, b)) {
+      EXPECT_EQ(overlap.directed(a, b), 0.0);
+    }
   }
 }
 

@@ -119,7 +119,9 @@ TEST_F(TrainerTest, InterruptedAndResumedRunEndsWithIdenticalWeights) {
   Model initial = build_model(test::tiny_job(*data_, dir.file("x"), 1, 1, 1).model);
   const torch::Tensor w0 = initial.siamese->backbone()->named_parameters()["conv1.weight"];
   for (const auto& [name, tensor] : a) {
-    if (name == "backbone.conv1.weight") EXPECT_FALSE(torch::allclose(tensor, w0));
+    if (name == "backbone.conv1.weight") {
+      EXPECT_FALSE(torch::allclose(tensor, w0));
+    }
   }
   // The logs agree too: the resumed run cut the interrupted rows and appended the same ones.
   const std::string steps = without_last_column(read_all(dir.file("full/log_steps.csv")));
