@@ -26,7 +26,10 @@ const std::vector<Command>& commands() {
        "evaluate a checkpoint on test x train pairs across overlap thresholds"},
       {"reloc", rpr::reloc_main, "relocalize the test images: retrieval, regression, composition"},
       {"generalize", rpr::generalize_main, "train on one scene, evaluate on every scene"},
+      {"score", rpr::score_main,
+       "score another method's relative or absolute poses with the overlap-aware protocol"},
 #endif
+      {"compare", rpr::compare_main, "the protocol card: evaluated runs side by side per tau"},
       {"pairs", rpr::pairs_main,
        "mine pairs by frustum or depth overlap; 'pairs stats|compare|filter|csv' inspect pair "
        "files"},

@@ -10,5 +10,7 @@ int train_main(int argc, char** argv);       // rpr train: train the Siamese mod
 int eval_main(int argc, char** argv);        // rpr eval: threshold sweep (RPR_WITH_EVAL)
 int reloc_main(int argc, char** argv);       // rpr reloc: relocalization (RPR_WITH_EVAL)
 int generalize_main(int argc, char** argv);  // rpr generalize: cross-scene (RPR_WITH_EVAL)
+int compare_main(int argc, char** argv);     // rpr compare: evaluated runs side by side
+int score_main(int argc, char** argv);       // rpr score: other methods' poses (RPR_WITH_EVAL)
 
 }  // namespace rpr

@@ -35,46 +35,6 @@ struct EvalFlags {
   bool no_plots = false;
 };
 
-// The evaluation pairs: eval.pairs (checked against the splits) or mined test x train.
-PairSet evaluation_pairs(const TrainConfig& setup, const EvalRunOptions& options,
-                         const SplitFrames& train, const SplitFrames& test, bool progress,
-                         const std::string& out_dir, std::string* source) {
-  if (!options.pairs.empty()) {
-    PairSet pairs = read_pair_set(options.pairs);
-    if (pairs.info.anchor_split != "train" || pairs.info.query_split != "test") {
-      throw InputError(
-          str_cat(options.pairs,
-                  ": eval.pairs must pair train anchors with test "
-                  "queries (this file pairs ",
-                  pairs.info.anchor_split, " x ", pairs.info.query_split,
-                  "); mine them with rpr pairs --anchor-split train --query-split test"));
-    }
-    check_pairs_match_frames(pairs, train.frames, test.frames, options.pairs);
-    *source = "`" + options.pairs + "`";
-    return pairs;
-  }
-  PairMiningOptions mining = setup.mining;
-  mining.min_score = options.eval.sweep.thresholds.front();
-  mining.max_score = 1.0;
-  PairMiningStats stats;
-  Progress bar("mining test x train pairs", train.frames.size(), progress);
-  std::vector<PairRecord> records = mine_pairs(train.frames, test.frames, false, mining, &stats,
-                                               [&](uint64_t rows) { bar.add(rows); });
-  bar.finish();
-  PairSet pairs = make_pair_set(setup.dataset, train, test, mining, std::move(records), stats);
-  if (pairs.pairs.empty()) {
-    throw InputError(str_cat("no test frame of '", setup.dataset.scene_name(),
-                             "' overlaps a train frame with score >= ", mining.min_score,
-                             " (the lowest of eval.thresholds): nothing to evaluate"));
-  }
-  const std::string path = join_path(out_dir, "pairs_train_test.npy");
-  write_pair_set(path, pairs);
-  *source = str_cat("mined, overlap >= ", mining.min_score, ", written to `pairs_train_test.npy`");
-  spdlog::info("{} test x train pairs with overlap >= {} mined in {:.1f} s", pairs.pairs.size(),
-               mining.min_score, stats.seconds);
-  return pairs;
-}
-
 int run_eval(const EvalFlags& flags) {
   setup_logging(flags.common);
   Config config = Config::load(flags.common.config_path, flags.common.overrides);
@@ -142,6 +102,7 @@ int run_eval(const EvalFlags& flags) {
   info.descriptor_seconds = result.descriptor_seconds;
   info.decode_seconds = result.decode_seconds;
   info.plots = options.plots;
+  info.protocol = protocol_json("relative", setup, train, test, options.eval.sweep.thresholds);
   const ReportFiles files = write_eval_report(flags.out_dir, result.sweep, options.eval.sweep,
                                               result.predictions, result.naive, info);
   log_report_warnings(files.warnings);

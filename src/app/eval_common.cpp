@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "app/options_io.h"
+#include "data/pair_loader.h"
 #include "data/pair_mining.h"
 #include "train/train_data.h"
 #include "train/trainer.h"
@@ -48,6 +49,68 @@ PairSet training_pairs(const TrainConfig& setup, const SplitFrames& train, bool 
   return split_train_validation(pairs, train.frames, setup.selection, setup.validation,
                                 setup.train.seed, source)
       .train;
+}
+
+PairSet evaluation_pairs(const TrainConfig& setup, const EvalRunOptions& options,
+                         const SplitFrames& train, const SplitFrames& test, bool progress,
+                         const std::string& out_dir, std::string* source) {
+  if (!options.pairs.empty()) {
+    PairSet pairs = read_pair_set(options.pairs);
+    if (pairs.info.anchor_split != "train" || pairs.info.query_split != "test") {
+      throw InputError(
+          str_cat(options.pairs,
+                  ": eval.pairs must pair train anchors with test "
+                  "queries (this file pairs ",
+                  pairs.info.anchor_split, " x ", pairs.info.query_split,
+                  "); mine them with rpr pairs --anchor-split train --query-split test"));
+    }
+    check_pairs_match_frames(pairs, train.frames, test.frames, options.pairs);
+    *source = "`" + options.pairs + "`";
+    return pairs;
+  }
+  PairMiningOptions mining = setup.mining;
+  mining.min_score = options.eval.sweep.thresholds.front();
+  mining.max_score = 1.0;
+  PairMiningStats stats;
+  Progress bar("mining test x train pairs", train.frames.size(), progress);
+  std::vector<PairRecord> records = mine_pairs(train.frames, test.frames, false, mining, &stats,
+                                               [&](uint64_t rows) { bar.add(rows); });
+  bar.finish();
+  PairSet pairs = make_pair_set(setup.dataset, train, test, mining, std::move(records), stats);
+  if (pairs.pairs.empty()) {
+    throw InputError(str_cat("no test frame of '", setup.dataset.scene_name(),
+                             "' overlaps a train frame with score >= ", mining.min_score,
+                             " (the lowest of eval.thresholds): nothing to evaluate"));
+  }
+  const std::string path = join_path(out_dir, "pairs_train_test.npy");
+  write_pair_set(path, pairs);
+  *source = str_cat("mined, overlap >= ", mining.min_score, ", written to `pairs_train_test.npy`");
+  spdlog::info("{} test x train pairs with overlap >= {} mined in {:.1f} s", pairs.pairs.size(),
+               mining.min_score, stats.seconds);
+  return pairs;
+}
+
+nlohmann::json protocol_json(const std::string& kind, const TrainConfig& setup,
+                             const SplitFrames& train, const SplitFrames& test,
+                             const std::vector<double>& thresholds) {
+  const OverlapOptions& o = setup.mining.overlap;
+  return {{"kind", kind},
+          {"dataset",
+           {{"format", to_string(setup.dataset.format)},
+            {"root", setup.dataset.root},
+            {"name", setup.dataset.scene_name()},
+            {"train_source", train.source},
+            {"test_source", test.source}}},
+          {"overlap",
+           {{"method", to_string(setup.mining.method)},
+            {"near", o.frustum.near},
+            {"far", o.frustum.far},
+            {"grid_u", o.frustum.grid_u},
+            {"grid_v", o.frustum.grid_v},
+            {"grid_depth", o.frustum.grid_depth},
+            {"max_rotation_deg", o.max_rotation_deg},
+            {"symmetric", to_string(o.symmetry)}}},
+          {"thresholds", thresholds}};
 }
 
 Model resolve_naive(const std::string& explicit_path, const std::string& checkpoint,

@@ -3,6 +3,7 @@
 // config, finding (or fitting) the naive model, the training pairs the way rpr train chooses
 // them, frames without images, and progress display for the evaluation drivers.
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,19 @@ Model load_checked_model(const std::string& checkpoint, bool configured_from_con
 // The training pairs of the train split as rpr train selects them (train.pairs or mined with
 // the overlap settings, cut to train.min/max_overlap, validation held out).
 PairSet training_pairs(const TrainConfig& setup, const SplitFrames& train, bool progress);
+
+// The evaluation pairs: options.pairs (checked against the splits: train anchors, test
+// queries) or mined test x train with score >= the lowest threshold (written to
+// out_dir/pairs_train_test.npy). *source says which, for the report.
+PairSet evaluation_pairs(const TrainConfig& setup, const EvalRunOptions& options,
+                         const SplitFrames& train, const SplitFrames& test, bool progress,
+                         const std::string& out_dir, std::string* source);
+
+// What makes two evaluations comparable (rpr compare): kind ("relative" | "absolute"), the
+// dataset (format, root, name, split sources), the overlap settings and the thresholds.
+nlohmann::json protocol_json(const std::string& kind, const TrainConfig& setup,
+                             const SplitFrames& train, const SplitFrames& test,
+                             const std::vector<double>& thresholds);
 
 // The naive model: `explicit_path` when set; else naive.pt in the checkpoint's run directory
 // (beside the checkpoint or one level up, as rpr train writes checkpoints/best.pt); else fit on

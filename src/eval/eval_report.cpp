@@ -27,6 +27,7 @@ nlohmann::json eval_json(const SweepResult& sweep, const SweepOptions& options,
   json["naive"] = pose_json(naive.translation, naive.rotation);
   json["naive"]["source"] = info.naive_source;
   json["pairs_source"] = info.pairs_source;
+  json["protocol"] = info.protocol;
   json["pairs"] = pairs;
   json["skipped_pairs"] = info.skipped_pairs;
   json["missing_images"] = info.missing_images;

@@ -4,6 +4,7 @@
 // translation_scatter, pair_histogram, subspace_diameter}.png, written atomically into a
 // directory (eval/report_writer.h).
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct EvalReportInfo {
   double descriptor_seconds = 0.0;
   double decode_seconds = 0.0;
   bool plots = true;  // draw the figures
+  nlohmann::json protocol;  // dataset, ground truth, overlap settings, thresholds (rpr compare)
 };
 
 ReportFiles write_eval_report(const std::string& dir, const SweepResult& sweep,

@@ -7,6 +7,7 @@
 
 #include "data/pose_codec.h"
 #include "eval/metrics.h"
+#include "eval/pose_file.h"
 #include "eval/sweep.h"
 #include "util/error.h"
 #include "util/files.h"
@@ -248,6 +249,8 @@ std::string reloc_markdown(const RelocResult& result, const RelocOptions& option
   md << "## Files\n\n- `reloc.json`, `reloc_summary.csv`: the tables above\n"
      << "- `queries.csv`: one row per query: retrieved anchor(s), similarity, true overlap, the "
         "poses (world_from_query, t and q (w, x, y, z)) and errors of every estimate\n"
+     << "- `poses.txt` (the model's estimates), `poses_retrieval.txt` (the top-1 anchors' poses): "
+        "absolute pose files, `name qw qx qy qz tx ty tz` world-to-camera, for `rpr score`\n"
      << "- `plots/`: figures with their gnuplot data and scripts\n";
   return md.str();
 }
@@ -284,6 +287,21 @@ ReportFiles write_reloc_report(const std::string& dir, const RelocResult& result
   writer.write("reloc.json", reloc_json(result, options, map_names, info).dump(1) + "\n");
   writer.write("reloc_summary.csv", summary_csv_text(result, options));
   writer.add_file(write_queries_csv(dir, result, map_names, query_names));
+  // The estimates as absolute pose files (world-to-camera, eval/pose_file.h) for rpr score.
+  std::vector<std::string> names;
+  std::vector<Rigid3> estimated, retrieved;
+  for (const RelocQuery& q : result.queries) {
+    names.push_back(q.query < query_names.size() ? query_names[q.query] : std::to_string(q.query));
+    estimated.push_back(q.fused.inverse());
+    retrieved.push_back(q.retrieval.inverse());
+  }
+  write_absolute_pose_file(join_path(dir, "poses.txt"), names, estimated,
+                           str_cat("rpr reloc estimates (", result.k > 1 ? "fused top-k" : "top-1",
+                                   ") of ", info.checkpoint));
+  writer.add_file(join_path(dir, "poses.txt"));
+  write_absolute_pose_file(join_path(dir, "poses_retrieval.txt"), names, retrieved,
+                           "rpr reloc, retrieval only: the top-1 anchor's pose");
+  writer.add_file(join_path(dir, "poses_retrieval.txt"));
   RelocFigures figures;
   if (writer.plots() && !result.queries.empty()) {
     figures.errors = draw_error_cdfs(writer, result, map_names);

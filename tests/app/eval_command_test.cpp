@@ -2,6 +2,8 @@
 // model, and their configuration keys.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -260,6 +262,197 @@ TEST(EvalConfig, KeysReachTheOptions) {
   EXPECT_NO_THROW(shared.check_unused());
   Config k0 = Config::from_text("reloc:\n  k: 0\n");
   EXPECT_THROW(read_reloc_run_options(k0, DatasetFormat::kSevenScenes), ConfigError);
+}
+
+// ---- rpr score ------------------------------------------------------------------------------
+
+// Rows of a CSV file, split on commas.
+std::vector<std::vector<std::string>> csv_rows(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(read(path));
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::stringstream fs(line);
+    std::string field;
+    while (std::getline(fs, field, ',')) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+// Writes a relative pose file from an eval predictions.csv: column prefix "" (the truth) or
+// "model_"; `invert` writes query_from_anchor instead.
+std::string relative_file_from(const std::string& predictions_csv, const std::string& prefix,
+                               bool invert, const std::string& path) {
+  const auto rows = csv_rows(predictions_csv);
+  const auto column = [&](const std::string& name) {
+    return std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin();
+  };
+  std::ostringstream out;
+  out << "# anchor query qw qx qy qz tx ty tz\n";
+  for (size_t r = 1; r < rows.size(); ++r) {
+    const auto value = [&](const char* c) { return std::stod(rows[r][column(prefix + c)]); };
+    Rigid3 pose = Rigid3::from_wxyz(value("qw"), value("qx"), value("qy"), value("qz"),
+                                    Eigen::Vector3d(value("tx"), value("ty"), value("tz")));
+    if (invert) pose = pose.inverse();
+    const Eigen::Vector4d q = pose.quaternion_wxyz();
+    char line[512];
+    std::snprintf(line, sizeof(line), "%s %s %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                  rows[r][column("anchor_name")].c_str(), rows[r][column("query_name")].c_str(),
+                  q[0], q[1], q[2], q[3], pose.translation.x(), pose.translation.y(),
+                  pose.translation.z());
+    out << line;
+  }
+  test::write_file(path, out.str());
+  return path;
+}
+
+std::string eval_once() {
+  const std::string out = fixture->dir.file("score_eval");
+  if (!is_file(join_path(out, "metrics.csv"))) {
+    EXPECT_EQ(run(eval_main, {"eval", "--quiet", "--no-plots", "--config", fixture->config,
+                              "--checkpoint", fixture->checkpoint, "--out", out}),
+              0);
+  }
+  return out;
+}
+
+TEST_F(EvalCommandTest, ScoreOfEvalsOwnPredictionsGivesEvalsMetrics) {
+  const std::string eval = eval_once();
+  const std::string file = relative_file_from(join_path(eval, "predictions.csv"), "model_", false,
+                                              fixture->dir.file("eval_relative.txt"));
+  const std::string out = fixture->dir.file("score_relative");
+  const test::CommandResult r =
+      run_full(score_main, {"score", "--quiet", "--no-plots", "--config", fixture->config,
+                            "--predictions", file, "--out", out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto expected = csv_rows(join_path(eval, "metrics.csv"));
+  const auto got = csv_rows(join_path(out, "metrics.csv"));
+  ASSERT_EQ(got.size(), expected.size());
+  ASSERT_EQ(got[0], expected[0]);  // same columns
+  for (size_t row = 1; row < got.size(); ++row) {
+    for (size_t c = 0; c < got[row].size(); ++c) {
+      if (expected[row][c].empty() || c < 2) {
+        EXPECT_EQ(got[row][c], expected[row][c]) << expected[0][c] << " row " << row;
+        continue;
+      }
+      const double e = std::stod(expected[row][c]), g = std::stod(got[row][c]);
+      EXPECT_NEAR(g, e, 1e-9 * std::max(1.0, std::abs(e))) << expected[0][c] << " row " << row;
+    }
+  }
+  const nlohmann::json score = nlohmann::json::parse(read(join_path(out, "score.json")));
+  EXPECT_EQ(score["missing"], 0);
+  EXPECT_EQ(score["invalid"], 0);
+  EXPECT_TRUE(score["warnings"].empty());
+  EXPECT_TRUE(is_file(join_path(out, "report.md")));
+  EXPECT_TRUE(is_file(join_path(out, "predictions.npy")));
+}
+
+TEST_F(EvalCommandTest, ScoreOfTruthIsZeroAndTheInvertedConventionIsNoticed) {
+  const std::string eval = eval_once();
+  const std::string truth = relative_file_from(join_path(eval, "predictions.csv"), "", false,
+                                               fixture->dir.file("truth_relative.txt"));
+  const std::string out = fixture->dir.file("score_truth");
+  ASSERT_EQ(run(score_main, {"score", "--quiet", "--no-plots", "--config", fixture->config,
+                             "--predictions", truth, "--out", out}),
+            0);
+  const nlohmann::json json = nlohmann::json::parse(read(join_path(out, "metrics.json")));
+  for (const auto& row : json["rows"]) {
+    if (row["pairs"] == 0) continue;
+    EXPECT_NEAR(row["model"]["median_t"].get<double>(), 0.0, 1e-6);
+    EXPECT_NEAR(row["model"]["median_r"].get<double>(), 0.0, 1e-3);
+    EXPECT_NEAR(row["model"]["mase_t_l1"].get<double>(), 0.0, 1e-6);
+  }
+  // The same poses written query_from_anchor: a warning without the flag, exact with it.
+  const std::string inverted = relative_file_from(join_path(eval, "predictions.csv"), "", true,
+                                                  fixture->dir.file("inverted_relative.txt"));
+  const test::CommandResult warned =
+      run_full(score_main, {"score", "--no-plots", "--config", fixture->config, "--predictions",
+                            inverted, "--out", fixture->dir.file("score_inverted")});
+  ASSERT_EQ(warned.code, 0) << warned.err;
+  EXPECT_NE(warned.err.find("fit the other convention far better"), std::string::npos)
+      << warned.err;
+  const test::CommandResult flagged =
+      run_full(score_main, {"score", "--no-plots", "--config", fixture->config, "--predictions",
+                            inverted, "--convention", "query_from_anchor", "--out",
+                            fixture->dir.file("score_flagged")});
+  ASSERT_EQ(flagged.code, 0) << flagged.err;
+  EXPECT_EQ(flagged.err.find("other convention"), std::string::npos) << flagged.err;
+  const nlohmann::json f =
+      nlohmann::json::parse(read(fixture->dir.file("score_flagged/metrics.json")));
+  EXPECT_NEAR(f["rows"][0]["model"]["median_t"].get<double>(), 0.0, 1e-6);
+}
+
+TEST_F(EvalCommandTest, ScoreOfRelocPosesGivesRelocsErrors) {
+  const std::string reloc = fixture->dir.file("score_reloc");
+  ASSERT_EQ(run(reloc_main, {"reloc", "--quiet", "--no-plots", "--config", fixture->config,
+                             "--checkpoint", fixture->checkpoint, "--out", reloc}),
+            0);
+  const nlohmann::json expected = nlohmann::json::parse(read(join_path(reloc, "reloc.json")));
+  for (const auto& [poses, key] : {std::pair<std::string, std::string>{"poses.txt", "top1"},
+                                   {"poses_retrieval.txt", "retrieval"}}) {
+    const std::string out = fixture->dir.file("score_of_" + key);
+    const test::CommandResult r =
+        run_full(score_main, {"score", "--quiet", "--no-plots", "--config", fixture->config,
+                              "--predictions", join_path(reloc, poses), "--out", out});
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json got = nlohmann::json::parse(read(join_path(out, "metrics.json")));
+    const nlohmann::json& all = got["rows"][0];  // threshold 0: every query
+    EXPECT_EQ(all["threshold"], 0.0);
+    const nlohmann::json& s = expected["summary"][key];
+    EXPECT_EQ(all["queries"], s["count"]);
+    for (const char* m : {"median_t", "mean_t", "median_r", "mean_r"}) {
+      EXPECT_NEAR(all["model"][m].get<double>(), s[m].get<double>(), 1e-9) << key << " " << m;
+    }
+  }
+}
+
+TEST_F(EvalCommandTest, ScoreRefusesBadPredictionFilesWritingNothing) {
+  const std::string eval = eval_once();
+  const std::string good = relative_file_from(join_path(eval, "predictions.csv"), "model_", false,
+                                              fixture->dir.file("good_relative.txt"));
+  const std::string first_line = [&] {
+    std::istringstream in(read(good));
+    std::string header, line;
+    std::getline(in, header);
+    std::getline(in, line);
+    return line;
+  }();
+  const std::string anchor = first_line.substr(0, first_line.find(' '));
+  struct Case {
+    std::string text, expected;
+  };
+  const std::vector<Case> cases = {
+      {first_line + "\n" + first_line + "\n", "already predicted at"},
+      {anchor + " " + anchor + " 1 0 0 0 0 0 0\n", "is a train frame; expected a test frame"},
+      {"seq-99/frame-000000 " + anchor + " 1 0 0 0 0 0 0\n", "matches no frame"},
+      {"\n# nothing\n", "no pose lines"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string path = fixture->dir.file("bad_" + std::to_string(i) + ".txt");
+    test::write_file(path, cases[i].text);
+    const std::string out = fixture->dir.file("bad_out_" + std::to_string(i));
+    const test::CommandResult r =
+        run_full(score_main, {"score", "--quiet", "--config", fixture->config, "--predictions",
+                              path, "--out", out});
+    EXPECT_EQ(r.code, 1) << cases[i].text;
+    EXPECT_NE(r.err.find(cases[i].expected), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << "half-written output for case " << i;
+  }
+  // --skip-invalid: the duplicate becomes a listed warning, the rest is scored.
+  const std::string dup = fixture->dir.file("bad_0.txt");
+  const test::CommandResult skipped =
+      run_full(score_main, {"score", "--no-plots", "--skip-invalid", "--config", fixture->config,
+                            "--predictions", dup, "--out", fixture->dir.file("skipped")});
+  ASSERT_EQ(skipped.code, 0) << skipped.err;
+  EXPECT_NE(skipped.err.find("1 invalid lines skipped"), std::string::npos) << skipped.err;
+  const nlohmann::json score =
+      nlohmann::json::parse(read(fixture->dir.file("skipped/score.json")));
+  EXPECT_EQ(score["invalid"], 1);
+  EXPECT_EQ(score["matched"], 1);
 }
 
 }  // namespace

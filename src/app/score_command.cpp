@@ -1,0 +1,284 @@
+// rpr score: the overlap-aware protocol (SPEC section 6) for any method's predictions, relative
+// pose pairs or absolute query poses (eval/pose_file.h, eval/score.h), against the config's
+// dataset: the sweep of rpr eval for relative pairs, the absolute sweep over each query's
+// overlap with the map for absolute poses, with the naive model and (absolute) the closest map
+// frame as baselines.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "app/config.h"
+#include "app/eval_common.h"
+#include "app/options_io.h"
+#include "app/train_options_io.h"
+#include "data/pair_loader.h"
+#include "eval/eval_report.h"
+#include "eval/evaluate.h"
+#include "eval/predictions.h"
+#include "eval/score.h"
+#include "eval/score_report.h"
+#include "eval/sweep_report.h"
+#include "util/error.h"
+#include "util/files.h"
+
+namespace rpr {
+
+namespace {
+
+struct ScoreFlags {
+  CommonFlags common;
+  std::string predictions;
+  std::string out_dir = "runs/score";
+  std::string format;                          // "" = detect
+  std::string convention = "anchor_from_query";
+  std::string naive;
+  bool skip_invalid = false;
+  bool no_plots = false;
+};
+
+std::string lines_text(const std::vector<std::string>& lines, size_t shown) {
+  std::string out;
+  for (size_t i = 0; i < lines.size() && i < shown; ++i) out += "\n  " + lines[i];
+  if (lines.size() > shown) out += str_cat("\n  ... and ", lines.size() - shown, " more");
+  return out;
+}
+
+std::string convention_warning(const std::string& what, double t, double r, double inv_t,
+                               double inv_r, const std::string& other) {
+  return str_cat("the predictions fit the other convention far better: median errors ",
+                 format_metric(t), " m / ", format_metric(r), " deg as given (", what, ") but ",
+                 format_metric(inv_t), " m / ", format_metric(inv_r), " deg inverted (", other,
+                 "); check the convention");
+}
+
+void write_score_json(const std::string& dir, const nlohmann::json& json) {
+  write_text_atomic(join_path(dir, "score.json"), json.dump(1) + "\n");
+}
+
+int score_relative(const ScoreFlags& flags, const TrainConfig& setup,
+                   const EvalRunOptions& options, const SplitFrames& train,
+                   const SplitFrames& test, const ResolvedPredictions& resolved,
+                   RelativeConvention convention) {
+  const bool progress = !flags.common.quiet;
+  std::string pairs_source;
+  const PairSet pairs =
+      evaluation_pairs(setup, options, train, test, progress, flags.out_dir, &pairs_source);
+  std::string naive_source;
+  Model naive_model;
+  if (!options.naive.empty()) {
+    naive_model = resolve_naive(options.naive, "", setup, train, progress, &naive_source);
+  } else {
+    const PairSet training = training_pairs(setup, train, progress);
+    naive_source = str_cat("fit on ", training.pairs.size(), " training pairs (overlap in [",
+                           setup.selection.min_overlap, ", ", setup.selection.max_overlap, "])");
+    naive_model = fit_naive_model(pair_labels(training));
+  }
+  const NaivePrediction naive = naive_prediction(naive_model);
+  const RelativeJoin join = join_relative(pairs, resolved.relative, naive);
+  if (join.predictions.empty()) {
+    throw InputError(str_cat(flags.predictions, ": none of the ", resolved.relative.size(),
+                             " predicted pairs is a test x train pair with overlap >= ",
+                             options.eval.sweep.thresholds.front(), " (", pairs.pairs.size(),
+                             " such pairs exist): nothing to score"));
+  }
+  std::vector<std::string> warnings;
+  if (other_convention_fits_better(join.median_t, join.median_r, join.inverted_median_t,
+                                   join.inverted_median_r)) {
+    const std::string other = convention == RelativeConvention::kAnchorFromQuery
+                                  ? "query_from_anchor"
+                                  : "anchor_from_query";
+    warnings.push_back(convention_warning(to_string(convention), join.median_t, join.median_r,
+                                          join.inverted_median_t, join.inverted_median_r,
+                                          "--convention " + other));
+  }
+  const SweepResult sweep = sweep_thresholds(join.predictions, naive, options.eval.sweep);
+  write_predictions_npy(join_path(flags.out_dir, "predictions.npy"), join.predictions);
+
+  nlohmann::json score;
+  score["format"] = "relative";
+  score["convention"] = to_string(convention);
+  score["predictions"] = flags.predictions;
+  score["lines"] = resolved.relative.size() + resolved.invalid.size();
+  score["matched"] = join.predictions.size();
+  score["outside_sweep"] = join.outside;
+  score["missing"] = join.missing.size();
+  score["invalid"] = resolved.invalid.size();
+  score["invalid_lines"] = resolved.invalid;
+  score["ground_truth_pairs"] = pairs.pairs.size();
+  score["warnings"] = warnings;
+  nlohmann::json per_threshold = nlohmann::json::array();
+  for (const ThresholdRow& row : sweep.rows) {
+    size_t missing = 0;
+    for (const PairRecord& r : join.missing) missing += r.score >= row.threshold;
+    per_threshold.push_back({{"threshold", row.threshold},
+                             {"predicted", row.pairs},
+                             {"missing", missing},
+                             {"coverage", row.pairs + missing
+                                              ? static_cast<double>(row.pairs) / (row.pairs + missing)
+                                              : 0.0}});
+  }
+  score["coverage"] = per_threshold;
+  write_score_json(flags.out_dir, score);
+
+  EvalReportInfo info;
+  info.scene = setup.dataset.scene_name();
+  info.config = flags.common.config_path;
+  info.checkpoint = flags.predictions;
+  info.model = "predictions of another method (relative, " + to_string(convention) + ")";
+  info.naive_source = naive_source;
+  info.pairs_source = str_cat(join.predictions.size(), " of the ", pairs.pairs.size(),
+                              " ground-truth pairs (", pairs_source, ") predicted; ",
+                              join.missing.size(), " missing, ", join.outside,
+                              " predicted pairs below the lowest threshold");
+  info.total_pairs = pairs.pairs.size();
+  info.plots = options.plots;
+  info.protocol = protocol_json("relative", setup, train, test, options.eval.sweep.thresholds);
+  const ReportFiles files =
+      write_eval_report(flags.out_dir, sweep, options.eval.sweep, join.predictions, naive, info);
+  log_report_warnings(files.warnings);
+  for (const std::string& w : warnings) spdlog::warn("{}", w);
+  std::printf("%s\n", sweep_overview_markdown(sweep).c_str());
+  std::printf("scored %zu predicted pairs (%zu ground-truth pairs missing, %zu invalid lines)\n"
+              "  report: %s\n",
+              join.predictions.size(), join.missing.size(), resolved.invalid.size(),
+              files.markdown.c_str());
+  return kExitOk;
+}
+
+int score_absolute_file(const ScoreFlags& flags, const TrainConfig& setup,
+                        const EvalRunOptions& options, const SplitFrames& train,
+                        const SplitFrames& test, const ResolvedPredictions& resolved) {
+  AbsoluteScoreOptions score_options;
+  score_options.thresholds = options.eval.sweep.thresholds;
+  score_options.threads = setup.mining.threads;
+  const AbsoluteScore score =
+      score_absolute(resolved.absolute, train.frames, test.frames, setup.mining.overlap,
+                     score_options);
+  std::vector<std::string> warnings;
+  if (other_convention_fits_better(score.median_t, score.median_r, score.inverted_median_t,
+                                   score.inverted_median_r)) {
+    warnings.push_back(convention_warning("world-to-camera", score.median_t, score.median_r,
+                                          score.inverted_median_t, score.inverted_median_r,
+                                          "read as camera-to-world"));
+  }
+  const size_t missing = test.frames.size() - resolved.absolute.size();
+  write_absolute_predictions_npy(join_path(flags.out_dir, "predictions.npy"), score);
+  nlohmann::json json;
+  json["format"] = "absolute";
+  json["predictions"] = flags.predictions;
+  json["queries"] = test.frames.size();
+  json["matched"] = resolved.absolute.size();
+  json["missing"] = missing;
+  json["invalid"] = resolved.invalid.size();
+  json["invalid_lines"] = resolved.invalid;
+  json["warnings"] = warnings;
+  write_score_json(flags.out_dir, json);
+
+  ScoreReportInfo info;
+  info.scene = setup.dataset.scene_name();
+  info.config = flags.common.config_path;
+  info.predictions = flags.predictions;
+  info.protocol = protocol_json("absolute", setup, train, test, options.eval.sweep.thresholds);
+  info.warnings = warnings;
+  if (missing > 0) {
+    info.warnings.push_back(str_cat(missing, " of the ", test.frames.size(),
+                                     " test queries have no prediction: they count as failures "
+                                     "in the rows 'model' and are left out of 'model_predicted'"));
+  }
+  info.plots = options.plots;
+  const ReportFiles files =
+      write_absolute_score_report(flags.out_dir, score, score_options, info);
+  log_report_warnings(files.warnings);
+  for (const std::string& w : info.warnings) spdlog::warn("{}", w);
+  const AbsoluteRow& all = score.rows.front();
+  std::printf(
+      "all %zu queries (%zu predicted): median %s m / %s deg; naive %s m / %s deg; closest map "
+      "frame %s m / %s deg; MASE t %s, MASE R %s\n  report: %s\n",
+      all.queries, all.predicted, format_metric(all.model.median_t).c_str(),
+      format_metric(all.model.median_r).c_str(), format_metric(all.naive.median_t).c_str(),
+      format_metric(all.naive.median_r).c_str(),
+      format_metric(all.closest_map_frame.median_t).c_str(),
+      format_metric(all.closest_map_frame.median_r).c_str(),
+      format_metric(all.model.mase_t).c_str(), format_metric(all.model.mase_r).c_str(),
+      files.markdown.c_str());
+  return kExitOk;
+}
+
+int run_score(const ScoreFlags& flags) {
+  setup_logging(flags.common);
+  Config config = Config::load(flags.common.config_path, flags.common.overrides);
+  const TrainConfig setup = read_train_config(config);
+  EvalRunOptions options = read_eval_run_options(config);
+  read_pipeline_sections(config, setup.dataset.format);
+  if (!flags.naive.empty()) options.naive = flags.naive;
+  if (flags.no_plots) options.plots = false;
+  config.check_unused();
+  std::optional<PoseFileFormat> format;
+  if (!flags.format.empty()) format = parse_pose_file_format(flags.format);
+  const RelativeConvention convention = parse_relative_convention(flags.convention);
+
+  const SplitFrames train = read_split(setup.dataset, "train");
+  log_split_warnings(train);
+  const SplitFrames test = read_split(setup.dataset, "test");
+  log_split_warnings(test);
+  // Everything that can fail on the input is read and resolved before anything is written.
+  const PoseFile file =
+      read_pose_file(flags.predictions, format, setup.dataset.scene_name(), flags.skip_invalid);
+  const ResolvedPredictions resolved = resolve_predictions(
+      file, train.frames, test.frames, setup.dataset.root, convention, flags.skip_invalid);
+  if (!resolved.invalid.empty()) {
+    spdlog::warn("{}: {} invalid lines skipped (--skip-invalid), counted as missing:{}",
+                 flags.predictions, resolved.invalid.size(), lines_text(resolved.invalid, 20));
+  }
+  if (resolved.relative.empty() && resolved.absolute.empty()) {
+    throw InputError(str_cat(flags.predictions, ": no valid prediction left"));
+  }
+  spdlog::info("{}: {} {} predictions ({})", file.source,
+               resolved.relative.size() + resolved.absolute.size(), to_string(file.format),
+               file.format == PoseFileFormat::kRelative ? to_string(convention)
+                                                        : "world-to-camera");
+  ensure_directory(flags.out_dir);
+  write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
+  if (file.format == PoseFileFormat::kRelative) {
+    return score_relative(flags, setup, options, train, test, resolved, convention);
+  }
+  return score_absolute_file(flags, setup, options, train, test, resolved);
+}
+
+}  // namespace
+
+int score_main(int argc, char** argv) {
+  CLI::App app(
+      "Score another method's predictions with the overlap-aware protocol: relative pairs "
+      "'anchor query qw qx qy qz tx ty tz [confidence]' get rpr eval's sweep against the naive "
+      "model; absolute poses 'name qw qx qy qz tx ty tz [confidence]' (world-to-camera; or a "
+      "map-free .zip of pose_<scene>.txt) get the sweep over each query's overlap with the "
+      "map, against the naive model and the closest map frame.",
+      "rpr score");
+  ScoreFlags flags;
+  add_common_flags(app, &flags.common);
+  app.add_option("--predictions", flags.predictions, "The predictions file (.txt or .zip)")
+      ->required();
+  app.add_option("-o,--out", flags.out_dir, "Output directory")->capture_default_str();
+  app.add_option("--format", flags.format, "relative | absolute (default: detected)")
+      ->check(CLI::IsMember({"relative", "absolute"}));
+  app.add_option("--convention", flags.convention,
+                 "Relative files: anchor_from_query (rpr's label) | query_from_anchor")
+      ->check(CLI::IsMember({"anchor_from_query", "query_from_anchor"}))
+      ->capture_default_str();
+  app.add_option("--naive", flags.naive,
+                 "Relative files: naive-model checkpoint (config eval.naive; default: fit on the "
+                 "training pairs)");
+  app.add_flag("--skip-invalid", flags.skip_invalid,
+               "Treat invalid lines as missing predictions (listed in a warning) instead of "
+               "failing");
+  app.add_flag("--no-plots", flags.no_plots, "Skip the figures (config report.plots)");
+  return parse_and_run(app, argc, argv, [&] { return run_score(flags); });
+}
+
+}  // namespace rpr
