@@ -9,7 +9,7 @@ PACKAGES=(
   libopencv-dev libgtest-dev libgmock-dev
   libtorch-dev libgloo-dev libfaiss-dev libopenblas0-pthread
   python3 python3-numpy python3-torch python3-torchvision
-  gnuplot-nox
+  gnuplot-nox chromium
   libzip-dev zip libcmark-gfm-dev libcmark-gfm-extensions-dev
 )
 
