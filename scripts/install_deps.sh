@@ -10,7 +10,7 @@ PACKAGES=(
   libtorch-dev libgloo-dev libfaiss-dev libopenblas0-pthread
   python3 python3-numpy python3-torch python3-torchvision
   gnuplot-nox chromium
-  libzip-dev zip libcmark-gfm-dev libcmark-gfm-extensions-dev
+  libzip-dev zip libcmark-gfm-dev libcmark-gfm-extensions-dev time
 )
 
 missing=()

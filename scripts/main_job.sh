@@ -16,7 +16,8 @@ rpr="./$build_dir/tools/rpr"
 out="${1:-runs/main}"
 mkdir -p "$out"
 # The stages' own outputs (a rerun trains again rather than resuming an earlier run).
-rm -rf "$out/train" "$out/eval" "$out/reloc" "$out/generalize"
+rm -rf "$out/train" "$out/eval" "$out/reloc" "$out/generalize" "$out/score_reloc" \
+  "$out/score_retrieval" "$out/compare"
 start=$SECONDS
 stage() { echo; echo "== main job: $1 ($((SECONDS - start)) s so far)"; }
 
@@ -34,6 +35,13 @@ stage "evaluate across overlap thresholds"
 stage "relocalize the test images"
 "$rpr" reloc --config "$config" --checkpoint "$checkpoint" --out "$out/reloc"
 
+stage "score the relocalization's poses with the overlap-aware protocol; the protocol card"
+"$rpr" score --config "$config" --predictions "$out/reloc/poses.txt" --out "$out/score_reloc"
+"$rpr" score --config "$config" --predictions "$out/reloc/poses_retrieval.txt" \
+  --out "$out/score_retrieval"
+"$rpr" compare "$out/score_reloc" "$out/score_retrieval" --names model,retrieval_only \
+  --with-baselines --out "$out/compare"
+
 stage "cross-scene generalization (the trained model on two more rooms)"
 "$rpr" generalize --config "$config" --out "$out/generalize" \
   --set generalize.synth_seeds="[2, 3]" --set generalize.scene_dir="$out/generalize_scenes" \
@@ -49,11 +57,19 @@ The default synthetic scene, the quick config trained on it, and its evaluation
 - training run: \`train/\` (config.yaml, log_epochs.csv, log_steps.csv, checkpoints/)
 - relative pose evaluation across overlap thresholds: [eval/report.md](eval/report.md)
 - relocalization: [reloc/report.md](reloc/report.md)
+- rpr reloc's poses scored by rpr score: [score_reloc/report.md](score_reloc/report.md),
+  retrieval only: [score_retrieval/report.md](score_retrieval/report.md)
+- the protocol card (model vs retrieval only vs naive vs closest map frame per threshold):
+  [compare/report.md](compare/report.md)
 - cross-scene generalization: [generalize/report.md](generalize/report.md)
+
+Every report also exists as a self-contained report.html.
 EOF
 echo
 echo "main job done in $((SECONDS - start)) s (after the build); results in $out/"
 echo "  evaluation report:     $out/eval/report.md"
 echo "  relocalization report: $out/reloc/report.md"
+echo "  scored reloc poses:    $out/score_reloc/report.md"
+echo "  protocol card:         $out/compare/report.md"
 echo "  generalization report: $out/generalize/report.md"
 echo "  index:                 $out/README.md"

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "eval/metrics.h"
+#include "eval/relocalization.h"
 #include "geometry/rotation.h"
 #include "util/error.h"
 #include "util/parallel.h"
@@ -266,17 +267,14 @@ AbsoluteMetrics absolute_metrics(const std::vector<double>& e_t, const std::vect
                                  const std::vector<double>& naive_t,
                                  const std::vector<double>& naive_r,
                                  const std::vector<std::pair<double, double>>& within) {
+  const RelocSummary summary = summarize_errors(e_t, e_r, within);  // as rpr reloc summarises
   AbsoluteMetrics m;
-  m.queries = e_t.size();
-  m.median_t = median(e_t);
-  m.mean_t = mean(e_t);
-  m.median_r = median(e_r);
-  m.mean_r = mean(e_r);
-  for (const auto& [metres, degrees] : within) {
-    size_t inside = 0;
-    for (size_t i = 0; i < e_t.size(); ++i) inside += e_t[i] <= metres && e_r[i] <= degrees;
-    m.within.push_back(e_t.empty() ? NAN : static_cast<double>(inside) / e_t.size());
-  }
+  m.queries = summary.count;
+  m.median_t = summary.median_t;
+  m.mean_t = summary.mean_t;
+  m.median_r = summary.median_r;
+  m.mean_r = summary.mean_r;
+  m.within = summary.within;
   double st = 0, sr = 0, nt = 0, nr = 0;
   for (size_t i = 0; i < e_t.size(); ++i) {
     st += e_t[i];
