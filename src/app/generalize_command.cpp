@@ -22,11 +22,11 @@
 #include "data/pair_loader.h"
 #include "data/pair_mining.h"
 #include "data/synth.h"
+#include "eval/eval_report.h"
 #include "eval/evaluate.h"
 #include "eval/generalize.h"
-#include "eval/predictions.h"
-#include "eval/eval_report.h"
 #include "eval/generalize_report.h"
+#include "eval/predictions.h"
 #include "train/train_data.h"
 #include "train/trainer.h"
 #include "util/error.h"
@@ -113,15 +113,30 @@ std::string train_scene_model(const TrainConfig& s, const Scene& scene, const st
   return summary.best_checkpoint.empty() ? summary.last_checkpoint : summary.best_checkpoint;
 }
 
-int run_generalize(const GeneralizeFlags& flags) {
-  setup_logging(flags.common);
-  Config config = Config::load(flags.common.config_path, flags.common.overrides);
-  const bool progress = !flags.common.quiet;
-  GeneralizeOptions options = read_generalize_options(config);
-  EvalRunOptions eval = read_eval_run_options(config);
+// Everything rpr generalize reads before it starts: the options, the scenes and the rows.
+struct GeneralizePlan {
+  GeneralizeOptions options;
+  EvalRunOptions eval;
+  TrainConfig settings;                  // rpr train's settings, the dataset aside
+  std::vector<DatasetOptions> datasets;  // the real scenes, then (after make_scenes) the synthetic
+  std::vector<int> seeds;                // synthetic scenes
+  SynthOptions synth;
+  std::string scene_dir;
+  std::vector<std::string> names;  // every scene
+  std::vector<std::string> rows;   // the scenes a model is trained on (or given for)
+  std::string config_yaml;
+};
+
+GeneralizePlan read_plan(Config& config, const GeneralizeFlags& flags) {
+  GeneralizePlan plan;
+  GeneralizeOptions& options = plan.options;
+  options = read_generalize_options(config);
+  EvalRunOptions& eval = plan.eval;
+  eval = read_eval_run_options(config);
   if (flags.no_plots) eval.plots = false;
   // rpr train's settings, the dataset aside (the scenes replace it).
-  const TrainConfig settings = read_train_settings(config, DatasetFormat::kSevenScenes);
+  const TrainConfig& settings = plan.settings;
+  plan.settings = read_train_settings(config, DatasetFormat::kSevenScenes);
   if (!settings.pairs_file.empty()) {
     throw ConfigError(
         "train.pairs: rpr generalize mines each scene's own training pairs; remove the key");
@@ -129,7 +144,7 @@ int run_generalize(const GeneralizeFlags& flags) {
   read_reloc_run_options(config, DatasetFormat::kSevenScenes);  // a shared config's reloc section
 
   // The scenes: the dataset section, generalize.scenes, then the synthetic ones.
-  std::vector<DatasetOptions> datasets;
+  std::vector<DatasetOptions>& datasets = plan.datasets;
   if (config.has("dataset")) datasets.push_back(read_dataset_options(config));
   for (const std::string& root : options.scene_roots) {
     DatasetOptions d;
@@ -144,13 +159,14 @@ int run_generalize(const GeneralizeFlags& flags) {
                 : datasets.empty()           ? 3
                                              : 0;
   }
-  std::vector<int> seeds = options.synth_seeds;
+  std::vector<int>& seeds = plan.seeds;
+  seeds = options.synth_seeds;
   for (int i = static_cast<int>(seeds.size()); i < synthetic; ++i) seeds.push_back(i + 1);
   seeds.resize(synthetic);
-  const SynthOptions synth = read_synth_options(config);
-  const std::string scene_dir =
+  plan.synth = read_synth_options(config);
+  plan.scene_dir =
       options.scene_dir.empty() ? join_path(flags.out_dir, "scenes") : options.scene_dir;
-  std::vector<std::string> names;
+  std::vector<std::string>& names = plan.names;
   for (const DatasetOptions& d : datasets) names.push_back(d.scene_name());
   for (int seed : seeds) names.push_back(str_cat("synth_s", seed));
   if (names.empty())
@@ -162,7 +178,8 @@ int run_generalize(const GeneralizeFlags& flags) {
         "generalize: two scenes have the same name (dataset.name / directory names must differ)");
   }
   read_generalize_checkpoints(config, names, &options);
-  std::vector<std::string> rows = options.train_scenes;
+  std::vector<std::string>& rows = plan.rows;
+  rows = options.train_scenes;
   if (rows.empty()) {
     for (const std::string& name : names) {
       if (options.checkpoints.count(name)) rows.push_back(name);
@@ -182,20 +199,29 @@ int run_generalize(const GeneralizeFlags& flags) {
                                 ") and generalize.train is false"));
     }
   }
-  GeneralizeResult result;
-  result.sweep = eval.eval.sweep;
-  result.threshold = options.threshold;
-  result.threshold_index();  // fails early when the threshold is not in the sweep
+  GeneralizeResult check;
+  check.sweep = eval.eval.sweep;
+  check.threshold = options.threshold;
+  check.threshold_index();  // fails early when the threshold is not in the sweep
   config.check_unused();
-  ensure_directory(flags.out_dir);
-  const std::string config_yaml = config.resolved_yaml();
-  write_text_atomic(join_path(flags.out_dir, "config.yaml"), config_yaml);
+  plan.config_yaml = config.resolved_yaml();
 
+  return plan;
+}
+
+// Renders (or reuses) the synthetic scenes, then per scene: splits, test x train pairs,
+// training pairs and the naive model.
+std::vector<Scene> make_scenes(GeneralizePlan& plan, Config& config, bool progress) {
+  const TrainConfig& settings = plan.settings;
+  const EvalRunOptions& eval = plan.eval;
+  std::vector<DatasetOptions>& datasets = plan.datasets;
+  const std::vector<std::string>& names = plan.names;
   const size_t real_scenes = datasets.size();
-  for (size_t i = 0; i < seeds.size(); ++i) {
+  for (size_t i = 0; i < plan.seeds.size(); ++i) {
     const std::string& name = names[real_scenes + i];
-    const std::string dir = join_path(scene_dir, name);
-    make_synthetic_scene(synth, seeds[i], synth_yaml(config, seeds[i]), dir, progress);
+    const std::string dir = join_path(plan.scene_dir, name);
+    make_synthetic_scene(plan.synth, plan.seeds[i], synth_yaml(config, plan.seeds[i]), dir,
+                         progress);
     DatasetOptions d;
     d.format = DatasetFormat::kSevenScenes;
     d.root = dir;
@@ -239,28 +265,44 @@ int run_generalize(const GeneralizeFlags& flags) {
                  s.name, s.train.frames.size(), s.test.frames.size(), s.training.train.pairs.size(),
                  s.test_pairs.pairs.size());
   }
-  const auto scene_index = [&](const std::string& name) {
-    return static_cast<size_t>(std::find(names.begin(), names.end(), name) - names.begin());
-  };
+  return scenes;
+}
 
-  // Rows: a model per train scene.
-  for (const std::string& row : rows) {
+// The model of each row: the given checkpoint, or trained on the row's scene.
+void train_rows(const GeneralizePlan& plan, const std::vector<Scene>& scenes,
+                const std::string& out_dir, bool progress, GeneralizeResult* result) {
+  const auto scene_index = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(plan.names.begin(), plan.names.end(), name) -
+                               plan.names.begin());
+  };
+  for (const std::string& row : plan.rows) {
     std::string checkpoint;
-    if (options.checkpoints.count(row)) {
-      checkpoint = options.checkpoints.at(row);
+    if (plan.options.checkpoints.count(row)) {
+      checkpoint = plan.options.checkpoints.at(row);
     } else {
       checkpoint =
-          train_scene_model(settings, scenes[scene_index(row)],
-                            join_path(flags.out_dir, "train_" + row), config_yaml, progress);
+          train_scene_model(plan.settings, scenes[scene_index(row)],
+                            join_path(out_dir, "train_" + row), plan.config_yaml, progress);
     }
-    result.trained.push_back(row);
-    result.checkpoints.push_back(checkpoint);
+    result->trained.push_back(row);
+    result->checkpoints.push_back(checkpoint);
   }
-  result.scenes = names;
+  result->scenes = plan.names;
+}
 
+// Every row's model on every scene (a cell each, with its own eval report under cells/).
+// Returns the loaded models.
+std::vector<Model> evaluate_cells(const GeneralizePlan& plan, std::vector<Scene>& scenes,
+                                  const GeneralizeFlags& flags, bool has_model_section,
+                                  GeneralizeResult* result_out) {
+  GeneralizeResult& result = *result_out;
+  const TrainConfig& settings = plan.settings;
+  const EvalRunOptions& eval = plan.eval;
+  const std::vector<std::string>& rows = plan.rows;
+  const bool progress = !flags.common.quiet;
   std::vector<Model> models;
   for (size_t r = 0; r < rows.size(); ++r) {
-    Model model = load_checked_model(result.checkpoints[r], config.has("model"), settings.model);
+    Model model = load_checked_model(result.checkpoints[r], has_model_section, settings.model);
     if (!model.siamese) {
       throw InputError(str_cat(result.checkpoints[r],
                                ": a naive checkpoint; generalize needs the "
@@ -313,7 +355,17 @@ int run_generalize(const GeneralizeFlags& flags) {
     result.cells.push_back(cells);
   }
 
-  // Descriptor similarity between the scenes' sampled images (the first row's model).
+  return models;
+}
+
+// The descriptor similarity between the scenes' sampled images (the first row's model).
+void scene_similarity(const GeneralizePlan& plan, const std::vector<Scene>& scenes,
+                      std::vector<Model>& models, GeneralizeResult* result_out) {
+  GeneralizeResult& result = *result_out;
+  const TrainConfig& settings = plan.settings;
+  const EvalRunOptions& eval = plan.eval;
+  const std::vector<std::string>& rows = plan.rows;
+  const GeneralizeOptions& options = plan.options;
   result.similarity_model = rows.front();
   result.similarity_samples = static_cast<size_t>(options.similarity_samples);
   std::vector<DescriptorMatrix> descriptors;
@@ -336,9 +388,24 @@ int run_generalize(const GeneralizeFlags& flags) {
       result.similarity[a][b] = descriptor_similarity(descriptors[a], descriptors[b], a == b);
     }
   }
+}
 
+int run_generalize(const GeneralizeFlags& flags) {
+  setup_logging(flags.common);
+  Config config = Config::load(flags.common.config_path, flags.common.overrides);
+  const bool progress = !flags.common.quiet;
+  GeneralizePlan plan = read_plan(config, flags);
+  ensure_directory(flags.out_dir);
+  write_text_atomic(join_path(flags.out_dir, "config.yaml"), plan.config_yaml);
+  std::vector<Scene> scenes = make_scenes(plan, config, progress);
+  GeneralizeResult result;
+  result.sweep = plan.eval.eval.sweep;
+  result.threshold = plan.options.threshold;
+  train_rows(plan, scenes, flags.out_dir, progress, &result);
+  std::vector<Model> models = evaluate_cells(plan, scenes, flags, config.has("model"), &result);
+  scene_similarity(plan, scenes, models, &result);
   const ReportFiles files =
-      write_generalize_report(flags.out_dir, result, flags.common.config_path, eval.plots);
+      write_generalize_report(flags.out_dir, result, flags.common.config_path, plan.eval.plots);
   log_report_warnings(files.warnings);
   std::printf("%s\ngeneralization written to %s\n  report: %s\n",
               generalize_markdown(result).c_str(), flags.out_dir.c_str(), files.markdown.c_str());

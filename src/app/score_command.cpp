@@ -34,7 +34,7 @@ struct ScoreFlags {
   CommonFlags common;
   std::string predictions;
   std::string out_dir = "runs/score";
-  std::string format;                          // "" = detect
+  std::string format;  // "" = detect
   std::string convention = "anchor_from_query";
   std::string naive;
   bool skip_invalid = false;
@@ -60,10 +60,9 @@ void write_score_json(const std::string& dir, const nlohmann::json& json) {
   write_text_atomic(join_path(dir, "score.json"), json.dump(1) + "\n");
 }
 
-int score_relative(const ScoreFlags& flags, const TrainConfig& setup,
-                   const EvalRunOptions& options, const SplitFrames& train,
-                   const SplitFrames& test, const ResolvedPredictions& resolved,
-                   RelativeConvention convention) {
+int score_relative(const ScoreFlags& flags, const TrainConfig& setup, const EvalRunOptions& options,
+                   const SplitFrames& train, const SplitFrames& test,
+                   const ResolvedPredictions& resolved, RelativeConvention convention) {
   const bool progress = !flags.common.quiet;
   std::string pairs_source;
   const PairSet pairs =
@@ -115,12 +114,12 @@ int score_relative(const ScoreFlags& flags, const TrainConfig& setup,
   for (const ThresholdRow& row : sweep.rows) {
     size_t missing = 0;
     for (const PairRecord& r : join.missing) missing += r.score >= row.threshold;
-    per_threshold.push_back({{"threshold", row.threshold},
-                             {"predicted", row.pairs},
-                             {"missing", missing},
-                             {"coverage", row.pairs + missing
-                                              ? static_cast<double>(row.pairs) / (row.pairs + missing)
-                                              : 0.0}});
+    per_threshold.push_back(
+        {{"threshold", row.threshold},
+         {"predicted", row.pairs},
+         {"missing", missing},
+         {"coverage",
+          row.pairs + missing ? static_cast<double>(row.pairs) / (row.pairs + missing) : 0.0}});
   }
   score["coverage"] = per_threshold;
   write_score_json(flags.out_dir, score);
@@ -131,10 +130,10 @@ int score_relative(const ScoreFlags& flags, const TrainConfig& setup,
   info.checkpoint = flags.predictions;
   info.model = "predictions of another method (relative, " + to_string(convention) + ")";
   info.naive_source = naive_source;
-  info.pairs_source = str_cat(join.predictions.size(), " of the ", pairs.pairs.size(),
-                              " ground-truth pairs (", pairs_source, ") predicted; ",
-                              join.missing.size(), " missing, ", join.outside,
-                              " predicted pairs below the lowest threshold");
+  info.pairs_source =
+      str_cat(join.predictions.size(), " of the ", pairs.pairs.size(), " ground-truth pairs (",
+              pairs_source, ") predicted; ", join.missing.size(), " missing, ", join.outside,
+              " predicted pairs below the lowest threshold");
   info.total_pairs = pairs.pairs.size();
   info.plots = options.plots;
   info.protocol = protocol_json("relative", setup, train, test, options.eval.sweep.thresholds);
@@ -143,10 +142,11 @@ int score_relative(const ScoreFlags& flags, const TrainConfig& setup,
   log_report_warnings(files.warnings);
   for (const std::string& w : warnings) spdlog::warn("{}", w);
   std::printf("%s\n", sweep_overview_markdown(sweep).c_str());
-  std::printf("scored %zu predicted pairs (%zu ground-truth pairs missing, %zu invalid lines)\n"
-              "  report: %s\n",
-              join.predictions.size(), join.missing.size(), resolved.invalid.size(),
-              files.markdown.c_str());
+  std::printf(
+      "scored %zu predicted pairs (%zu ground-truth pairs missing, %zu invalid lines)\n"
+      "  report: %s\n",
+      join.predictions.size(), join.missing.size(), resolved.invalid.size(),
+      files.markdown.c_str());
   return kExitOk;
 }
 
@@ -156,9 +156,8 @@ int score_absolute_file(const ScoreFlags& flags, const TrainConfig& setup,
   AbsoluteScoreOptions score_options;
   score_options.thresholds = options.eval.sweep.thresholds;
   score_options.threads = setup.mining.threads;
-  const AbsoluteScore score =
-      score_absolute(resolved.absolute, train.frames, test.frames, setup.mining.overlap,
-                     score_options);
+  const AbsoluteScore score = score_absolute(resolved.absolute, train.frames, test.frames,
+                                             setup.mining.overlap, score_options);
   std::vector<std::string> warnings;
   if (other_convention_fits_better(score.median_t, score.median_r, score.inverted_median_t,
                                    score.inverted_median_r)) {
@@ -187,12 +186,11 @@ int score_absolute_file(const ScoreFlags& flags, const TrainConfig& setup,
   info.warnings = warnings;
   if (missing > 0) {
     info.warnings.push_back(str_cat(missing, " of the ", test.frames.size(),
-                                     " test queries have no prediction: they count as failures "
-                                     "in the rows 'model' and are left out of 'model_predicted'"));
+                                    " test queries have no prediction: they count as failures "
+                                    "in the rows 'model' and are left out of 'model_predicted'"));
   }
   info.plots = options.plots;
-  const ReportFiles files =
-      write_absolute_score_report(flags.out_dir, score, score_options, info);
+  const ReportFiles files = write_absolute_score_report(flags.out_dir, score, score_options, info);
   log_report_warnings(files.warnings);
   for (const std::string& w : info.warnings) spdlog::warn("{}", w);
   const AbsoluteRow& all = score.rows.front();
@@ -238,10 +236,10 @@ int run_score(const ScoreFlags& flags) {
   if (resolved.relative.empty() && resolved.absolute.empty()) {
     throw InputError(str_cat(flags.predictions, ": no valid prediction left"));
   }
-  spdlog::info("{}: {} {} predictions ({})", file.source,
-               resolved.relative.size() + resolved.absolute.size(), to_string(file.format),
-               file.format == PoseFileFormat::kRelative ? to_string(convention)
-                                                        : "world-to-camera");
+  spdlog::info(
+      "{}: {} {} predictions ({})", file.source,
+      resolved.relative.size() + resolved.absolute.size(), to_string(file.format),
+      file.format == PoseFileFormat::kRelative ? to_string(convention) : "world-to-camera");
   ensure_directory(flags.out_dir);
   write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
   if (file.format == PoseFileFormat::kRelative) {

@@ -49,12 +49,12 @@ nlohmann::json eval_json(const SweepResult& sweep, const SweepOptions& options,
     json["rows"].push_back(r);
   }
   json["auc"] = auc_json(sweep);
-  json["timing"] = {{"images", info.images},
-                    {"descriptor_seconds", info.descriptor_seconds},
-                    {"decode_seconds", info.decode_seconds},
-                    {"pairs_per_second", info.decode_seconds > 0
-                                             ? number_json(pairs / info.decode_seconds)
-                                             : nlohmann::json(nullptr)}};
+  json["timing"] = {
+      {"images", info.images},
+      {"descriptor_seconds", info.descriptor_seconds},
+      {"decode_seconds", info.decode_seconds},
+      {"pairs_per_second", info.decode_seconds > 0 ? number_json(pairs / info.decode_seconds)
+                                                   : nlohmann::json(nullptr)}};
   return json;
 }
 
@@ -110,9 +110,9 @@ PairFigures draw_pair_figures(ReportWriter& writer, const std::vector<PairPredic
     writer.write_plot_data("scatter.dat", scatter_dat(predictions, kScatterPoints));
     const size_t step =
         std::max<size_t>(1, (predictions.size() + kScatterPoints - 1) / kScatterPoints);
-    figures.scatter = writer.figure(
-        "translation_scatter",
-        scatter_script(predictions.size(), (predictions.size() + step - 1) / step));
+    figures.scatter =
+        writer.figure("translation_scatter",
+                      scatter_script(predictions.size(), (predictions.size() + step - 1) / step));
   }
   PairSet set;
   set.info.scene = info.scene.empty() ? "test pairs" : info.scene + " (test x train)";

@@ -177,8 +177,7 @@ std::string draw_heatmap(ReportWriter& writer, const GeneralizeResult& r) {
                    r.threshold))
     << "\nset palette defined (0 '#3f9f5f', 0.5 '#f7f7a0', 1 '#e0604f')\n"
     << kCellStyle << "set xlabel 'evaluated on'\nset ylabel 'trained on'\n"
-    << "set xtics (" << axes.tics_x << ") rotate by 30 right\nset ytics (" << axes.tics_y
-    << ")\n"
+    << "set xtics (" << axes.tics_x << ") rotate by 30 right\nset ytics (" << axes.tics_y << ")\n"
     << "set xrange [-0.5:" << axes.cols - 0.5 << "]\nset yrange [" << axes.rows - 0.5
     << ":-0.5]\nset datafile missing 'NaN'\n";
   for (const std::string key : {"median_t", "median_r", "mase_t_l1"}) {
@@ -194,11 +193,10 @@ std::string draw_heatmap(ReportWriter& writer, const GeneralizeResult& r) {
       }
     }
     writer.write_plot_data("generalize_" + key + ".dat", data.str());
-    s << "set title "
-      << gnuplot_quote(m->label + (key == "mase_t_l1" ? " (green < 1 < red)" : "")) << "\n"
-      << (key == "mase_t_l1" ? "set cbrange [0:2]\n" : "set cbrange [*:*]\n")
-      << "plot 'generalize_" << key
-      << ".dat' using 1:2:(0.5):(0.5):3 with boxxyerror fc palette notitle, "
+    s << "set title " << gnuplot_quote(m->label + (key == "mase_t_l1" ? " (green < 1 < red)" : ""))
+      << "\n"
+      << (key == "mase_t_l1" ? "set cbrange [0:2]\n" : "set cbrange [*:*]\n") << "plot 'generalize_"
+      << key << ".dat' using 1:2:(0.5):(0.5):3 with boxxyerror fc palette notitle, "
       << "'' using 1:2:4 with labels font ',11' notitle\n";
   }
   s << "unset multiplot\n";
@@ -217,11 +215,11 @@ std::string draw_similarity(ReportWriter& writer, const GeneralizeResult& r) {
   }
   writer.write_plot_data("similarity.dat", data.str());
   std::ostringstream sim;
-  sim << gnuplot_terminal(150 * axes.cols + 320, 110 * axes.cols + 260) << "set output 'similarity.png'\n"
+  sim << gnuplot_terminal(150 * axes.cols + 320, 110 * axes.cols + 260)
+      << "set output 'similarity.png'\n"
       << "set title "
-      << gnuplot_quote(
-             str_cat("Descriptor cosine similarity between scenes: mean and [min, max] (",
-                     r.similarity_model, " model)"))
+      << gnuplot_quote(str_cat("Descriptor cosine similarity between scenes: mean and [min, max] (",
+                               r.similarity_model, " model)"))
       << "\nset palette defined (0 '#ffffff', 1 '#5f8fd8')\n"
       << kCellStyle << "set cbrange [*:*]\nset xtics (" << axes.tics_x
       << ") rotate by 30 right\nset ytics (" << axes.tics_x

@@ -59,11 +59,10 @@ PoseEntry parse_entry(const std::vector<std::string>& fields, PoseFileFormat for
                       const std::string& where) {
   const size_t names = format == PoseFileFormat::kRelative ? 2 : 1;
   if (fields.size() != names + 7 && fields.size() != names + 8) {
-    throw InputError(str_cat(
-        where, ": expected ", names + 7, " or ", names + 8, " fields '",
-        format == PoseFileFormat::kRelative ? "anchor query" : "name",
-        " qw qx qy qz tx ty tz [confidence]' (", to_string(format), " format), found ",
-        fields.size()));
+    throw InputError(str_cat(where, ": expected ", names + 7, " or ", names + 8, " fields '",
+                             format == PoseFileFormat::kRelative ? "anchor query" : "name",
+                             " qw qx qy qz tx ty tz [confidence]' (", to_string(format),
+                             " format), found ", fields.size()));
   }
   static const char* kFieldNames[] = {"qw", "qx", "qy", "qz", "tx", "ty", "tz", "confidence"};
   double v[8] = {0, 0, 0, 0, 0, 0, 0, NAN};
@@ -73,7 +72,8 @@ PoseEntry parse_entry(const std::vector<std::string>& fields, PoseFileFormat for
       throw InputError(str_cat(where, ": ", what, " '", fields[k], "' is not a number"));
     }
     if (!std::isfinite(v[k - names])) {
-      throw InputError(str_cat(where, ": ", what, " is ", fields[k], " (expected a finite number)"));
+      throw InputError(
+          str_cat(where, ": ", what, " is ", fields[k], " (expected a finite number)"));
     }
   }
   const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
@@ -108,7 +108,8 @@ std::string read_file_bytes(const std::string& path) {
 }
 
 bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 std::string base_name(const std::string& path) {
@@ -149,8 +150,8 @@ PoseFile read_zip(const std::string& path, std::optional<PoseFileFormat> format,
     if (members.size() > 1) {
       std::string list;
       for (const std::string& m : members) list += (list.empty() ? "" : ", ") + m;
-      throw InputError(str_cat(path, ": no pose_", scene, ".txt for the configured scene '",
-                               scene, "' among ", list));
+      throw InputError(str_cat(path, ": no pose_", scene, ".txt for the configured scene '", scene,
+                               "' among ", list));
     }
     chosen = members.front();
   }
@@ -159,8 +160,8 @@ PoseFile read_zip(const std::string& path, std::optional<PoseFileFormat> format,
   if (zip_stat(archive.get(), chosen.c_str(), 0, &stat) != 0 || !(stat.valid & ZIP_STAT_SIZE)) {
     throw InputError(str_cat(path, ": cannot read member ", chosen));
   }
-  std::unique_ptr<zip_file_t, int (*)(zip_file_t*)> file(zip_fopen(archive.get(), chosen.c_str(), 0),
-                                                         zip_fclose);
+  std::unique_ptr<zip_file_t, int (*)(zip_file_t*)> file(
+      zip_fopen(archive.get(), chosen.c_str(), 0), zip_fclose);
   if (!file) throw InputError(str_cat(path, ": cannot open member ", chosen));
   std::string text(static_cast<size_t>(stat.size), '\0');
   if (zip_fread(file.get(), text.data(), stat.size) != static_cast<zip_int64_t>(stat.size)) {
@@ -186,8 +187,9 @@ std::string to_string(PoseFileFormat format) {
 PoseFile parse_pose_text(const std::string& text, const std::string& source,
                          std::optional<PoseFileFormat> format, bool skip_invalid) {
   if (looks_binary(text)) {
-    throw InputError(str_cat(source, ": a binary file, expected text lines 'name qw qx qy qz tx "
-                                     "ty tz' (absolute) or 'anchor query qw ... tz' (relative)"));
+    throw InputError(str_cat(source,
+                             ": a binary file, expected text lines 'name qw qx qy qz tx "
+                             "ty tz' (absolute) or 'anchor query qw ... tz' (relative)"));
   }
   PoseFile file;
   file.source = source;
@@ -219,10 +221,10 @@ PoseFile parse_pose_text(const std::string& text, const std::string& source,
   }
   file.format = format.value_or(PoseFileFormat::kAbsolute);
   if (file.entries.empty()) {
-    throw InputError(str_cat(source, ": no pose lines",
-                             file.invalid.empty() ? "" : str_cat(" (", file.invalid.size(),
-                                                                 " invalid lines skipped)"),
-                             "; expected one pose per line"));
+    throw InputError(str_cat(
+        source, ": no pose lines",
+        file.invalid.empty() ? "" : str_cat(" (", file.invalid.size(), " invalid lines skipped)"),
+        "; expected one pose per line"));
   }
   return file;
 }
@@ -244,12 +246,13 @@ void write_absolute_pose_file(const std::string& path, const std::vector<std::st
                               const std::vector<Rigid3>& cam_from_world,
                               const std::string& header) {
   if (names.size() != cam_from_world.size()) {
-    throw InputError(str_cat(path, ": ", names.size(), " names but ", cam_from_world.size(),
-                             " poses"));
+    throw InputError(
+        str_cat(path, ": ", names.size(), " names but ", cam_from_world.size(), " poses"));
   }
   AtomicFile file(path, false);
   std::ofstream& out = file.stream();
-  out << "# " << header << "\n# name qw qx qy qz tx ty tz (world-to-camera: x_cam = R x_world + t)\n";
+  out << "# " << header
+      << "\n# name qw qx qy qz tx ty tz (world-to-camera: x_cam = R x_world + t)\n";
   char buffer[256];
   for (size_t i = 0; i < names.size(); ++i) {
     const Eigen::Vector4d q = cam_from_world[i].quaternion_wxyz();

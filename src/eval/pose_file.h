@@ -58,7 +58,6 @@ PoseFile parse_pose_text(const std::string& text, const std::string& source,
 // Writes an absolute pose file: one "name qw qx qy qz tx ty tz" line per pose (cam_from_world,
 // %.17g), with a '#' header line; atomically. Names holding whitespace are double-quoted.
 void write_absolute_pose_file(const std::string& path, const std::vector<std::string>& names,
-                              const std::vector<Rigid3>& cam_from_world,
-                              const std::string& header);
+                              const std::vector<Rigid3>& cam_from_world, const std::string& header);
 
 }  // namespace rpr

@@ -83,8 +83,8 @@ std::optional<size_t> FrameNameIndex::find(const std::string& name,
     for (size_t k = 0; k < found.size() && k < 5; ++k) {
       list += (k ? ", " : "") + names_[found[k]];
     }
-    throw InputError(str_cat(where, ": name '", name, "' matches ", found.size(),
-                             " frames (", list, "); give a longer path to tell them apart"));
+    throw InputError(str_cat(where, ": name '", name, "' matches ", found.size(), " frames (", list,
+                             "); give a longer path to tell them apart"));
   }
   return found.front();
 }
@@ -120,9 +120,8 @@ size_t resolve_name(const FrameNameIndex& expected, const FrameNameIndex& other,
 }  // namespace
 
 ResolvedPredictions resolve_predictions(const PoseFile& file, const std::vector<Frame>& map,
-                                        const std::vector<Frame>& queries,
-                                        const std::string& root, RelativeConvention convention,
-                                        bool skip_invalid) {
+                                        const std::vector<Frame>& queries, const std::string& root,
+                                        RelativeConvention convention, bool skip_invalid) {
   const FrameNameIndex map_index(map, root);
   const FrameNameIndex query_index(queries, root);
   ResolvedPredictions out;

@@ -73,9 +73,8 @@ struct ResolvedPredictions {
 // pair or query twice: an error naming both lines). With skip_invalid the bad entries are
 // listed in `invalid` (with the file's own invalid lines) instead.
 ResolvedPredictions resolve_predictions(const PoseFile& file, const std::vector<Frame>& map,
-                                        const std::vector<Frame>& queries,
-                                        const std::string& root, RelativeConvention convention,
-                                        bool skip_invalid);
+                                        const std::vector<Frame>& queries, const std::string& root,
+                                        RelativeConvention convention, bool skip_invalid);
 
 // The ground-truth pairs (test x train, with their overlap and label) joined with relative
 // predictions: the PairPredictions of the predicted pairs with overlap >= the lowest
@@ -93,14 +92,14 @@ RelativeJoin join_relative(const PairSet& truth, const std::vector<RelativePredi
 
 // Absolute scoring (see the header comment).
 struct AbsoluteQuery {
-  size_t query = 0;           // index into the query (test) frames
-  double overlap = 0.0;       // highest overlap with a map frame
-  size_t closest_map = 0;     // that map frame
+  size_t query = 0;        // index into the query (test) frames
+  double overlap = 0.0;    // highest overlap with a map frame
+  size_t closest_map = 0;  // that map frame
   bool predicted = false;
-  Rigid3 truth;               // world_from_cam
-  Rigid3 estimate;            // world_from_cam (identity when not predicted)
-  Rigid3 naive;               // world_from_cam
-  Rigid3 closest;             // world_from_cam of closest_map
+  Rigid3 truth;     // world_from_cam
+  Rigid3 estimate;  // world_from_cam (identity when not predicted)
+  Rigid3 naive;     // world_from_cam
+  Rigid3 closest;   // world_from_cam of closest_map
 };
 
 struct AbsoluteMetrics {
@@ -120,8 +119,8 @@ struct AbsoluteRow {
 struct AbsoluteScoreOptions {
   std::vector<double> thresholds = {0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9};
   // (metres, degrees) for the "within" fractions.
-  std::vector<std::pair<double, double>> within = {{0.01, 1},  {0.02, 2},  {0.03, 3}, {0.05, 5},
-                                                   {0.25, 2},  {0.25, 5},  {0.5, 5},  {5, 10}};
+  std::vector<std::pair<double, double>> within = {{0.01, 1}, {0.02, 2}, {0.03, 3}, {0.05, 5},
+                                                   {0.25, 2}, {0.25, 5}, {0.5, 5},  {5, 10}};
   int threads = 0;  // 0 = all cores
 };
 
@@ -131,16 +130,15 @@ struct AbsoluteScore {
   // AUC (trapezoid over options.thresholds) of median_t, median_r, mase_t, mase_r, for model,
   // naive and closest_map_frame: auc[metric][entry].
   std::vector<std::string> auc_metrics = {"median_t", "median_r", "mase_t", "mase_r"};
-  std::vector<std::vector<double>> auc;  // [metric][0 model, 1 naive, 2 closest_map_frame]
-  double median_t = NAN, median_r = NAN;                    // of the predictions as given
+  std::vector<std::vector<double>> auc;   // [metric][0 model, 1 naive, 2 closest_map_frame]
+  double median_t = NAN, median_r = NAN;  // of the predictions as given
   double inverted_median_t = NAN, inverted_median_r = NAN;  // read as camera-to-world
 };
 
 // Each query's highest overlap score(map frame, query) (culled as pair mining culls).
 std::vector<std::pair<double, size_t>> best_map_overlap(const std::vector<Frame>& map,
                                                         const std::vector<Frame>& queries,
-                                                        const OverlapOptions& overlap,
-                                                        int threads);
+                                                        const OverlapOptions& overlap, int threads);
 
 AbsoluteScore score_absolute(const std::vector<std::pair<size_t, Rigid3>>& predicted,
                              const std::vector<Frame>& map, const std::vector<Frame>& queries,

@@ -45,10 +45,10 @@ nlohmann::json score_json(const AbsoluteScore& score, const AbsoluteScoreOptions
   json["thresholds"] = options.thresholds;
   json["rows"] = nlohmann::json::array();
   for (const AbsoluteRow& row : score.rows) {
-    nlohmann::json r = {{"threshold", row.threshold},
-                        {"queries", row.queries},
-                        {"predicted", row.predicted}};
-    for (const Entry& e : kEntries) r[e.key] = absolute_metrics_json(row.*e.metrics, options.within);
+    nlohmann::json r = {
+        {"threshold", row.threshold}, {"queries", row.queries}, {"predicted", row.predicted}};
+    for (const Entry& e : kEntries)
+      r[e.key] = absolute_metrics_json(row.*e.metrics, options.within);
     json["rows"].push_back(r);
   }
   for (size_t m = 0; m < score.auc_metrics.size(); ++m) {
@@ -68,8 +68,8 @@ std::string score_csv(const AbsoluteScore& score, const AbsoluteScoreOptions& op
     for (const Entry& e : kEntries) {
       const AbsoluteMetrics& m = row.*e.metrics;
       csv << csv_number(row.threshold) << ',' << e.key << ',' << m.queries << ','
-          << csv_number(m.median_t) << ',' << csv_number(m.mean_t) << ','
-          << csv_number(m.median_r) << ',' << csv_number(m.mean_r);
+          << csv_number(m.median_t) << ',' << csv_number(m.mean_t) << ',' << csv_number(m.median_r)
+          << ',' << csv_number(m.mean_r);
       for (double w : m.within) csv << ',' << csv_number(w);
       csv << ',' << csv_number(m.mase_t) << ',' << csv_number(m.mase_r) << '\n';
     }
@@ -113,9 +113,11 @@ std::string overview_markdown(const AbsoluteScore& score) {
 std::string row_tables_markdown(const AbsoluteScore& score, const AbsoluteScoreOptions& options) {
   std::ostringstream md;
   for (const AbsoluteRow& row : score.rows) {
-    md << "### " << (row.threshold == 0 ? std::string("all queries")
-                                        : "overlap >= " + format_metric(row.threshold))
-       << "\n\n" << row.queries << " queries, " << row.predicted << " predicted.\n\n";
+    md << "### "
+       << (row.threshold == 0 ? std::string("all queries")
+                              : "overlap >= " + format_metric(row.threshold))
+       << "\n\n"
+       << row.queries << " queries, " << row.predicted << " predicted.\n\n";
     if (row.queries == 0) continue;
     md << "| entry | median e_t (m) | mean e_t (m) | median e_R (deg) | mean e_R (deg)";
     for (const auto& [m, d] : options.within) md << " | within " << m << " m, " << d << " deg";
@@ -161,9 +163,9 @@ std::string draw_errors(ReportWriter& writer, const AbsoluteScore& score) {
        "(predicted queries)'\n"
     << "set title 'median e_t'\nset ylabel 'metres'\nplot " << line(2, kModelColour, "predictions")
     << ", " << line(3, kNaiveColour, "naive") << ", " << line(4, "#2a7f3f", "closest map frame")
-    << "\nset title 'median e_R'\nset ylabel 'degrees'\nplot " << line(5, kModelColour, "predictions")
-    << ", " << line(6, kNaiveColour, "naive") << ", " << line(7, "#2a7f3f", "closest map frame")
-    << "\nset title 'MASE (naive = 1)'\nset ylabel ''\n"
+    << "\nset title 'median e_R'\nset ylabel 'degrees'\nplot "
+    << line(5, kModelColour, "predictions") << ", " << line(6, kNaiveColour, "naive") << ", "
+    << line(7, "#2a7f3f", "closest map frame") << "\nset title 'MASE (naive = 1)'\nset ylabel ''\n"
     << "set arrow 1 from 0,1 to 1,1 nohead dt 3 lc rgb '#606060'\nplot "
     << line(8, kModelColour, "MASE t predictions") << ", "
     << line(9, "#2a7f3f", "MASE t closest map frame") << ", "
@@ -241,7 +243,8 @@ ReportFiles write_absolute_score_report(const std::string& dir, const AbsoluteSc
      << "- closest map frame: the pose of the map image that overlaps the query most (does the "
         "method beat returning the nearest map image?)\n\n";
   for (const std::string& w : info.warnings) md << "**Warning:** " << w << "\n\n";
-  md << "## Overview\n\n" << overview_markdown(score) << "\n"
+  md << "## Overview\n\n"
+     << overview_markdown(score) << "\n"
      << markdown_image("absolute errors vs threshold", errors_png);
   md << "## AUC over the thresholds\n\n| metric | predictions | naive | closest map frame |\n"
      << "|---|---:|---:|---:|\n";

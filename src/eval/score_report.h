@@ -17,8 +17,8 @@ namespace rpr {
 struct ScoreReportInfo {
   std::string scene;
   std::string config;
-  std::string predictions;  // the file scored
-  nlohmann::json protocol;  // dataset, ground truth, overlap settings, thresholds
+  std::string predictions;            // the file scored
+  nlohmann::json protocol;            // dataset, ground truth, overlap settings, thresholds
   std::vector<std::string> warnings;  // shown at the top of the report
   bool plots = true;
 };

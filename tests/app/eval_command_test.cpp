@@ -375,9 +375,9 @@ TEST_F(EvalCommandTest, ScoreOfTruthIsZeroAndTheInvertedConventionIsNoticed) {
   EXPECT_NE(warned.err.find("fit the other convention far better"), std::string::npos)
       << warned.err;
   const test::CommandResult flagged =
-      run_full(score_main, {"score", "--no-plots", "--config", fixture->config, "--predictions",
-                            inverted, "--convention", "query_from_anchor", "--out",
-                            fixture->dir.file("score_flagged")});
+      run_full(score_main,
+               {"score", "--no-plots", "--config", fixture->config, "--predictions", inverted,
+                "--convention", "query_from_anchor", "--out", fixture->dir.file("score_flagged")});
   ASSERT_EQ(flagged.code, 0) << flagged.err;
   EXPECT_EQ(flagged.err.find("other convention"), std::string::npos) << flagged.err;
   const nlohmann::json f =
@@ -434,9 +434,9 @@ TEST_F(EvalCommandTest, ScoreRefusesBadPredictionFilesWritingNothing) {
     const std::string path = fixture->dir.file("bad_" + std::to_string(i) + ".txt");
     test::write_file(path, cases[i].text);
     const std::string out = fixture->dir.file("bad_out_" + std::to_string(i));
-    const test::CommandResult r =
-        run_full(score_main, {"score", "--quiet", "--config", fixture->config, "--predictions",
-                              path, "--out", out});
+    const test::CommandResult r = run_full(
+        score_main,
+        {"score", "--quiet", "--config", fixture->config, "--predictions", path, "--out", out});
     EXPECT_EQ(r.code, 1) << cases[i].text;
     EXPECT_NE(r.err.find(cases[i].expected), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
@@ -449,8 +449,7 @@ TEST_F(EvalCommandTest, ScoreRefusesBadPredictionFilesWritingNothing) {
                             "--predictions", dup, "--out", fixture->dir.file("skipped")});
   ASSERT_EQ(skipped.code, 0) << skipped.err;
   EXPECT_NE(skipped.err.find("1 invalid lines skipped"), std::string::npos) << skipped.err;
-  const nlohmann::json score =
-      nlohmann::json::parse(read(fixture->dir.file("skipped/score.json")));
+  const nlohmann::json score = nlohmann::json::parse(read(fixture->dir.file("skipped/score.json")));
   EXPECT_EQ(score["invalid"], 1);
   EXPECT_EQ(score["matched"], 1);
 }

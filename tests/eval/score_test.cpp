@@ -193,8 +193,8 @@ TEST(Score, BadLinesNameFileAndLine) {
       {q + " 0 0 0 0 1 2 3\n", "p.txt:1: the quaternion (qw qx qy qz) is zero"},
       {"seq-77/frame-000001 1 0 0 0 0 0 0\n", "p.txt:1: query 'seq-77/frame-000001' matches no"},
       {"frame-000001.color.png 1 0 0 0 0 0 0\n", "matches "},  // in several sequences
-      {q + " 1 0 0 0 0 0 0\n" + q + " 1 0 0 0 0 0 0\n", "p.txt:2: query '" + q +
-                                                           "' already predicted at p.txt:1"},
+      {q + " 1 0 0 0 0 0 0\n" + q + " 1 0 0 0 0 0 0\n",
+       "p.txt:2: query '" + q + "' already predicted at p.txt:1"},
       {m + " 1 0 0 0 0 0 0\n", "p.txt:1: query '" + m + "' is a train frame"},
       {m + " " + m + " 1 0 0 0 0 0 0\n", "p.txt:1: query '" + m + "' is a train frame"},
       {"# only a comment\n\n", "p.txt: no pose lines"},

@@ -103,8 +103,8 @@ TEST(Rotation, ChordalMeanEqualsFrobeniusProjectionAndIgnoresSigns) {
     std::vector<Eigen::Quaterniond> rotations;
     std::vector<Eigen::Quaterniond> flipped;
     for (int i = 0; i < 30; ++i) {
-      const Eigen::Quaterniond q = centre * axis_angle_deg(40.0 * (i % 7) / 7.0,
-                                                           Eigen::Vector3d::Random());
+      const Eigen::Quaterniond q =
+          centre * axis_angle_deg(40.0 * (i % 7) / 7.0, Eigen::Vector3d::Random());
       rotations.push_back(q);
       flipped.push_back(i % 2 ? Eigen::Quaterniond(-q.w(), -q.x(), -q.y(), -q.z()) : q);
     }
