@@ -113,14 +113,16 @@ std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_de
   torch::set_num_threads(resolve_threads(options.threads));
   torch::NoGradGuard no_grad;
   model.siamese->eval();
-  const torch::Tensor all_anchors = as_tensor(anchor_descriptors);
-  const torch::Tensor all_queries = as_tensor(query_descriptors);
+  // The decoder's first layer once per image (PoseDecoderImpl's factorisation), then per pair
+  // only a gather, an addition and the later layers.
+  PoseDecoder decoder = model.siamese->decoder();
+  const torch::Tensor p_anchor = decoder->project_anchor(as_tensor(anchor_descriptors));
+  const torch::Tensor p_query = decoder->project_query(as_tensor(query_descriptors));
   begin(callbacks, "decoding pairs", n);
   for (size_t start = 0; start < n; start += options.decode_batch) {
     const size_t stop = std::min(n, start + static_cast<size_t>(options.decode_batch));
-    const torch::Tensor d_anchor = all_anchors.index_select(0, index_tensor(anchors, start, stop));
-    const torch::Tensor d_query = all_queries.index_select(0, index_tensor(queries, start, stop));
-    const PosePrediction p = model.siamese->decode(d_anchor, d_query);
+    const PosePrediction p = decoder->decode_projected(
+        p_anchor, p_query, index_tensor(anchors, start, stop), index_tensor(queries, start, stop));
     const torch::Tensor t = p.translation.contiguous();
     const torch::Tensor q = p.rotation.contiguous();
     const float* t_data = t.data_ptr<float>();

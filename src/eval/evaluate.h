@@ -41,7 +41,9 @@ DescriptorMatrix compute_descriptors(Model& model, const std::vector<Frame>& fra
 
 // The decoder's anchor_from_query for pairs (anchor_descriptors.row(anchors[i]),
 // query_descriptors.row(queries[i])), in batches of options.decode_batch. A naive model needs
-// no descriptors (the matrices may be empty). Quaternions are normalised (w >= 0).
+// no descriptors (the matrices may be empty). Quaternions are normalised (w >= 0). The
+// decoder's first layer runs once per descriptor row (PoseDecoderImpl::project_anchor /
+// project_query), then per pair only the rest of the decoder (decode_projected).
 std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_descriptors,
                                  const DescriptorMatrix& query_descriptors,
                                  const std::vector<uint32_t>& anchors,

@@ -1,6 +1,8 @@
 #include "model/rpr_model.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "util/error.h"
 
@@ -20,6 +22,66 @@ nn::Sequential make_mlp(int in, const std::vector<int>& hidden) {
 }
 
 int mlp_out(int in, const std::vector<int>& hidden) { return hidden.empty() ? in : hidden.back(); }
+
+// The decoder's input is the unit descriptors scaled to unit RMS entries (see the header).
+double input_scale(int descriptor_dim) { return std::sqrt(static_cast<double>(descriptor_dim)); }
+
+// Pairs per chunk of decode_projected: the chunk's activations (4096 x 512 floats, 8 MB) are
+// reused from chunk to chunk and stay cached, where [B, H] tensors per batch were mapped afresh
+// by the allocator each time (page faults were ~25% of the plain decoder's profile here); smaller
+// chunks make the GEMMs slower (bench/bench_eval.cpp).
+constexpr int64_t kChunkRows = 4096;
+
+// Row i - begin of out [end - begin, h] = P_a[anchor_rows[i]] + P_q[query_rows[i]], through a
+// ReLU when kRelu, for i in [begin, end): one pass, each output row written once. Serial, as is
+// linear_into's pass (below).
+template <bool kRelu>
+void gather_add(const float* p_anchor, const float* p_query, const int64_t* anchor_rows,
+                const int64_t* query_rows, int64_t h, int64_t begin, int64_t end, float* out) {
+  for (int64_t i = begin; i < end; ++i) {
+    const float* __restrict__ a = p_anchor + anchor_rows[i] * h;
+    const float* __restrict__ q = p_query + query_rows[i] * h;
+    float* __restrict__ o = out + (i - begin) * h;
+    for (int64_t j = 0; j < h; ++j) {
+      const float v = a[j] + q[j];
+      o[j] = kRelu ? std::max(v, 0.0f) : v;
+    }
+  }
+}
+
+// y = x W^T + b, through a ReLU when kRelu, into the contiguous y [n, out] (x [n, in] contiguous,
+// W [out, in], b [out]): torch::mm_out (BLAS, writing y directly) then one serial pass for bias
+// and ReLU. Unlike addmm or Linear, no torch elementwise kernel runs: those are parallel regions
+// of torch's OpenMP pool, whose threads then spin while OpenBLAS's own threads run the GEMM.
+template <bool kRelu>
+void linear_into(torch::Tensor& y, const torch::Tensor& x, const torch::Tensor& weight,
+                 const torch::Tensor& bias) {
+  torch::mm_out(y, x, weight.t());
+  float* __restrict__ out = y.data_ptr<float>();
+  const float* __restrict__ b = bias.data_ptr<float>();
+  const int64_t n = y.size(0), m = y.size(1);
+  for (int64_t i = 0; i < n; ++i, out += m) {
+    for (int64_t j = 0; j < m; ++j) {
+      const float v = out[j] + b[j];
+      out[j] = kRelu ? std::max(v, 0.0f) : v;
+    }
+  }
+}
+
+// Throws InputError unless rows is int64 [size] with entries in [0, limit).
+void check_rows(const torch::Tensor& rows, int64_t size, int64_t limit, const char* name) {
+  if (rows.dim() != 1 || rows.size(0) != size || rows.scalar_type() != torch::kInt64) {
+    throw InputError(str_cat("decode_projected: expected ", name, " int64 [", size, "], got ",
+                             rows.scalar_type(), " ", rows.sizes()));
+  }
+  const int64_t* data = rows.data_ptr<int64_t>();
+  for (int64_t i = 0; i < size; ++i) {
+    if (data[i] < 0 || data[i] >= limit) {
+      throw InputError(str_cat("decode_projected: ", name, "[", i, "] = ", data[i],
+                               " is outside the ", limit, " projected rows"));
+    }
+  }
+}
 
 const RprModelOptions& checked(const RprModelOptions& options) {
   options.check();
@@ -67,10 +129,102 @@ PosePrediction PoseDecoderImpl::forward(const torch::Tensor& d_anchor,
     throw InputError(str_cat("decoder: expected two descriptor tensors [B, ", descriptor_dim_,
                              "], got ", d_anchor.sizes(), " and ", d_query.sizes()));
   }
-  const double scale = std::sqrt(static_cast<double>(descriptor_dim_));
-  torch::Tensor x = torch::cat({d_anchor, d_query}, 1) * scale;
+  torch::Tensor x = torch::cat({d_anchor, d_query}, 1) * input_scale(descriptor_dim_);
   if (!mlp_->is_empty()) x = mlp_->forward(x);
   return {translation_(x), rotation_(x)};
+}
+
+int64_t PoseDecoderImpl::projection_dim() const {
+  return mlp_->is_empty() ? 7 : mlp_->at<nn::LinearImpl>(0).options.out_features();
+}
+
+torch::Tensor PoseDecoderImpl::first_weight() const {
+  if (mlp_->is_empty()) return torch::cat({translation_->weight, rotation_->weight}, 0);
+  return mlp_->at<nn::LinearImpl>(0).weight;
+}
+
+torch::Tensor PoseDecoderImpl::first_bias() const {
+  if (mlp_->is_empty()) return torch::cat({translation_->bias, rotation_->bias}, 0);
+  return mlp_->at<nn::LinearImpl>(0).bias;
+}
+
+torch::Tensor PoseDecoderImpl::project_anchor(const torch::Tensor& d_anchor) {
+  if (d_anchor.dim() != 2 || d_anchor.size(1) != descriptor_dim_) {
+    throw InputError(str_cat("project_anchor: expected descriptors [N, ", descriptor_dim_,
+                             "], got ", d_anchor.sizes()));
+  }
+  const torch::Tensor w_anchor = first_weight().narrow(1, 0, descriptor_dim_);
+  return torch::mm(d_anchor, w_anchor.t()).mul_(input_scale(descriptor_dim_));
+}
+
+torch::Tensor PoseDecoderImpl::project_query(const torch::Tensor& d_query) {
+  if (d_query.dim() != 2 || d_query.size(1) != descriptor_dim_) {
+    throw InputError(str_cat("project_query: expected descriptors [M, ", descriptor_dim_, "], got ",
+                             d_query.sizes()));
+  }
+  const torch::Tensor w_query = first_weight().narrow(1, descriptor_dim_, descriptor_dim_);
+  return torch::addmm(first_bias(), d_query, w_query.t(), /*beta=*/1,
+                      /*alpha=*/input_scale(descriptor_dim_));
+}
+
+PosePrediction PoseDecoderImpl::decode_projected(const torch::Tensor& p_anchor,
+                                                 const torch::Tensor& p_query,
+                                                 const torch::Tensor& anchor_rows,
+                                                 const torch::Tensor& query_rows) {
+  if (torch::GradMode::is_enabled()) {
+    throw InputError(
+        "decode_projected is inference only (no gradient reaches the projections); call it under "
+        "torch::NoGradGuard");
+  }
+  const int64_t h = projection_dim();
+  for (const torch::Tensor* p : {&p_anchor, &p_query}) {
+    if (p->dim() != 2 || p->size(1) != h || p->scalar_type() != torch::kFloat32 ||
+        !p->device().is_cpu()) {
+      throw InputError(str_cat("decode_projected: expected float32 CPU projections [N, ", h,
+                               "], got ", p->scalar_type(), " ", p->sizes()));
+    }
+  }
+  const int64_t b = anchor_rows.dim() == 1 ? anchor_rows.size(0) : -1;
+  const torch::Tensor a_rows = anchor_rows.contiguous();
+  const torch::Tensor q_rows = query_rows.contiguous();
+  check_rows(a_rows, b, p_anchor.size(0), "anchor_rows");
+  check_rows(q_rows, b, p_query.size(0), "query_rows");
+  const torch::Tensor a = p_anchor.contiguous();
+  const torch::Tensor q = p_query.contiguous();
+  const float* a_data = a.data_ptr<float>();
+  const float* q_data = q.data_ptr<float>();
+  const int64_t* a_index = a_rows.data_ptr<int64_t>();
+  const int64_t* q_index = q_rows.data_ptr<int64_t>();
+
+  PosePrediction out{torch::empty({b, 3}), torch::empty({b, 4})};
+  // One activation buffer per layer, reused by every chunk of kChunkRows pairs.
+  const int64_t chunk = std::min(b, kChunkRows);
+  std::vector<torch::Tensor> work = {torch::empty({chunk, h})};
+  for (size_t k = 2; k < mlp_->size(); k += 2) {
+    work.push_back(torch::empty({chunk, mlp_->at<nn::LinearImpl>(k).options.out_features()}));
+  }
+  for (int64_t start = 0; start < b; start += kChunkRows) {
+    const int64_t n = std::min(kChunkRows, b - start);
+    torch::Tensor x = work[0].narrow(0, 0, n);
+    torch::Tensor t = out.translation.narrow(0, start, n);
+    torch::Tensor r = out.rotation.narrow(0, start, n);
+    if (mlp_->is_empty()) {  // x is the heads' output
+      gather_add<false>(a_data, q_data, a_index, q_index, h, start, start + n, x.data_ptr<float>());
+      t.copy_(x.narrow(1, 0, 3));
+      r.copy_(x.narrow(1, 3, 4));
+      continue;
+    }
+    gather_add<true>(a_data, q_data, a_index, q_index, h, start, start + n, x.data_ptr<float>());
+    for (size_t k = 1; k < work.size(); ++k) {
+      const nn::LinearImpl& layer = mlp_->at<nn::LinearImpl>(2 * k);
+      torch::Tensor y = work[k].narrow(0, 0, n);
+      linear_into<true>(y, x, layer.weight, layer.bias);
+      x = y;
+    }
+    linear_into<false>(t, x, translation_->weight, translation_->bias);
+    linear_into<false>(r, x, rotation_->weight, rotation_->bias);
+  }
+  return out;
 }
 
 void PoseDecoderImpl::set_bias(const torch::Tensor& translation, const torch::Tensor& rotation) {

@@ -60,18 +60,49 @@ torch::Tensor normalize_quaternion(const torch::Tensor& rotation);
 // MLP on [d_anchor, d_query] with translation and rotation heads. Keys: mlp.0.*, mlp.2.*, ...
 // (Linear layers at even indices, ReLU between), translation.*, rotation.*. The rotation bias
 // starts at (1, 0, 0, 0) so the initial prediction is near the identity rotation.
+//
+// Factorised evaluation (for decoding many pairs of few images). The first layer is linear: with
+// its weight W = [W_a, W_q] (W_a, W_q [H, D]), bias b [H] and s = sqrt(D),
+//   W s [d_a; d_q] + b = s W_a d_a + (s W_q d_q + b),
+// so project_anchor() and project_query() compute the two terms once per image and
+// decode_projected() only gathers one row of each per pair, adds them and runs the rest of the
+// decoder. H is the first layer's width: hidden[0], or, without hidden layers, 7 (the translation
+// head's 3 rows then the rotation head's 4, the heads being the first layer). Every later layer
+// follows a ReLU, so it is not separable and runs per pair. The result equals forward() up to
+// float rounding (tests/model/decoder_test.cpp).
 class PoseDecoderImpl : public torch::nn::Module {
  public:
   PoseDecoderImpl(int descriptor_dim, const std::vector<int>& hidden);
 
-  // d_anchor, d_query [B, D] (unit norm) -> prediction for the B pairs.
+  // d_anchor, d_query [B, D] (unit norm) -> prediction for the B pairs. The training path.
   PosePrediction forward(const torch::Tensor& d_anchor, const torch::Tensor& d_query);
+
+  // Width H of the first layer (see above).
+  int64_t projection_dim() const;
+  // d_anchor [N, D] -> P_a = s d_anchor W_a^T [N, H].
+  torch::Tensor project_anchor(const torch::Tensor& d_anchor);
+  // d_query [M, D] -> P_q = s d_query W_q^T + b [M, H].
+  torch::Tensor project_query(const torch::Tensor& d_query);
+  // P_a [N, H], P_q [M, H] (float32) and int64 row indices anchor_rows, query_rows [B] ->
+  // prediction for the B pairs (d_anchor row anchor_rows[i], d_query row query_rows[i]), i.e.
+  // forward(d_anchor.index_select(0, anchor_rows), d_query.index_select(0, query_rows)). The
+  // pairs run in chunks of 4096 through activation buffers reused from chunk to chunk; per chunk
+  // the gather, the addition and the ReLU are one pass, then the later layers' GEMMs. Inference
+  // only (torch's autograd cannot record writes into those buffers): throws InputError in grad
+  // mode, for other shapes and for rows out of range.
+  PosePrediction decode_projected(const torch::Tensor& p_anchor, const torch::Tensor& p_query,
+                                  const torch::Tensor& anchor_rows,
+                                  const torch::Tensor& query_rows);
 
   // Sets the heads' biases, e.g. to the naive model's prediction so training starts from it.
   // translation [3], rotation [4] (w, x, y, z).
   void set_bias(const torch::Tensor& translation, const torch::Tensor& rotation);
 
  private:
+  // The first layer's weight [H, 2D] and bias [H] (the two heads stacked without hidden layers).
+  torch::Tensor first_weight() const;
+  torch::Tensor first_bias() const;
+
   int descriptor_dim_;
   torch::nn::Sequential mlp_;
   torch::nn::Linear translation_;
