@@ -12,7 +12,8 @@ status=0
 mapfile -t all < <(git ls-files '*.cpp' '*.h')
 if ! clang-format --dry-run --Werror "${all[@]}" 2>/tmp/rpr_lint_format.$$; then
   echo "lint: files not formatted (run: clang-format -i FILE):"
-  grep -oE '^[^:]+\.(cpp|h)' /tmp/rpr_lint_format.$$ | sort -u | sed 's/^/  /'
+  grep -oE '^[^: ]+\.(cpp|h):[0-9]+:[0-9]+: (warning|error)' /tmp/rpr_lint_format.$$ |
+    cut -d: -f1 | sort -u | sed 's/^/  /'
   status=1
 else
   echo "lint: clang-format: ${#all[@]} files formatted"
@@ -40,7 +41,11 @@ done
 echo "lint: clang-tidy on ${#tidy[@]} changed sources (since $base)"
 jobs="${RPR_JOBS:-$(nproc)}"
 log=$(mktemp)
-printf '%s\n' "${tidy[@]}" | xargs -r -P "$jobs" -n 1 clang-tidy -p build --quiet \
+# GCC's precompiled headers mean nothing to clang: the compile commands without them.
+db=$(mktemp -d)
+sed -E 's/ -include [^ ]*cmake_pch\.hxx//g; s/ -Winvalid-pch//g' build/compile_commands.json \
+  > "$db/compile_commands.json"
+printf '%s\n' "${tidy[@]}" | xargs -r -P "$jobs" -n 1 clang-tidy -p "$db" --quiet \
   --extra-arg=-Wno-unknown-warning-option 2>/dev/null >"$log" || true
 if grep -qE "^$(pwd)/(src|tests|tools|bench)/[^:]+:[0-9]+:[0-9]+: (warning|error):" "$log"; then
   grep -E -A3 "^$(pwd)/(src|tests|tools|bench)/[^:]+:[0-9]+:[0-9]+: (warning|error):" "$log"
@@ -49,5 +54,5 @@ if grep -qE "^$(pwd)/(src|tests|tools|bench)/[^:]+:[0-9]+:[0-9]+: (warning|error
 else
   echo "lint: clang-tidy: clean"
 fi
-rm -f "$log"
+rm -rf "$log" "$db"
 exit $status

@@ -28,7 +28,7 @@ struct EvalReportInfo {
   size_t images = 0;  // images through the backbone
   double descriptor_seconds = 0.0;
   double decode_seconds = 0.0;
-  bool plots = true;  // draw the figures
+  bool plots = true;        // draw the figures
   nlohmann::json protocol;  // dataset, ground truth, overlap settings, thresholds (rpr compare)
 };
 

@@ -59,7 +59,8 @@ FrameNameIndex::FrameNameIndex(const std::vector<Frame>& frames, const std::stri
     for (const std::string& key : keys) {
       std::vector<std::string> parts = path_components(key);
       if (parts.empty()) continue;
-      by_last_[parts.back()].push_back({std::move(parts), i});
+      const std::string last = parts.back();
+      by_last_[last].push_back({std::move(parts), i});
     }
   }
 }
@@ -379,9 +380,9 @@ AbsoluteScore score_absolute(const std::vector<std::pair<size_t, Rigid3>>& predi
         values[e].push_back(row.queries ? v : NAN);
       }
     }
-    std::vector<double> aucs;
-    for (int e = 0; e < 3; ++e) aucs.push_back(area_under_curve(options.thresholds, values[e]));
-    score.auc.push_back(aucs);
+    score.auc.push_back({area_under_curve(options.thresholds, values[0]),
+                         area_under_curve(options.thresholds, values[1]),
+                         area_under_curve(options.thresholds, values[2])});
   }
   return score;
 }

@@ -489,8 +489,8 @@ ValidationResult Trainer::validate() {
   torch::NoGradGuard no_grad;
   set_training(false);
   const size_t n = job_.validation_pairs->size();
-  // Rows: the pose codec layout (data/pose_codec.h) of each pair's prediction, filled by the rank that evaluated it
-  // and summed over the ranks (the others hold zeros).
+  // Rows: the pose codec layout (data/pose_codec.h) of each pair's prediction, filled by the rank
+  // that evaluated it and summed over the ranks (the others hold zeros).
   torch::Tensor predicted = torch::zeros({static_cast<int64_t>(n), kPoseValues});
   torch::Tensor truth = torch::zeros({static_cast<int64_t>(n), kPoseValues});
   validation_loader_->start_epoch(0);

@@ -11,8 +11,8 @@
 
 #include "data/pair_mining.h"
 #include "data/synth.h"
-#include "eval/predictions.h"
 #include "eval/eval_report.h"
+#include "eval/predictions.h"
 #include "eval/sweep_report.h"
 #include "test_util.h"
 #include "util/error.h"
