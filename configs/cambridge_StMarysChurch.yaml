@@ -12,6 +12,8 @@ threads: 0                  # torch threads (0: all cores)
 dataset:
   format: cambridge
   root: /data/cambridge/StMarysChurch
+  # The default camera is 852x480; original 1920x1080 images scale it (f 744.375 -> 1677).
+  scale_intrinsics: true
 train:
   min_overlap: 0.3          # training (and validation) pairs: overlap in [min_overlap, max_overlap]
   max_overlap: 1.0
