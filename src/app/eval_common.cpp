@@ -93,7 +93,6 @@ PairSet evaluation_pairs(const TrainConfig& setup, const EvalRunOptions& options
 nlohmann::json protocol_json(const std::string& kind, const TrainConfig& setup,
                              const SplitFrames& train, const SplitFrames& test,
                              const std::vector<double>& thresholds) {
-  const OverlapOptions& o = setup.mining.overlap;
   return {{"kind", kind},
           {"dataset",
            {{"format", to_string(setup.dataset.format)},
@@ -101,15 +100,7 @@ nlohmann::json protocol_json(const std::string& kind, const TrainConfig& setup,
             {"name", setup.dataset.scene_name()},
             {"train_source", train.source},
             {"test_source", test.source}}},
-          {"overlap",
-           {{"method", to_string(setup.mining.method)},
-            {"near", o.frustum.near},
-            {"far", o.frustum.far},
-            {"grid_u", o.frustum.grid_u},
-            {"grid_v", o.frustum.grid_v},
-            {"grid_depth", o.frustum.grid_depth},
-            {"max_rotation_deg", o.max_rotation_deg},
-            {"symmetric", to_string(o.symmetry)}}},
+          {"overlap", overlap_to_json(to_string(setup.mining.method), setup.mining.overlap)},
           {"thresholds", thresholds}};
 }
 

@@ -26,6 +26,8 @@ const std::vector<NpyField>& pair_fields() {
 
 constexpr int kSidecarVersion = 1;
 
+}  // namespace
+
 json overlap_to_json(const std::string& method, const OverlapOptions& o) {
   return json{{"method", method},
               {"near", o.frustum.near},
@@ -36,8 +38,6 @@ json overlap_to_json(const std::string& method, const OverlapOptions& o) {
               {"max_rotation_deg", o.max_rotation_deg},
               {"symmetric", to_string(o.symmetry)}};
 }
-
-}  // namespace
 
 Rigid3 PairRecord::anchor_from_query() const {
   float values[kPoseValues];

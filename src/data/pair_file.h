@@ -8,6 +8,7 @@
 // them), the dataset identity and every overlap parameter.
 
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,9 @@ struct PairRecord {
 };
 #pragma pack(pop)
 static_assert(sizeof(PairRecord) == 40, "PairRecord must be packed to 40 bytes");
+
+// The overlap settings as the sidecar (and rpr compare's protocol) record them.
+nlohmann::json overlap_to_json(const std::string& method, const OverlapOptions& overlap);
 
 // Fills the label fields from a transform (canonical quaternion sign).
 void set_label(PairRecord* record, const Rigid3& anchor_from_query);
