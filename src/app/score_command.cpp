@@ -17,12 +17,10 @@
 #include "app/options_io.h"
 #include "app/train_options_io.h"
 #include "data/pair_loader.h"
-#include "eval/eval_report.h"
 #include "eval/evaluate.h"
 #include "eval/predictions.h"
 #include "eval/score.h"
 #include "eval/score_report.h"
-#include "eval/sweep_report.h"
 #include "util/error.h"
 #include "util/files.h"
 
@@ -37,6 +35,7 @@ struct ScoreFlags {
   std::string format;  // "" = detect
   std::string convention = "anchor_from_query";
   std::string naive;
+  std::string translation = "metric";
   bool skip_invalid = false;
   bool no_plots = false;
 };
@@ -62,7 +61,8 @@ void write_score_json(const std::string& dir, const nlohmann::json& json) {
 
 int score_relative(const ScoreFlags& flags, const TrainConfig& setup, const EvalRunOptions& options,
                    const SplitFrames& train, const SplitFrames& test,
-                   const ResolvedPredictions& resolved, RelativeConvention convention) {
+                   const ResolvedPredictions& resolved, RelativeConvention convention,
+                   TranslationError translation) {
   const bool progress = !flags.common.quiet;
   std::string pairs_source;
   const PairSet pairs =
@@ -95,12 +95,17 @@ int score_relative(const ScoreFlags& flags, const TrainConfig& setup, const Eval
                                           join.inverted_median_t, join.inverted_median_r,
                                           "--convention " + other));
   }
-  const SweepResult sweep = sweep_thresholds(join.predictions, naive, options.eval.sweep);
+  RelativeScoreOptions score_options;
+  score_options.sweep = options.eval.sweep;
+  score_options.translation = translation;
+  const RelativeScore scored = score_relative(join, naive, score_options);
   write_predictions_npy(join_path(flags.out_dir, "predictions.npy"), join.predictions);
 
   nlohmann::json score;
   score["format"] = "relative";
   score["convention"] = to_string(convention);
+  score["translation"] = to_string(translation);
+  score["translation_unit"] = translation_unit(translation);
   score["predictions"] = flags.predictions;
   score["lines"] = resolved.relative.size() + resolved.invalid.size();
   score["matched"] = join.predictions.size();
@@ -111,37 +116,43 @@ int score_relative(const ScoreFlags& flags, const TrainConfig& setup, const Eval
   score["ground_truth_pairs"] = pairs.pairs.size();
   score["warnings"] = warnings;
   nlohmann::json per_threshold = nlohmann::json::array();
-  for (const ThresholdRow& row : sweep.rows) {
-    size_t missing = 0;
-    for (const PairRecord& r : join.missing) missing += r.score >= row.threshold;
+  for (const RelativeRow& row : scored.rows) {
     per_threshold.push_back(
         {{"threshold", row.threshold},
-         {"predicted", row.pairs},
-         {"missing", missing},
-         {"coverage",
-          row.pairs + missing ? static_cast<double>(row.pairs) / (row.pairs + missing) : 0.0}});
+         {"predicted", row.predicted},
+         {"missing", row.pairs - row.predicted},
+         {"coverage", row.pairs ? static_cast<double>(row.predicted) / row.pairs : 0.0}});
   }
   score["coverage"] = per_threshold;
   write_score_json(flags.out_dir, score);
 
-  EvalReportInfo info;
+  ScoreReportInfo info;
   info.scene = setup.dataset.scene_name();
   info.config = flags.common.config_path;
-  info.checkpoint = flags.predictions;
-  info.model = "predictions of another method (relative, " + to_string(convention) + ")";
+  info.predictions = flags.predictions;
+  info.convention = to_string(convention);
   info.naive_source = naive_source;
-  info.pairs_source =
-      str_cat(join.predictions.size(), " of the ", pairs.pairs.size(), " ground-truth pairs (",
-              pairs_source, ") predicted; ", join.missing.size(), " missing, ", join.outside,
-              " predicted pairs below the lowest threshold");
-  info.total_pairs = pairs.pairs.size();
+  info.pairs_source = str_cat(join.predictions.size(), " of the ", pairs.pairs.size(),
+                              " ground-truth pairs (", pairs_source, ") predicted; ",
+                              join.missing.size(), " missing (failures in the rows 'model'), ",
+                              join.outside, " predicted pairs outside the protocol's pairs");
   info.plots = options.plots;
   info.protocol = protocol_json("relative", setup, train, test, options.eval.sweep.thresholds);
-  const ReportFiles files =
-      write_eval_report(flags.out_dir, sweep, options.eval.sweep, join.predictions, naive, info);
+  // Scores of the two modes are not comparable: rpr compare sees a protocol difference.
+  if (translation == TranslationError::kDirection) info.protocol["translation"] = "direction";
+  info.warnings = warnings;
+  if (!join.missing.empty()) {
+    info.warnings.push_back(
+        str_cat(join.missing.size(), " of the ", pairs.pairs.size(),
+                " ground-truth pairs have no prediction: they count as failures in the rows "
+                "'model' and are left out of 'model_predicted' (to score a chosen subset of "
+                "pairs, give eval.pairs that pair file)"));
+  }
+  const ReportFiles files = write_relative_score_report(flags.out_dir, scored, score_options,
+                                                        join.predictions, naive, info);
   log_report_warnings(files.warnings);
-  for (const std::string& w : warnings) spdlog::warn("{}", w);
-  std::printf("%s\n", sweep_overview_markdown(sweep).c_str());
+  for (const std::string& w : info.warnings) spdlog::warn("{}", w);
+  std::printf("%s\n", relative_overview_markdown(scored).c_str());
   std::printf(
       "scored %zu predicted pairs (%zu ground-truth pairs missing, %zu invalid lines)\n"
       "  report: %s\n",
@@ -219,6 +230,7 @@ int run_score(const ScoreFlags& flags) {
   std::optional<PoseFileFormat> format;
   if (!flags.format.empty()) format = parse_pose_file_format(flags.format);
   const RelativeConvention convention = parse_relative_convention(flags.convention);
+  const TranslationError translation = parse_translation_error(flags.translation);
 
   const SplitFrames train = read_split(setup.dataset, "train");
   log_split_warnings(train);
@@ -227,6 +239,7 @@ int run_score(const ScoreFlags& flags) {
   // Everything that can fail on the input is read and resolved before anything is written.
   const PoseFile file =
       read_pose_file(flags.predictions, format, setup.dataset.scene_name(), flags.skip_invalid);
+  check_translation_error(translation, file.format, file.source);
   const ResolvedPredictions resolved = resolve_predictions(
       file, train.frames, test.frames, setup.dataset.root, convention, flags.skip_invalid);
   if (!resolved.invalid.empty()) {
@@ -243,7 +256,7 @@ int run_score(const ScoreFlags& flags) {
   ensure_directory(flags.out_dir);
   write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
   if (file.format == PoseFileFormat::kRelative) {
-    return score_relative(flags, setup, options, train, test, resolved, convention);
+    return score_relative(flags, setup, options, train, test, resolved, convention, translation);
   }
   return score_absolute_file(flags, setup, options, train, test, resolved);
 }
@@ -260,6 +273,7 @@ int score_main(int argc, char** argv) {
       "rpr score");
   ScoreFlags flags;
   add_common_flags(app, &flags.common);
+  app.footer(config_help_footer("score"));
   app.add_option("--predictions", flags.predictions, "The predictions file (.txt or .zip)")
       ->required();
   app.add_option("-o,--out", flags.out_dir, "Output directory")->capture_default_str();
@@ -268,6 +282,12 @@ int score_main(int argc, char** argv) {
   app.add_option("--convention", flags.convention,
                  "Relative files: anchor_from_query (rpr's label) | query_from_anchor")
       ->check(CLI::IsMember({"anchor_from_query", "query_from_anchor"}))
+      ->capture_default_str();
+  app.add_option("--translation", flags.translation,
+                 "Translation error: metric (metres) | direction (the angle between the true "
+                 "and predicted translation directions, degrees; relative files only, for "
+                 "methods without metric scale)")
+      ->check(CLI::IsMember({"metric", "direction"}))
       ->capture_default_str();
   app.add_option("--naive", flags.naive,
                  "Relative files: naive-model checkpoint (config eval.naive; default: fit on the "

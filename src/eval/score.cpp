@@ -204,6 +204,215 @@ RelativeJoin join_relative(const PairSet& truth, const std::vector<RelativePredi
   return join;
 }
 
+TranslationError parse_translation_error(const std::string& text) {
+  if (text == "metric") return TranslationError::kMetric;
+  if (text == "direction") return TranslationError::kDirection;
+  throw ConfigError(str_cat("translation must be metric or direction (got '", text, "')"));
+}
+
+std::string to_string(TranslationError mode) {
+  return mode == TranslationError::kMetric ? "metric" : "direction";
+}
+
+std::string translation_unit(TranslationError mode) {
+  return mode == TranslationError::kMetric ? "m" : "deg";
+}
+
+void check_translation_error(TranslationError mode, PoseFileFormat format,
+                             const std::string& file) {
+  if (mode == TranslationError::kDirection && format == PoseFileFormat::kAbsolute) {
+    throw InputError(str_cat(
+        file,
+        ": --translation direction scores relative files only; an absolute pose's camera centre "
+        "has no direction by itself. A method without metric scale estimates each query "
+        "relative to a map frame: write its predictions as a relative file (anchor query qw qx "
+        "qy qz tx ty tz) with that map frame as the anchor"));
+  }
+}
+
+double direction_error_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double epsilon) {
+  if (!(a.norm() >= epsilon) || !(b.norm() >= epsilon)) return NAN;
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+}
+
+std::vector<std::pair<double, double>> direction_within(
+    const std::vector<std::pair<double, double>>& thresholds) {
+  std::set<double> degrees;
+  for (const auto& [metres, d] : thresholds) degrees.insert(d);
+  std::vector<std::pair<double, double>> out;
+  for (const double d : degrees) out.emplace_back(d, d);
+  return out;
+}
+
+std::vector<MetricDefinition> relative_metric_definitions(const MetricOptions& metrics,
+                                                          TranslationError mode) {
+  if (mode == TranslationError::kMetric) return metric_definitions(metrics);
+  MetricOptions direction = metrics;
+  direction.thresholds = direction_within(metrics.thresholds);
+  std::vector<MetricDefinition> defs = metric_definitions(direction);
+  size_t within = 0;
+  for (MetricDefinition& d : defs) {
+    if (d.key == "median_t" || d.key == "mean_t") {
+      d.key += "_deg";
+      d.label += " (direction angle)";
+      d.unit = "deg";
+    } else if (d.key.rfind("within_", 0) == 0) {
+      const double deg = direction.thresholds[within++].second;
+      d.key = str_cat("within_", deg, "deg_", deg, "deg");
+      d.label = str_cat("within ", deg, " deg (t direction), ", deg, " deg (R)");
+    } else if (d.key.rfind("mape_t", 0) == 0 || d.key.rfind("mapse_t", 0) == 0) {
+      d.label += " (n/a for directions)";
+    } else if (d.key.rfind("mase_t", 0) == 0) {
+      d.label += " (direction angle)";
+    }
+  }
+  return defs;
+}
+
+namespace {
+
+// The metrics of one entry over `truth` and its predictions (nullptr: missing, a failure),
+// against `reference` (the t_bar of MASE / MAPSE); see the header comment for both modes.
+MetricReport entry_metrics(const std::vector<Rigid3>& truth,
+                           const std::vector<const Rigid3*>& predicted,
+                           const NaivePrediction& reference, const RelativeScoreOptions& options,
+                           size_t* zero_predictions) {
+  const bool direction = options.translation == TranslationError::kDirection;
+  MetricOptions metrics = options.sweep.metrics;
+  if (direction) metrics.thresholds = direction_within(metrics.thresholds);
+  const size_t missing =
+      static_cast<size_t>(std::count(predicted.begin(), predicted.end(), nullptr));
+  // Missing pairs take the truth as a stand-in; their errors are replaced by +inf below.
+  std::vector<Rigid3> filled(truth.size());
+  for (size_t i = 0; i < truth.size(); ++i) filled[i] = predicted[i] ? *predicted[i] : truth[i];
+  MetricReport r = compute_metrics(truth, filled, reference, metrics);
+  if (zero_predictions) *zero_predictions = 0;
+  if (!direction && missing == 0) return r;
+
+  const double eps = metrics.epsilon;
+  std::vector<double> e_t, e_r;  // e_t of the pairs with a true direction (direction mode)
+  std::vector<std::pair<double, double>> errors;  // (e_t, e_R) of the pairs scored on t
+  double sum_t = 0.0, sum_naive_t = 0.0;
+  size_t excluded = 0;
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const double er = predicted[i] ? rotation_error_deg(truth[i], *predicted[i]) : kInf;
+    e_r.push_back(er);
+    double et = kInf;
+    if (direction) {
+      const Eigen::Vector3d& t = truth[i].translation;
+      if (!(t.norm() >= eps)) {
+        ++excluded;
+        continue;
+      }
+      if (predicted[i]) {
+        et = direction_error_deg(t, predicted[i]->translation, eps);
+        if (std::isnan(et)) {
+          et = 180.0;
+          if (zero_predictions) ++*zero_predictions;
+        }
+      }
+      sum_naive_t += direction_error_deg(t, reference.translation, eps);
+    } else if (predicted[i]) {
+      et = translation_error(truth[i], *predicted[i]);
+    }
+    sum_t += et;
+    e_t.push_back(et);
+    errors.emplace_back(et, er);
+  }
+  r.median_t = median(e_t);
+  r.mean_t = mean(e_t);
+  r.median_r = median(e_r);
+  r.mean_r = mean(e_r);
+  r.within.clear();
+  for (const auto& [t_max, r_max] : metrics.thresholds) {
+    size_t inside = 0;
+    for (const auto& [et, er] : errors) inside += et <= t_max && er <= r_max;
+    r.within.push_back(errors.empty() ? NAN : static_cast<double>(inside) / errors.size());
+  }
+  if (missing > 0) {
+    for (NormalisedMetrics* n : {&r.translation, &r.rotation}) {
+      n->mape_l1 = n->mape_l2 = n->mase_l1 = n->mase_l2 = n->mapse_l1 = n->mapse_l2 = kInf;
+    }
+  }
+  if (direction) {
+    NormalisedMetrics& n = r.translation;
+    n.mape_l1 = n.mape_l2 = n.mapse_l1 = n.mapse_l2 = n.naive_mape_l1 = n.naive_mape_l2 = NAN;
+    n.excluded = excluded;
+    // NaN when t_bar has no direction (sum_naive_t is NaN) or every pair is excluded.
+    n.mase_l1 = n.mase_l2 = e_t.empty() || !(sum_naive_t > 0) ? NAN : sum_t / sum_naive_t;
+  }
+  return r;
+}
+
+// Trapezoid AUC of values at the thresholds, +inf when a value is +inf.
+double auc_with_failures(const std::vector<double>& thresholds, const std::vector<double>& values) {
+  for (const double v : values) {
+    if (std::isinf(v)) return kInf;
+  }
+  int finite = 0;
+  for (const double v : values) finite += std::isfinite(v) ? 1 : 0;
+  return finite >= 2 ? area_under_curve(thresholds, values) : NAN;
+}
+
+}  // namespace
+
+RelativeScore score_relative(const RelativeJoin& join, const NaivePrediction& naive,
+                             const RelativeScoreOptions& options) {
+  options.sweep.check();
+  RelativeScore score;
+  score.translation = options.translation;
+  const Rigid3 naive_pose = canonical_pose(naive.as_pose());
+  for (const double tau : options.sweep.thresholds) {
+    RelativeRow row;
+    row.threshold = tau;
+    // Every pair in the join's order: the predicted ones, then the missing ones.
+    std::vector<Rigid3> truth, truth_predicted;
+    std::vector<const Rigid3*> model, model_predicted, naive_poses;
+    for (const PairPrediction& p : join.predictions) {
+      if (p.score < tau) continue;
+      truth.push_back(p.truth);
+      model.push_back(&p.model);
+      truth_predicted.push_back(p.truth);
+      model_predicted.push_back(&p.model);
+    }
+    for (const PairRecord& record : join.missing) {
+      if (record.score < tau) continue;
+      truth.push_back(canonical_pose(record.anchor_from_query()));
+      model.push_back(nullptr);
+    }
+    naive_poses.assign(truth.size(), &naive_pose);
+    row.pairs = truth.size();
+    row.predicted = truth_predicted.size();
+    const bool evaluated = options.sweep.mase_reference == MaseReference::kEvaluated;
+    row.reference = evaluated && !truth.empty() ? fit_naive(truth) : naive;
+    row.reference_predicted =
+        evaluated && !truth_predicted.empty() ? fit_naive(truth_predicted) : naive;
+    row.model = entry_metrics(truth, model, row.reference, options, nullptr);
+    row.model_predicted = entry_metrics(truth_predicted, model_predicted, row.reference_predicted,
+                                        options, &row.zero_predictions);
+    row.naive = entry_metrics(truth, naive_poses, row.reference, options, nullptr);
+    row.subspace_diameter = truth.empty() ? NAN : row.naive.subspace_diameter;
+    score.rows.push_back(std::move(row));
+  }
+  for (const MetricDefinition& def :
+       relative_metric_definitions(options.sweep.metrics, options.translation)) {
+    RelativeAuc auc;
+    auc.key = def.key;
+    std::vector<double> values[3];
+    for (const RelativeRow& row : score.rows) {
+      values[0].push_back(row.pairs ? def.value(row.model) : NAN);
+      values[1].push_back(row.predicted ? def.value(row.model_predicted) : NAN);
+      values[2].push_back(row.pairs ? def.value(row.naive) : NAN);
+      auc.points += row.pairs ? 1 : 0;
+    }
+    auc.model = auc_with_failures(options.sweep.thresholds, values[0]);
+    auc.model_predicted = auc_with_failures(options.sweep.thresholds, values[1]);
+    auc.naive = auc_with_failures(options.sweep.thresholds, values[2]);
+    score.auc.push_back(auc);
+  }
+  return score;
+}
+
 std::vector<std::pair<double, size_t>> best_map_overlap(const std::vector<Frame>& map,
                                                         const std::vector<Frame>& queries,
                                                         const OverlapOptions& overlap,

@@ -5,6 +5,39 @@
 // the sweep of rpr eval runs on them), and absolute predictions are scored per query against the
 // query's overlap with the map (the train split).
 //
+// Relative scoring, for each threshold tau of the sweep, over the ground-truth pairs of the
+// protocol with overlap >= tau: the evaluation pairs of rpr eval (eval.pairs, or every test x
+// train pair with overlap >= the lowest threshold). Rows:
+//   model:           every such pair; a pair without a prediction is a failure, e_t = e_R = +inf
+//                    (as a missing absolute query): it is within no threshold, it raises the
+//                    median, and the mean, MAPE, MASE and MAPSE of a threshold with a missing
+//                    pair are +inf (written empty / null, "inf (failures)" in the report).
+//                    So a method that predicts only the easy pairs cannot look better: the
+//                    pairs it leaves out count against it where they lie.
+//   model_predicted: only the predicted pairs: exactly rpr eval's sweep on them (the `model`
+//                    rows before missing pairs were failures).
+//   naive:           the naive model on every pair.
+// Predicted pairs that are not protocol pairs (below the lowest threshold, or outside
+// eval.pairs) are counted (`outside`) and scored by no row. To score a method on a subset by
+// design, give eval.pairs the pair file of that subset (rpr pairs writes one).
+//
+// Translation error (TranslationError): metric, e_t = ||t - t_hat||_2 in metres; or direction,
+// for methods without metric scale, e_t = angle(t, t_hat) = atan2(|t x t_hat|, t . t_hat) in
+// degrees (so any positive scaling of t scores 0, the negation 180). In direction mode:
+//   - a pair whose true |t| < MetricOptions::epsilon has no direction: left out of every
+//     translation metric and counted (translation.excluded, as MAPE leaves small |t| out);
+//   - a prediction with |t_hat| < epsilon gives no direction: it scores 180 deg (the largest
+//     angle, so leaving the direction out never beats giving one), counted as zero_predictions;
+//   - the "within" fractions use (d deg, d deg) for every distinct degree value d of
+//     MetricOptions::thresholds (direction_within), t angle and R angle both <= d;
+//   - MASE t (L1 = L2 for a scalar) = sum angle(t_i, t_hat_i) / sum angle(t_i, t_bar), t_bar
+//     the naive prediction (its direction t_bar / |t_bar|); NaN when |t_bar| < epsilon;
+//   - MAPE t and MAPSE t have no meaning for angles: NaN (written empty / null);
+//   - rotation metrics and the subspace diameter (metres, of the true translations) unchanged.
+// Absolute files are refused in direction mode (check_translation_error): a camera centre
+// alone has no direction; a scale-free method's poses are relative to the map frame it used,
+// so they are scored as a relative file of (that map frame, query) pairs.
+//
 // Absolute scoring, for each threshold tau (tau = 0: every query), over the queries whose
 // overlap (the highest frustum overlap score(map frame, query) over the map) is >= tau:
 //   e_t = |c_true - c_est| (camera centres, metres), e_R = angle of R_true^T R_est (degrees);
@@ -25,6 +58,7 @@
 #include "data/pair_file.h"
 #include "eval/pose_file.h"
 #include "eval/predictions.h"
+#include "eval/sweep.h"
 #include "geometry/frustum.h"
 
 namespace rpr {
@@ -79,7 +113,8 @@ ResolvedPredictions resolve_predictions(const PoseFile& file, const std::vector<
 // The ground-truth pairs (test x train, with their overlap and label) joined with relative
 // predictions: the PairPredictions of the predicted pairs with overlap >= the lowest
 // threshold (naive = `naive` for each), the pairs without a prediction (`missing`), and the
-// predictions of pairs below it (`outside`: scored by no threshold).
+// predictions of pairs below it (`outside`: scored by no threshold). score_relative scores the
+// missing pairs as failures in the rows `model`.
 struct RelativeJoin {
   std::vector<PairPrediction> predictions;
   std::vector<PairRecord> missing;
@@ -89,6 +124,70 @@ struct RelativeJoin {
 };
 RelativeJoin join_relative(const PairSet& truth, const std::vector<RelativePrediction>& predicted,
                            const NaivePrediction& naive);
+
+enum class TranslationError {
+  kMetric,     // "metric": ||t - t_hat||_2, metres
+  kDirection,  // "direction": the angle between t and t_hat, degrees
+};
+// "metric" / "direction"; throws ConfigError otherwise.
+TranslationError parse_translation_error(const std::string& text);
+std::string to_string(TranslationError mode);
+// "m" / "deg".
+std::string translation_unit(TranslationError mode);
+
+// Throws InputError naming `file` when `mode` cannot score a file of `format` (direction mode
+// and an absolute file).
+void check_translation_error(TranslationError mode, PoseFileFormat format, const std::string& file);
+
+// The angle between a and b in degrees, atan2(|a x b|, a . b), in [0, 180]; NaN when either
+// norm is below `epsilon`.
+double direction_error_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double epsilon);
+
+// The (degrees, degrees) "within" thresholds of direction mode: (d, d) for every distinct degree
+// value d of `thresholds` (metres, degrees), ascending.
+std::vector<std::pair<double, double>> direction_within(
+    const std::vector<std::pair<double, double>>& thresholds);
+
+struct RelativeScoreOptions {
+  SweepOptions sweep;  // thresholds, metric options (within, epsilon), MASE reference
+  TranslationError translation = TranslationError::kMetric;
+};
+
+// One threshold of the relative sweep (see the header comment).
+struct RelativeRow {
+  double threshold = 0.0;
+  size_t pairs = 0;                     // ground-truth pairs with overlap >= threshold
+  size_t predicted = 0;                 // of them with a prediction
+  double subspace_diameter = NAN;       // of their true translations (metres)
+  NaivePrediction reference;            // t_bar of model and naive (MaseReference over every pair)
+  NaivePrediction reference_predicted;  // t_bar of model_predicted (over the predicted pairs)
+  MetricReport model, model_predicted, naive;
+  size_t zero_predictions = 0;  // direction mode: predicted pairs with |t_hat| < epsilon
+};
+
+// AUC (trapezoid over the thresholds) of one metric; +inf when the metric is +inf (failures)
+// at a threshold with pairs; NaN with fewer than two thresholds with a value.
+struct RelativeAuc {
+  std::string key;
+  double model = NAN, model_predicted = NAN, naive = NAN;
+  int points = 0;  // thresholds with pairs
+};
+
+struct RelativeScore {
+  TranslationError translation = TranslationError::kMetric;
+  std::vector<RelativeRow> rows;  // one per threshold
+  std::vector<RelativeAuc> auc;   // one per relative_metric_definitions entry
+};
+
+// The metric definitions of a relative score: rpr eval's (eval/sweep.h) in metric mode; in
+// direction mode median_t_deg / mean_t_deg (degrees) for median_t / mean_t, the
+// within_<d>deg_<d>deg fractions of direction_within, and the t labels saying "angle".
+std::vector<MetricDefinition> relative_metric_definitions(const MetricOptions& metrics,
+                                                          TranslationError mode);
+
+// Scores the join (its predictions and missing pairs) per threshold against `naive`.
+RelativeScore score_relative(const RelativeJoin& join, const NaivePrediction& naive,
+                             const RelativeScoreOptions& options);
 
 // Absolute scoring (see the header comment).
 struct AbsoluteQuery {

@@ -3,10 +3,12 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "data/pose_codec.h"
 #include "eval/sweep.h"
+#include "eval/sweep_report.h"
 #include "util/error.h"
 #include "util/files.h"
 #include "util/gnuplot.h"
@@ -175,6 +177,158 @@ std::string draw_errors(ReportWriter& writer, const AbsoluteScore& score) {
   return writer.figure("absolute_errors", s.str());
 }
 
+// ---- relative files ----
+
+struct RelativeEntry {
+  const char* key;
+  const char* label;
+  MetricReport RelativeRow::*metrics;
+};
+
+const RelativeEntry kRelativeEntries[] = {
+    {"model", "predictions (missing = failure)", &RelativeRow::model},
+    {"model_predicted", "predictions (predicted pairs only)", &RelativeRow::model_predicted},
+    {"naive", "naive (t_bar)", &RelativeRow::naive},
+};
+
+size_t entry_pairs(const RelativeRow& row, const RelativeEntry& e) {
+  return e.metrics == &RelativeRow::model_predicted ? row.predicted : row.pairs;
+}
+
+std::string relative_value_text(const MetricDefinition& d, double value) {
+  if (std::isinf(value)) return "inf (failures)";
+  return d.unit == "fraction" ? fraction_text(value) : format_metric(value);
+}
+
+std::string translation_note(TranslationError mode) {
+  return mode == TranslationError::kMetric
+             ? "metric: e_t = |t - t_hat| in metres"
+             : "direction: e_t = the angle between the true and predicted translation "
+               "directions, in degrees (not metres); MAPE t and MAPSE t do not apply (empty); "
+               "MASE t = sum of angles / sum of the naive direction's angles; pairs with a true "
+               "|t| below the MAPE epsilon are left out of the t metrics (mape_t_excluded), "
+               "predictions with |t_hat| below it score 180 deg (zero_predictions)";
+}
+
+nlohmann::json relative_json(const RelativeScore& score, const RelativeScoreOptions& options,
+                             const std::vector<MetricDefinition>& defs,
+                             const NaivePrediction& naive, const ScoreReportInfo& info) {
+  nlohmann::json json;
+  json["kind"] = "relative";
+  json["scene"] = info.scene;
+  json["config"] = info.config;
+  json["predictions"] = info.predictions;
+  json["convention"] = info.convention;
+  json["translation"] = to_string(score.translation);
+  json["translation_unit"] = translation_unit(score.translation);
+  json["translation_note"] = translation_note(score.translation);
+  json["missing_rule"] =
+      "model: every ground-truth pair of the protocol, a missing prediction is a failure "
+      "(e_t = e_R = inf: within no threshold; mean, MAPE, MASE, MAPSE null); model_predicted: "
+      "the predicted pairs only";
+  json["naive"] = pose_json(naive.translation, naive.rotation);
+  json["naive"]["source"] = info.naive_source;
+  json["pairs_source"] = info.pairs_source;
+  json["protocol"] = info.protocol;
+  json["mase_reference"] = to_string(options.sweep.mase_reference);
+  json["thresholds"] = options.sweep.thresholds;
+  json["metric_epsilon"] = options.sweep.metrics.epsilon;
+  nlohmann::json within = nlohmann::json::array();
+  const auto pairs = score.translation == TranslationError::kMetric
+                         ? options.sweep.metrics.thresholds
+                         : direction_within(options.sweep.metrics.thresholds);
+  for (const auto& [t, r] : pairs) within.push_back({t, r});
+  json["within_thresholds"] = within;
+  json["within_units"] = {translation_unit(score.translation), "deg"};
+  json["rows"] = nlohmann::json::array();
+  for (const RelativeRow& row : score.rows) {
+    nlohmann::json r;
+    r["threshold"] = row.threshold;
+    r["pairs"] = row.pairs;
+    r["predicted"] = row.predicted;
+    r["missing"] = row.pairs - row.predicted;
+    r["subspace_diameter"] = number_json(row.subspace_diameter);
+    r["reference"] = pose_json(row.reference.translation, row.reference.rotation);
+    if (score.translation == TranslationError::kDirection) {
+      r["zero_predictions"] = row.zero_predictions;
+    }
+    for (const RelativeEntry& e : kRelativeEntries) {
+      r[e.key] = metrics_json(defs, row.*e.metrics, entry_pairs(row, e) > 0);
+    }
+    json["rows"].push_back(r);
+  }
+  for (const RelativeAuc& a : score.auc) {
+    json["auc"][a.key] = {{"model", number_json(a.model)},
+                          {"model_predicted", number_json(a.model_predicted)},
+                          {"naive", number_json(a.naive)},
+                          {"points", a.points}};
+  }
+  return json;
+}
+
+std::string relative_csv(const RelativeScore& score, const std::vector<MetricDefinition>& defs) {
+  std::ostringstream csv;
+  csv << sweep_csv_header(defs);
+  for (const RelativeRow& row : score.rows) {
+    for (const RelativeEntry& e : kRelativeEntries) {
+      const size_t n = entry_pairs(row, e);
+      csv << csv_number(row.threshold) << ',' << e.key << ',' << n << ','
+          << csv_number(row.subspace_diameter);
+      for (const MetricDefinition& d : defs) {
+        csv << ',' << csv_number(n ? d.value(row.*e.metrics) : NAN);
+      }
+      csv << '\n';
+    }
+  }
+  return csv.str();
+}
+
+std::string relative_auc_csv(const RelativeScore& score) {
+  std::ostringstream csv;
+  csv << "metric,model,model_predicted,naive,points\n";
+  for (const RelativeAuc& a : score.auc) {
+    csv << a.key << ',' << csv_number(a.model) << ',' << csv_number(a.model_predicted) << ','
+        << csv_number(a.naive) << ',' << a.points << '\n';
+  }
+  return csv.str();
+}
+
+std::string relative_tables_markdown(const RelativeScore& score,
+                                     const RelativeScoreOptions& options,
+                                     const std::vector<MetricDefinition>& defs) {
+  std::ostringstream md;
+  for (const RelativeRow& row : score.rows) {
+    md << "### overlap >= " << format_metric(row.threshold) << "\n\n"
+       << row.pairs << " ground-truth pairs, " << row.predicted << " predicted, "
+       << row.pairs - row.predicted << " missing (failures in 'model')";
+    if (row.pairs == 0) {
+      md << ": every metric is n/a.\n\n";
+      continue;
+    }
+    md << "; subspace diameter " << format_metric(row.subspace_diameter) << " m";
+    if (row.naive.translation.excluded > 0) {
+      md << "; " << row.naive.translation.excluded << " pairs with |t| < "
+         << options.sweep.metrics.epsilon << " left out of "
+         << (score.translation == TranslationError::kMetric ? "MAPE t" : "every t metric");
+    }
+    if (row.zero_predictions > 0) {
+      md << "; " << row.zero_predictions << " predictions with |t_hat| < "
+         << options.sweep.metrics.epsilon << " scored 180 deg";
+    }
+    md << ".\n\n| metric | model | model (predicted pairs) | naive |\n|---|---:|---:|---:|\n";
+    for (const MetricDefinition& d : defs) {
+      md << "| " << d.label << (d.unit == "m" || d.unit == "deg" ? " (" + d.unit + ")" : "");
+      for (const RelativeEntry& e : kRelativeEntries) {
+        md << " | "
+           << (entry_pairs(row, e) ? relative_value_text(d, d.value(row.*e.metrics)) : "n/a");
+      }
+      md << " |\n";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
 }  // namespace
 
 nlohmann::json absolute_metrics_json(const AbsoluteMetrics& m,
@@ -257,6 +411,80 @@ ReportFiles write_absolute_score_report(const std::string& dir, const AbsoluteSc
      << "- `predictions.npy`: one record per query (overlap, truth, prediction, naive, closest "
         "map frame; world_from_cam, tx ty tz qw qx qy qz)\n- `score.json`: matched, missing and "
         "invalid predictions\n";
+  return writer.finish(md.str(), {});
+}
+
+std::string relative_overview_markdown(const RelativeScore& score) {
+  const std::string u = translation_unit(score.translation);
+  std::ostringstream md;
+  md << "| overlap >= | pairs | predicted | median e_t model (" << u
+     << ") | predicted only | naive "
+     << "| median e_R model (deg) | predicted only | naive | MASE t model | predicted only | naive "
+        "| MASE R model | predicted only | naive |\n"
+     << "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const RelativeRow& row : score.rows) {
+    md << "| " << format_metric(row.threshold) << " | " << row.pairs << " | " << row.predicted;
+    const auto cells = [&](const std::function<double(const MetricReport&)>& value) {
+      for (const RelativeEntry& e : kRelativeEntries) {
+        md << " | "
+           << (entry_pairs(row, e) ? metric_text(value(row.*e.metrics)) : std::string("n/a"));
+      }
+    };
+    cells([](const MetricReport& m) { return m.median_t; });
+    cells([](const MetricReport& m) { return m.median_r; });
+    cells([](const MetricReport& m) { return m.translation.mase_l1; });
+    cells([](const MetricReport& m) { return m.rotation.mase_l1; });
+    md << " |\n";
+  }
+  return md.str();
+}
+
+ReportFiles write_relative_score_report(const std::string& dir, const RelativeScore& score,
+                                        const RelativeScoreOptions& options,
+                                        const std::vector<PairPrediction>& predictions,
+                                        const NaivePrediction& naive, const ScoreReportInfo& info) {
+  ReportWriter writer(dir, info.plots);
+  const std::vector<MetricDefinition> defs =
+      relative_metric_definitions(options.sweep.metrics, score.translation);
+  writer.write("metrics.json", relative_json(score, options, defs, naive, info).dump(1) + "\n");
+  writer.write("metrics.csv", relative_csv(score, defs));
+  writer.write("auc.csv", relative_auc_csv(score));
+  SweepFigures figures;
+  if (score.translation == TranslationError::kMetric) {
+    figures = draw_sweep_figures(writer, sweep_thresholds(predictions, naive, options.sweep), defs);
+  }
+  std::ostringstream md;
+  md << "# Scored predictions" << (info.scene.empty() ? "" : ": " + info.scene) << "\n\n"
+     << "- predictions: `" << info.predictions << "` (relative, " << info.convention << ")\n"
+     << "- config: " << (info.config.empty() ? "built-in defaults" : "`" + info.config + "`")
+     << "\n- pairs: " << info.pairs_source << "\n- naive model: " << info.naive_source
+     << "\n- translation error: " << translation_note(score.translation)
+     << "\n- rows: `model` scores every ground-truth pair of the protocol, a pair without a "
+        "prediction is a failure (infinite errors: within no threshold, and the mean, MAPE, "
+        "MASE and MAPSE of a threshold with a missing pair are infinite); `model_predicted` "
+        "scores only the predicted pairs (rpr eval's sweep on them); `naive` every pair\n\n";
+  for (const std::string& w : info.warnings) md << "**Warning:** " << w << "\n\n";
+  md << "## Overview\n\n" << relative_overview_markdown(score) << "\n";
+  if (score.translation == TranslationError::kMetric) {
+    md << "Figures: the predicted pairs only (model_predicted vs the naive model on them).\n\n"
+       << markdown_image("translation errors vs threshold", figures.errors_translation)
+       << markdown_image("rotation errors vs threshold", figures.errors_rotation)
+       << markdown_image("subspace diameter", figures.subspace_diameter);
+  }
+  md << "## Area under the curve over the thresholds\n\n| metric | model | model (predicted "
+        "pairs) | naive | thresholds with pairs |\n|---|---:|---:|---:|---:|\n";
+  for (size_t i = 0; i < defs.size() && i < score.auc.size(); ++i) {
+    const RelativeAuc& a = score.auc[i];
+    md << "| " << defs[i].label
+       << (defs[i].unit == "m" || defs[i].unit == "deg" ? " (" + defs[i].unit + ")" : "") << " | "
+       << metric_text(a.model) << " | " << metric_text(a.model_predicted) << " | "
+       << metric_text(a.naive) << " | " << a.points << " |\n";
+  }
+  md << "\n## Every metric per threshold\n\n" << relative_tables_markdown(score, options, defs);
+  md << "## Files\n\n- `metrics.json`, `metrics.csv`, `auc.csv`: the tables above\n"
+     << "- `predictions.npy`: one record per predicted pair (eval/predictions.h's layout)\n"
+     << "- `score.json`: matched, missing, outside and invalid predictions, coverage per "
+        "threshold\n";
   return writer.finish(md.str(), {});
 }
 

@@ -328,17 +328,23 @@ TEST_F(EvalCommandTest, ScoreOfEvalsOwnPredictionsGivesEvalsMetrics) {
       run_full(score_main, {"score", "--quiet", "--no-plots", "--config", fixture->config,
                             "--predictions", file, "--out", out});
   ASSERT_EQ(r.code, 0) << r.err;
+  // eval: (model, naive) per threshold; score: (model, model_predicted, naive), and with every
+  // pair predicted both model rows are eval's model row.
   const auto expected = csv_rows(join_path(eval, "metrics.csv"));
   const auto got = csv_rows(join_path(out, "metrics.csv"));
-  ASSERT_EQ(got.size(), expected.size());
+  ASSERT_EQ((got.size() - 1) * 2, (expected.size() - 1) * 3);
   ASSERT_EQ(got[0], expected[0]);  // same columns
   for (size_t row = 1; row < got.size(); ++row) {
+    const size_t threshold = (row - 1) / 3, entry = (row - 1) % 3;
+    const auto& want = expected[1 + 2 * threshold + (entry == 2 ? 1 : 0)];
+    EXPECT_EQ(got[row][1], entry == 0 ? "model" : entry == 1 ? "model_predicted" : "naive");
     for (size_t c = 0; c < got[row].size(); ++c) {
-      if (expected[row][c].empty() || c < 2) {
-        EXPECT_EQ(got[row][c], expected[row][c]) << expected[0][c] << " row " << row;
+      if (c == 1) continue;
+      if (want[c].empty() || c < 1) {
+        EXPECT_EQ(got[row][c], want[c]) << expected[0][c] << " row " << row;
         continue;
       }
-      const double e = std::stod(expected[row][c]), g = std::stod(got[row][c]);
+      const double e = std::stod(want[c]), g = std::stod(got[row][c]);
       EXPECT_NEAR(g, e, 1e-9 * std::max(1.0, std::abs(e))) << expected[0][c] << " row " << row;
     }
   }
@@ -383,6 +389,116 @@ TEST_F(EvalCommandTest, ScoreOfTruthIsZeroAndTheInvertedConventionIsNoticed) {
   const nlohmann::json f =
       nlohmann::json::parse(read(fixture->dir.file("score_flagged/metrics.json")));
   EXPECT_NEAR(f["rows"][0]["model"]["median_t"].get<double>(), 0.0, 1e-6);
+}
+
+TEST_F(EvalCommandTest, ScoreCountsMissingPairsAsFailuresInTheRowsModel) {
+  const std::string eval = eval_once();
+  const std::string full = relative_file_from(join_path(eval, "predictions.csv"), "model_", false,
+                                              fixture->dir.file("full_relative.txt"));
+  // Every second pair left out.
+  std::istringstream in(read(full));
+  std::string line, half_text;
+  for (size_t i = 0; std::getline(in, line); ++i) {
+    if (line[0] == '#' || i % 2 == 1) half_text += line + "\n";
+  }
+  const std::string half = fixture->dir.file("half_relative.txt");
+  test::write_file(half, half_text);
+  const std::string out = fixture->dir.file("score_half");
+  const test::CommandResult r = run_full(
+      score_main,
+      {"score", "--no-plots", "--config", fixture->config, "--predictions", half, "--out", out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("count as failures in the rows 'model'"), std::string::npos) << r.err;
+  const nlohmann::json got = nlohmann::json::parse(read(join_path(out, "metrics.json")));
+  const nlohmann::json score = nlohmann::json::parse(read(join_path(out, "score.json")));
+  const std::string full_out = fixture->dir.file("score_full");
+  ASSERT_EQ(run(score_main, {"score", "--quiet", "--no-plots", "--config", fixture->config,
+                             "--predictions", full, "--out", full_out}),
+            0);
+  const nlohmann::json all = nlohmann::json::parse(read(join_path(full_out, "metrics.json")));
+  EXPECT_GT(score["missing"].get<int>(), 0);
+  EXPECT_EQ(got["translation_unit"], "m");
+  ASSERT_EQ(got["rows"].size(), all["rows"].size());
+  for (size_t k = 0; k < got["rows"].size(); ++k) {
+    const nlohmann::json& row = got["rows"][k];
+    if (row["pairs"] == 0) continue;
+    EXPECT_EQ(row["pairs"], all["rows"][k]["pairs"]);
+    EXPECT_EQ(score["coverage"][k]["missing"], row["missing"]);
+    ASSERT_GT(row["missing"].get<int>(), 0);
+    // model: the missing pairs are failures (within no threshold, mean and MASE infinite: null).
+    const double share = row["predicted"].get<double>() / row["pairs"].get<double>();
+    EXPECT_NEAR(row["model"]["within_25cm_2deg"].get<double>(),
+                row["model_predicted"]["within_25cm_2deg"].get<double>() * share, 1e-12);
+    EXPECT_TRUE(row["model"]["mean_t"].is_null());
+    EXPECT_TRUE(row["model"]["mase_t_l1"].is_null());
+    EXPECT_TRUE(row["model_predicted"]["mase_t_l1"].is_number());
+    // naive: on every pair, as in the full file.
+    EXPECT_NEAR(row["naive"]["median_t"].get<double>(),
+                all["rows"][k]["naive"]["median_t"].get<double>(), 1e-12);
+  }
+}
+
+TEST_F(EvalCommandTest, ScoreDirectionModeScoresAnglesAndRefusesAbsoluteFiles) {
+  const std::string eval = eval_once();
+  // The true poses with every translation scaled by 3: the direction error is 0 deg.
+  const std::string truth = relative_file_from(join_path(eval, "predictions.csv"), "", false,
+                                               fixture->dir.file("truth_for_direction.txt"));
+  std::istringstream in(read(truth));
+  std::string line, scaled;
+  while (std::getline(in, line)) {
+    if (line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string a, q;
+    double v[7];
+    fields >> a >> q >> v[0] >> v[1] >> v[2] >> v[3] >> v[4] >> v[5] >> v[6];
+    char text[512];
+    std::snprintf(text, sizeof(text), "%s %s %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n",
+                  a.c_str(), q.c_str(), v[0], v[1], v[2], v[3], 3 * v[4], 3 * v[5], 3 * v[6]);
+    scaled += text;
+  }
+  const std::string path = fixture->dir.file("scaled_relative.txt");
+  test::write_file(path, scaled);
+  const std::string out = fixture->dir.file("score_direction");
+  const test::CommandResult r =
+      run_full(score_main, {"score", "--quiet", "--no-plots", "--translation", "direction",
+                            "--config", fixture->config, "--predictions", path, "--out", out});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json json = nlohmann::json::parse(read(join_path(out, "metrics.json")));
+  EXPECT_EQ(json["translation"], "direction");
+  EXPECT_EQ(json["translation_unit"], "deg");
+  EXPECT_EQ(json["protocol"]["translation"], "direction");
+  for (const auto& row : json["rows"]) {
+    if (row["pairs"] == 0) continue;
+    EXPECT_NEAR(row["model"]["median_t_deg"].get<double>(), 0.0, 1e-4);
+    EXPECT_NEAR(row["model"]["mase_t_l1"].get<double>(), 0.0, 1e-4);
+    EXPECT_TRUE(row["model"]["mape_t_l1"].is_null());
+    EXPECT_FALSE(row["model"].contains("median_t"));
+  }
+  const auto csv = csv_rows(join_path(out, "metrics.csv"));
+  EXPECT_NE(std::find(csv[0].begin(), csv[0].end(), "median_t_deg"), csv[0].end());
+  EXPECT_EQ(std::find(csv[0].begin(), csv[0].end(), "median_t"), csv[0].end());
+  const nlohmann::json score = nlohmann::json::parse(read(join_path(out, "score.json")));
+  EXPECT_EQ(score["translation"], "direction");
+  // Metric mode on the same file: 2x the true translation off.
+  const test::CommandResult metric =
+      run_full(score_main, {"score", "--quiet", "--no-plots", "--config", fixture->config,
+                            "--predictions", path, "--out", fixture->dir.file("score_scaled")});
+  ASSERT_EQ(metric.code, 0) << metric.err;
+  const nlohmann::json m =
+      nlohmann::json::parse(read(fixture->dir.file("score_scaled/metrics.json")));
+  EXPECT_GT(m["rows"][0]["model"]["median_t"].get<double>(), 0.01);
+  // Absolute files: refused, nothing written.
+  const std::string query = csv_rows(join_path(eval, "predictions.csv"))[1][3];  // query_name
+  const std::string absolute = fixture->dir.file("absolute_for_direction.txt");
+  test::write_file(absolute, query + " 1 0 0 0 0 0 0\n");
+  const std::string refused = fixture->dir.file("score_direction_absolute");
+  const test::CommandResult bad =
+      run_full(score_main, {"score", "--quiet", "--translation", "direction", "--config",
+                            fixture->config, "--predictions", absolute, "--out", refused});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("--translation direction scores relative files only"), std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(refused));
 }
 
 TEST_F(EvalCommandTest, ScoreOfRelocPosesGivesRelocsErrors) {
