@@ -1,14 +1,18 @@
-// rpr synth: render a synthetic indoor scene in the 7-Scenes (or Cambridge) layout.
+// rpr synth: render a synthetic indoor scene in the 7-Scenes (or Cambridge) layout, or with
+// --rooms N a corpus of N rooms with per-room diversity knobs (data/synth_corpus.h).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <cstdio>
+#include <memory>
 
 #include "app/cli.h"
 #include "app/commands.h"
 #include "app/config.h"
 #include "app/options_io.h"
 #include "data/synth.h"
+#include "data/synth_corpus.h"
 #include "util/error.h"
 #include "util/progress.h"
 
@@ -22,6 +26,8 @@ struct SynthFlags {
   bool force = false;
   bool preview = false;
   int threads = -1;
+  int rooms = 0;             // --rooms N: a corpus of N rooms
+  bool rooms_given = false;  // --rooms was on the command line
 };
 
 std::string join_numbers(const std::vector<int>& numbers) {
@@ -30,8 +36,91 @@ std::string join_numbers(const std::vector<int>& numbers) {
   return text;
 }
 
+// Renders (or completes) the corpus of flags.rooms rooms from the base options.
+int run_corpus(const SynthFlags& flags, const SynthOptions& base) {
+  using Clock = std::chrono::steady_clock;
+  SynthCorpusOptions corpus_options;
+  corpus_options.out_dir = flags.out_dir;
+  corpus_options.rooms = flags.rooms;
+  corpus_options.force = flags.force;
+  const Camera camera = base.camera();
+  spdlog::info("corpus of {} rooms (seeds {}..{}) in {}: {} sequences x {} frames at {}x{} each",
+               flags.rooms, base.seed, base.seed + static_cast<uint64_t>(flags.rooms) - 1,
+               flags.out_dir, base.sequences, base.frames_per_sequence, camera.width,
+               camera.height);
+
+  const auto start = Clock::now();
+  int rendered = 0;
+  int kept = 0;
+  double render_seconds = 0.0;  // of the rooms rendered so far, for the ETA
+  Clock::time_point room_start;
+  std::unique_ptr<Progress> bar;
+  SynthCorpusCallbacks callbacks;
+  callbacks.on_room_start = [&](const SynthRoomProgress& p) {
+    const SynthOptions& o = p.room->options;
+    const std::string label = str_cat("room ", p.index + 1, "/", p.count);
+    if (p.kept) {
+      spdlog::info("{} {}: complete, kept", label, p.room->name);
+      return;
+    }
+    std::string eta;
+    if (rendered > 0) {
+      eta = str_cat(", ETA ",
+                    Progress::format_duration(render_seconds / rendered * p.left_to_render));
+    }
+    spdlog::info(
+        "{} {}{}: {:.2f} x {:.2f} x {:.2f} m, {} furniture, {} objects, {} posters, {} windows, {} "
+        "lights, ambient {}, camera {}-{} m, speed {} m/frame{}",
+        label, p.room->name, p.replaced ? " (made with other settings: rendering again)" : "",
+        p.room->room_size[0], p.room->room_size[1], p.room->room_size[2], o.furniture,
+        o.small_objects, o.posters, o.windows, o.lights, o.ambient, o.min_camera_height,
+        o.max_camera_height, o.speed, eta);
+    room_start = Clock::now();
+    bar = std::make_unique<Progress>(
+        label, static_cast<uint64_t>(o.sequences) * static_cast<uint64_t>(o.frames_per_sequence),
+        !flags.common.quiet);
+  };
+  callbacks.on_frame = [&] { bar->add(1); };
+  callbacks.on_room_done = [&](const SynthRoomProgress& p) {
+    if (p.kept) {
+      ++kept;
+      return;
+    }
+    bar->finish();
+    bar.reset();
+    ++rendered;
+    render_seconds += std::chrono::duration<double>(Clock::now() - room_start).count();
+  };
+  const SynthCorpus corpus = write_synth_corpus(base, corpus_options, callbacks);
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+
+  const SynthCorpusRoom& first = corpus.rooms.front();
+  std::printf("synthetic corpus written to %s: %d rooms (seeds %llu..%llu; %d rendered, %d kept)\n",
+              corpus.dir.c_str(), static_cast<int>(corpus.rooms.size()),
+              static_cast<unsigned long long>(first.seed),
+              static_cast<unsigned long long>(corpus.rooms.back().seed), rendered, kept);
+  std::printf(
+      "  each room: %d sequences x %d frames at %dx%d (%d train, %d test frames), %s layout\n",
+      base.sequences, base.frames_per_sequence, camera.width, camera.height, first.train_frames,
+      first.test_frames, to_string(base.format).c_str());
+  if (rendered > 0) {
+    std::printf("  %.1f s in all (%.1f s per rendered room)\n", seconds, render_seconds / rendered);
+  } else {
+    std::printf("  %.1f s in all (every room was complete already)\n", seconds);
+  }
+  std::printf("  index: %s/corpus.json\n", corpus.dir.c_str());
+  std::printf("  preview: %s/preview/contact_sheet.png (and each room's)\n", first.dir.c_str());
+  std::printf("  use a room with: --set dataset.format=%s --set dataset.root=%s\n",
+              to_string(base.format).c_str(), first.dir.c_str());
+  return kExitOk;
+}
+
 int run_synth(const SynthFlags& flags) {
   setup_logging(flags.common);
+  if (flags.rooms_given && flags.rooms < 1)
+    throw ConfigError(str_cat("--rooms must be >= 1 (got ", flags.rooms, ")"));
+  if (flags.rooms_given && flags.preview)
+    throw ConfigError("--preview renders one scene; it cannot be combined with --rooms");
   Config config = Config::load(flags.common.config_path, flags.common.overrides);
   SynthOptions options = read_synth_options(config);
   if (flags.threads >= 0) options.threads = flags.threads;
@@ -42,6 +131,7 @@ int run_synth(const SynthFlags& flags) {
   output.force = flags.force;
   output.preview_only = flags.preview;
   output.config_yaml = config.resolved_yaml();
+  if (flags.rooms_given) return run_corpus(flags, options);
   check_synth_output_dir(output);  // fail before any work
 
   const Camera camera = options.camera();
@@ -95,13 +185,23 @@ int synth_main(int argc, char** argv) {
   SynthFlags flags;
   add_common_flags(app, &flags.common);
   app.add_option("-o,--out", flags.out_dir, "Scene directory to create")->capture_default_str();
-  app.add_flag("--force", flags.force, "Replace an existing scene written by rpr synth");
+  app.add_flag("--force", flags.force,
+               "Replace an existing scene written by rpr synth (with --rooms: rooms made with "
+               "other settings)");
+  CLI::Option* rooms = app.add_option(
+      "--rooms", flags.rooms,
+      "Render a corpus of N rooms (seeds seed .. seed+N-1) into OUT/room_<seed>/ with an index "
+      "OUT/corpus.json; each room draws its own size, furniture, decoration, lighting and camera "
+      "motion. Resumable: complete rooms are kept");
   app.add_flag(
       "--preview", flags.preview,
       "Write only synth.yaml and the previews (contact sheet of 16 frames, trajectory plot)");
   app.add_option("-j,--threads", flags.threads,
                  "Rendering threads (0 = all cores; config threads)");
-  return parse_and_run(app, argc, argv, [&] { return run_synth(flags); });
+  return parse_and_run(app, argc, argv, [&] {
+    flags.rooms_given = rooms->count() > 0;
+    return run_synth(flags);
+  });
 }
 
 }  // namespace rpr

@@ -2,12 +2,16 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 
 #include "app/cli.h"
 #include "app/commands.h"
 #include "app/config.h"
 #include "app/options_io.h"
 #include "data/dataset.h"
+#include "data/synth_corpus.h"
 #include "run_command.h"
 #include "test_util.h"
 
@@ -104,6 +108,79 @@ TEST(SynthCommand, WritesTheSmallSceneAndRefusesToOverwriteIt) {
   EXPECT_EQ(unknown.code, kExitConfigError);
   EXPECT_NE(unknown.err.find("synth.colour"), std::string::npos) << unknown.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("x")));
+}
+
+// Relative path -> bytes of every file under root.
+std::map<std::string, std::string> read_tree(const std::string& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
+    if (!entry.is_regular_file()) continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    files[std::filesystem::relative(entry.path(), root).string()] = bytes.str();
+  }
+  return files;
+}
+
+TEST(SynthCommand, RoomsWritesAResumableCorpusWhoseRoomsReproduce) {
+  test::TempDir dir;
+  const std::string config = test::source_dir() + "/configs/synth_small.yaml";
+  const std::string out = dir.file("corpus");
+  const std::vector<std::string> args = {"--config", config,    "--out",
+                                         out,        "--quiet", "--set",
+                                         "seed=5",   "--set",   "synth.frames_per_sequence=6",
+                                         "--rooms",  "2"};
+  const Result first = run_synth(args);
+  ASSERT_EQ(first.code, kExitOk) << first.err;
+  EXPECT_NE(first.out.find("synthetic corpus written to " + out +
+                           ": 2 rooms (seeds 5..6; 2 rendered, 0 kept)"),
+            std::string::npos)
+      << first.out;
+  const SynthCorpus corpus = read_synth_corpus(out);
+  ASSERT_EQ(corpus.rooms.size(), 2u);
+  EXPECT_EQ(corpus.rooms[1].name, "room_6");
+  EXPECT_EQ(corpus.base.width, 64);  // the base config's resolution and frames
+  EXPECT_EQ(corpus.rooms[1].options.frames_per_sequence, 6);
+
+  // Run again: both rooms kept, nothing rendered.
+  const Result again = run_synth(args);
+  ASSERT_EQ(again.code, kExitOk) << again.err;
+  EXPECT_NE(again.out.find("0 rendered, 2 kept"), std::string::npos) << again.out;
+
+  // A room's synth.yaml is its configuration: rpr synth renders the same room from it (every
+  // key it holds is a key rpr synth reads).
+  const std::string copy = dir.file("copy");
+  const Result single =
+      run_synth({"--config", out + "/room_6/synth.yaml", "--out", copy, "--quiet"});
+  ASSERT_EQ(single.code, kExitOk) << single.err;
+  auto room = read_tree(out + "/room_6");
+  auto scene = read_tree(copy);
+  room.erase("synth.yaml");
+  scene.erase("synth.yaml");
+  EXPECT_EQ(room.size(), scene.size());
+  EXPECT_TRUE(room == scene) << "the room rendered from its synth.yaml differs";
+}
+
+TEST(SynthCommand, RoomsBadInputs) {
+  test::TempDir dir;
+  const std::string config = test::source_dir() + "/configs/synth_small.yaml";
+  const Result zero = run_synth({"--config", config, "--out", dir.file("c"), "--rooms", "0"});
+  EXPECT_EQ(zero.code, kExitConfigError);
+  EXPECT_NE(zero.err.find("--rooms must be >= 1 (got 0)"), std::string::npos) << zero.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c")));
+
+  const std::string out = dir.file("mixed");
+  test::write_file(out + "/notes.txt", "not a room\n");
+  const Result foreign = run_synth({"--config", config, "--out", out, "--rooms", "2", "--quiet"});
+  EXPECT_EQ(foreign.code, kExitInputError);
+  EXPECT_NE(foreign.err.find(out + "/notes.txt: not part of a synthetic corpus"), std::string::npos)
+      << foreign.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/room_1"));
+
+  const Result preview =
+      run_synth({"--config", config, "--out", dir.file("p"), "--rooms", "2", "--preview"});
+  EXPECT_EQ(preview.code, kExitConfigError);
 }
 
 }  // namespace
