@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "util/error.h"
+#include "util/files.h"
 
 namespace rpr {
 
@@ -42,6 +43,33 @@ int run_guarded(const std::function<int()>& body) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return kExitInputError;
   }
+}
+
+namespace {
+
+void report_takeover(const OutputLock& lock) {
+  if (lock.stale()) {
+    spdlog::warn("{}: took over the lock left by {}, which is no longer running", lock.lock_file(),
+                 lock.stale()->describe());
+  }
+}
+
+}  // namespace
+
+OutputLock lock_output_dir(const std::string& dir, const std::string& command) {
+  OutputLock lock = OutputLock::directory(dir, command);
+  report_takeover(lock);
+  const size_t removed = remove_stale_temp_files(dir);
+  if (removed > 0) {
+    spdlog::info("{}: removed {} temporary file(s) left by interrupted writers", dir, removed);
+  }
+  return lock;
+}
+
+OutputLock lock_output_beside(const std::string& dir, const std::string& command) {
+  OutputLock lock = OutputLock::beside(dir, command);
+  report_takeover(lock);
+  return lock;
 }
 
 int parse_and_run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {

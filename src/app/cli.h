@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "util/run_lock.h"
+
 namespace CLI {
 class App;
 }
@@ -33,6 +35,17 @@ int run_guarded(const std::function<int()>& body);
 // Parses the command line (--help and usage errors exit through CLI11 with its message and
 // code), then runs body() under run_guarded.
 int parse_and_run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+// Locks the output directory `dir` for `command` ("rpr eval") before anything is written to it
+// (util/run_lock.h: "<dir>/.rpr.lock", dir created), or throws InputError naming the live holder
+// ("runs/x is in use by `rpr train` (PID 1234 on node1, since ...)"). A lock left by a process
+// that died is taken over with a warning naming it, and the temporary files dead writers left
+// under dir are removed. Keep the returned lock for the command's lifetime.
+OutputLock lock_output_dir(const std::string& dir, const std::string& command);
+
+// The same for outputs that appear by renaming a finished temporary directory onto `dir`
+// (rpr synth): the lock file is "<dir>.lock" beside it.
+OutputLock lock_output_beside(const std::string& dir, const std::string& command);
 
 // Exit codes.
 inline constexpr int kExitOk = 0;

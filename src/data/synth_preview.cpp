@@ -3,13 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "data/synth.h"
 #include "util/error.h"
+#include "util/files.h"
 
 namespace rpr {
 
@@ -20,11 +20,7 @@ void write_png(const std::string& path, const cv::Mat& image) {
   if (!cv::imencode(".png", image, bytes, {cv::IMWRITE_PNG_COMPRESSION, 3})) {
     throw InputError(str_cat(path, ": PNG encoding failed"));
   }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw InputError(str_cat(path, ": write failed"));
+  write_bytes_atomic(path, bytes.data(), bytes.size());
 }
 
 // Colours (BGR) per sequence: cool for train, warm for test.

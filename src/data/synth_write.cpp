@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -37,12 +36,10 @@ bool is_empty_directory(const std::string& path) {
   return fs::is_empty(path, ec) && !ec;
 }
 
+// Atomic, so a frame is complete or absent even inside the staging directory; a failed write
+// (a full disk) throws InputError naming the file and the system's reason.
 void write_bytes(const std::string& path, const std::vector<uchar>& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out.write(reinterpret_cast<const char*>(bytes.data()),
-            static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw InputError(str_cat(path, ": write failed (disk full or not writable)"));
+  write_bytes_atomic(path, bytes.data(), bytes.size());
 }
 
 void write_text(const std::string& path, const std::string& text) {

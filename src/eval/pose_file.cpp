@@ -250,7 +250,7 @@ void write_absolute_pose_file(const std::string& path, const std::vector<std::st
         str_cat(path, ": ", names.size(), " names but ", cam_from_world.size(), " poses"));
   }
   AtomicFile file(path, false);
-  std::ofstream& out = file.stream();
+  std::ostream& out = file.stream();
   out << "# " << header
       << "\n# name qw qx qy qz tx ty tz (world-to-camera: x_cam = R x_world + t)\n";
   char buffer[256];

@@ -98,7 +98,7 @@ void write_predictions_csv(const std::string& path, const std::vector<PairPredic
                            const std::vector<std::string>& anchor_names,
                            const std::vector<std::string>& query_names) {
   AtomicFile file(path, false);
-  std::ofstream& out = file.stream();
+  std::ostream& out = file.stream();
   out << "anchor,query,anchor_name,query_name,score";
   for (const std::string prefix : {"", "model_", "naive_"}) {
     for (const char* name : kPoseValueNames) out << ',' << prefix << name;

@@ -104,7 +104,7 @@ std::string write_queries_csv(const std::string& dir, const RelocResult& result,
                               const std::vector<std::string>& query_names) {
   const std::vector<Estimate> list = estimates(result);
   AtomicFile file(join_path(dir, "queries.csv"), false);
-  std::ofstream& out = file.stream();
+  std::ostream& out = file.stream();
   out << "query,query_name,anchor,anchor_name,similarity,anchor_overlap,best_overlap,anchors_"
          "topk";
   for (const char* p : {"true", "retrieval", "top1", "fused", "naive"}) {

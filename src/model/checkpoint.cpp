@@ -122,8 +122,10 @@ void save_archive(torch::serialize::OutputArchive& archive, const std::string& p
   try {
     archive.save_to(file.stream());
   } catch (const c10::Error& e) {
-    throw InputError(
-        str_cat(path, ": cannot write the archive (", e.what_without_backtrace(), ")"));
+    const std::string reason = file.write_error();  // the system's, when a write failed
+    throw InputError(str_cat(path, ": cannot write the archive (",
+                             reason.empty() ? e.what_without_backtrace() : reason.c_str(),
+                             "); the previous file, if any, is unchanged"));
   }
   file.commit();
 }
