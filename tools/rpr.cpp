@@ -33,6 +33,8 @@ const std::vector<Command>& commands() {
       {"pairs", rpr::pairs_main,
        "mine pairs by frustum or depth overlap; 'pairs stats|compare|filter|csv' inspect pair "
        "files"},
+      {"keys", rpr::keys_main,
+       "list the configuration keys (types, defaults, meanings) of every command or section"},
   };
   return table;
 }

@@ -1,7 +1,7 @@
 # The command layer: configuration parsing (the one place that sees yaml-cpp) and the rpr
 # subcommands. Sits above every library layer.
 rpr_add_library(NAME rpr_app
-  SRCS cli.cpp config.cpp options_io.cpp pairs_command.cpp synth_command.cpp compare_command.cpp
+  SRCS cli.cpp command_keys.cpp config.cpp config_keys.cpp options_io.cpp pairs_command.cpp synth_command.cpp compare_command.cpp
   PUBLIC_LINK rpr_eval rpr_data rpr_geometry rpr_util
   PRIVATE_LINK yaml-cpp spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json)
 # rpr train (and its torch-side option readers) when the training layer is built.

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "app/config_keys.h"
 #include "util/error.h"
 #include "util/text.h"
 
@@ -16,7 +17,6 @@ namespace rpr {
 struct Config::Impl {
   YAML::Node root = YAML::Node(YAML::NodeType::Map);
   YAML::Node resolved = YAML::Node(YAML::NodeType::Map);
-  std::set<std::string> used;
   std::string source = "<defaults>";
 
   // Returns the node at "a.b.c" (or an undefined node). Recursion with fresh handles, because
@@ -66,9 +66,16 @@ struct Config::Impl {
     throw ConfigError(str_cat(where(key, node), ": expected ", expected, ", got ", found));
   }
 
-  template <typename T>
-  bool fetch(const std::string& key, YAML::Node* out) {
-    used.insert(key);
+  // Returns the node of a declared key (false when absent or null). Reading a key that is not
+  // declared in app/config_keys.cpp with this type is a programming error.
+  bool fetch(const std::string& key, KeyType type, YAML::Node* out) const {
+    const ConfigKey* spec = find_config_key(key);
+    if (spec == nullptr || spec->type != type) {
+      throw std::logic_error(
+          str_cat("config key '", key, "' is read as a ", to_string(type), " but ",
+                  spec ? "declared as a " + to_string(spec->type) : std::string("not declared"),
+                  " in app/config_keys.cpp"));
+    }
     YAML::Node node = find(key);
     if (!node.IsDefined() || node.IsNull()) return false;
     *out = node;
@@ -124,85 +131,154 @@ Config Config::load(const std::string& path, const std::vector<std::string>& ove
   return config;
 }
 
-void Config::read(const std::string& key, double* value) {
-  YAML::Node node;
-  if (impl_->fetch<double>(key, &node)) {
-    double parsed = 0.0;
-    if (!node.IsScalar() || !parse_double(node.Scalar(), &parsed) || !std::isfinite(parsed)) {
-      impl_->type_error(key, node, "a finite number");
-    }
-    *value = parsed;
-  }
-  Impl::set_path(impl_->resolved, key, YAML::Node(*value));
+namespace {
+
+// Each decode parses one node as a key's type; false when the node is not of that type.
+bool decode(const YAML::Node& node, double* value) {
+  return node.IsScalar() && parse_double(node.Scalar(), value) && std::isfinite(*value);
 }
 
-void Config::read(const std::string& key, int* value) {
-  YAML::Node node;
-  if (impl_->fetch<int>(key, &node)) {
-    double parsed = 0.0;
-    if (!node.IsScalar() || !parse_double(node.Scalar(), &parsed) || parsed != std::floor(parsed) ||
-        std::abs(parsed) > 2e9) {
-      impl_->type_error(key, node, "an integer");
-    }
-    *value = static_cast<int>(parsed);
+bool decode(const YAML::Node& node, int* value) {
+  double parsed = 0.0;
+  if (!node.IsScalar() || !parse_double(node.Scalar(), &parsed) || parsed != std::floor(parsed) ||
+      std::abs(parsed) > 2e9) {
+    return false;
   }
-  Impl::set_path(impl_->resolved, key, YAML::Node(*value));
+  *value = static_cast<int>(parsed);
+  return true;
 }
 
-void Config::read(const std::string& key, bool* value) {
-  YAML::Node node;
-  if (impl_->fetch<bool>(key, &node)) {
-    bool parsed = false;
-    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, parsed)) {
-      impl_->type_error(key, node, "true or false");
-    }
-    *value = parsed;
-  }
-  Impl::set_path(impl_->resolved, key, YAML::Node(*value));
+bool decode(const YAML::Node& node, bool* value) {
+  return node.IsScalar() && YAML::convert<bool>::decode(node, *value);
 }
 
-void Config::read(const std::string& key, std::string* value) {
-  YAML::Node node;
-  if (impl_->fetch<std::string>(key, &node)) {
-    if (!node.IsScalar()) impl_->type_error(key, node, "a string");
-    *value = node.Scalar();
-  }
-  Impl::set_path(impl_->resolved, key, YAML::Node(*value));
+bool decode(const YAML::Node& node, std::string* value) {
+  if (!node.IsScalar()) return false;
+  *value = node.Scalar();
+  return true;
 }
 
-void Config::read(const std::string& key, std::vector<double>* value) {
-  YAML::Node node;
-  if (impl_->fetch<std::vector<double>>(key, &node)) {
-    if (!node.IsSequence()) impl_->type_error(key, node, "a list of numbers");
-    std::vector<double> parsed;
-    for (const YAML::Node& item : node) {
-      double v = 0.0;
-      if (!item.IsScalar() || !parse_double(item.Scalar(), &v) || !std::isfinite(v)) {
-        impl_->type_error(key, item, "a list of finite numbers");
-      }
-      parsed.push_back(v);
-    }
-    *value = parsed;
+template <typename T>
+bool decode(const YAML::Node& node, std::vector<T>* value) {
+  if (!node.IsSequence()) return false;
+  std::vector<T> parsed;
+  for (const YAML::Node& item : node) {
+    T v{};
+    if (!decode(item, &v)) return false;
+    parsed.push_back(v);
   }
+  *value = parsed;
+  return true;
+}
+
+template <typename T>
+struct KeyTraits;
+template <>
+struct KeyTraits<double> {
+  static constexpr KeyType kType = KeyType::kNumber;
+  static constexpr const char* kExpected = "a finite number";
+};
+template <>
+struct KeyTraits<int> {
+  static constexpr KeyType kType = KeyType::kInteger;
+  static constexpr const char* kExpected = "an integer";
+};
+template <>
+struct KeyTraits<bool> {
+  static constexpr KeyType kType = KeyType::kBool;
+  static constexpr const char* kExpected = "true or false";
+};
+template <>
+struct KeyTraits<std::string> {
+  static constexpr KeyType kType = KeyType::kString;
+  static constexpr const char* kExpected = "a string";
+};
+template <>
+struct KeyTraits<std::vector<double>> {
+  static constexpr KeyType kType = KeyType::kNumbers;
+  static constexpr const char* kExpected = "a list of finite numbers";
+};
+template <>
+struct KeyTraits<std::vector<std::string>> {
+  static constexpr KeyType kType = KeyType::kStrings;
+  static constexpr const char* kExpected = "a list of strings";
+};
+
+YAML::Node to_node(double v) { return YAML::Node(v); }
+YAML::Node to_node(int v) { return YAML::Node(v); }
+YAML::Node to_node(bool v) { return YAML::Node(v); }
+YAML::Node to_node(const std::string& v) { return YAML::Node(v); }
+template <typename T>
+YAML::Node to_node(const std::vector<T>& values) {
   YAML::Node out(YAML::NodeType::Sequence);
-  for (double v : *value) out.push_back(v);
-  Impl::set_path(impl_->resolved, key, out);
+  for (const T& v : values) out.push_back(v);
+  return out;
 }
 
+// Checks that `node` holds a value of `type` (a key present in a file but read by another
+// command).
+template <typename T>
+bool holds(const YAML::Node& node) {
+  T value{};
+  return decode(node, &value);
+}
+
+bool holds(const YAML::Node& node, KeyType type) {
+  switch (type) {
+    case KeyType::kNumber:
+      return holds<double>(node);
+    case KeyType::kInteger:
+      return holds<int>(node);
+    case KeyType::kBool:
+      return holds<bool>(node);
+    case KeyType::kString:
+      return holds<std::string>(node);
+    case KeyType::kNumbers:
+      return holds<std::vector<double>>(node);
+    case KeyType::kStrings:
+      return holds<std::vector<std::string>>(node);
+  }
+  return false;
+}
+
+const char* expected_text(KeyType type) {
+  switch (type) {
+    case KeyType::kNumber:
+      return KeyTraits<double>::kExpected;
+    case KeyType::kInteger:
+      return KeyTraits<int>::kExpected;
+    case KeyType::kBool:
+      return KeyTraits<bool>::kExpected;
+    case KeyType::kString:
+      return KeyTraits<std::string>::kExpected;
+    case KeyType::kNumbers:
+      return KeyTraits<std::vector<double>>::kExpected;
+    case KeyType::kStrings:
+      return KeyTraits<std::vector<std::string>>::kExpected;
+  }
+  return "?";
+}
+
+}  // namespace
+
+template <typename T>
+void Config::read_value(const std::string& key, T* value) {
+  YAML::Node node;
+  if (impl_->fetch(key, KeyTraits<T>::kType, &node)) {
+    T parsed{};
+    if (!decode(node, &parsed)) impl_->type_error(key, node, KeyTraits<T>::kExpected);
+    *value = parsed;
+  }
+  Impl::set_path(impl_->resolved, key, to_node(*value));
+}
+
+void Config::read(const std::string& key, double* value) { read_value(key, value); }
+void Config::read(const std::string& key, int* value) { read_value(key, value); }
+void Config::read(const std::string& key, bool* value) { read_value(key, value); }
+void Config::read(const std::string& key, std::string* value) { read_value(key, value); }
+void Config::read(const std::string& key, std::vector<double>* value) { read_value(key, value); }
 void Config::read(const std::string& key, std::vector<std::string>* value) {
-  YAML::Node node;
-  if (impl_->fetch<std::vector<std::string>>(key, &node)) {
-    if (!node.IsSequence()) impl_->type_error(key, node, "a list of strings");
-    std::vector<std::string> parsed;
-    for (const YAML::Node& item : node) {
-      if (!item.IsScalar()) impl_->type_error(key, item, "a list of strings");
-      parsed.push_back(item.Scalar());
-    }
-    *value = parsed;
-  }
-  YAML::Node out(YAML::NodeType::Sequence);
-  for (const std::string& v : *value) out.push_back(v);
-  Impl::set_path(impl_->resolved, key, out);
+  read_value(key, value);
 }
 
 bool Config::has(const std::string& key) const {
@@ -210,39 +286,52 @@ bool Config::has(const std::string& key) const {
   return node.IsDefined() && !node.IsNull();
 }
 
+std::vector<std::string> Config::children(const std::string& section) const {
+  std::vector<std::string> names;
+  const YAML::Node node = impl_->find(section);
+  if (!node.IsDefined() || !node.IsMap()) return names;
+  for (const auto& item : node) names.push_back(item.first.as<std::string>());
+  return names;
+}
+
 void Config::record(const std::string& key, const std::string& value) {
   Impl::set_path(impl_->resolved, key, YAML::Node(value));
 }
 
-void Config::check_unused() const {
+void Config::check_keys() const {
   std::vector<std::string> unknown;
-  // Walks the tree; a leaf (or a whole sub-map) no read consumed is unknown.
   std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& node,
                                                                         const std::string& prefix) {
-    if (!prefix.empty() && impl_->used.count(prefix)) return;
-    if (node.IsMap()) {
-      bool any_used_below = prefix.empty();
-      for (const std::string& used : impl_->used) {
-        if (used.compare(0, prefix.size() + 1, prefix + ".") == 0) any_used_below = true;
+    for (const auto& item : node) {
+      const std::string name = item.first.as<std::string>();
+      const std::string key = prefix.empty() ? name : prefix + "." + name;
+      const YAML::Node& value = item.second;
+      if (const ConfigKey* spec = find_config_key(key)) {
+        if (!value.IsNull() && !holds(value, spec->type)) {
+          impl_->type_error(key, value, expected_text(spec->type));
+        }
+      } else if (is_config_section(key)) {
+        if (value.IsMap()) {
+          walk(value, key);
+        } else if (!value.IsNull()) {
+          impl_->type_error(key, value, "a mapping (a config section)");
+        }
+      } else {
+        const std::string closest = closest_config_key(key);
+        std::string place = impl_->where(key, item.first);
+        place = place.substr(0, place.rfind(": key '"));
+        unknown.push_back(str_cat(place, ": unknown config key '", key, "'",
+                                  closest.empty() ? "" : " (did you mean '" + closest + "'?)"));
       }
-      if (!any_used_below) {
-        unknown.push_back(prefix);
-        return;
-      }
-      for (const auto& item : node) {
-        const std::string key = item.first.as<std::string>();
-        walk(item.second, prefix.empty() ? key : prefix + "." + key);
-      }
-      return;
     }
-    unknown.push_back(prefix);
   };
   walk(impl_->root, "");
+  if (unknown.size() == 1) throw ConfigError(unknown.front() + "; `rpr keys` lists every key");
   if (!unknown.empty()) {
     std::string list;
-    for (const std::string& key : unknown) list += (list.empty() ? "'" : ", '") + key + "'";
-    throw ConfigError(str_cat(impl_->source, ": unknown config key ", list,
-                              " (see the README for the keys each command reads)"));
+    for (const std::string& entry : unknown) list += "\n  " + entry;
+    throw ConfigError(
+        str_cat(unknown.size(), " unknown config keys (`rpr keys` lists every key):", list));
   }
 }
 

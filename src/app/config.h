@@ -1,8 +1,11 @@
 #pragma once
 // Configuration: a YAML file plus "--set key.path=value" overrides, read key by key onto the
-// components' option structs. Every key a command reads is recorded with its resolved value
-// (defaults included), so a run can write the complete configuration it ran with; a key in the
-// file that no command reads is an error naming the key path. yaml-cpp stays inside config.cpp.
+// components' option structs. Every key is declared once, in app/config_keys.cpp; one file can
+// hold every command's sections (each command reads its own and accepts the others), while a
+// key that no command declares, or a value of the wrong type in any section, is an error naming
+// the key path and line. Every key a command reads is recorded with its resolved value
+// (defaults included), so a run can write the complete configuration it ran with. yaml-cpp
+// stays inside config.cpp.
 
 #include <memory>
 #include <optional>
@@ -37,11 +40,16 @@ class Config {
   void read(const std::string& key, std::vector<std::string>* value);
 
   bool has(const std::string& key) const;
+  // The names of the keys directly below `section` in the file and overrides ("chess" for
+  // generalize.checkpoints.chess), in file order; empty when the section is absent.
+  std::vector<std::string> children(const std::string& section) const;
   // Records a value that was derived rather than read (it appears in the resolved config).
   void record(const std::string& key, const std::string& value);
 
-  // Throws ConfigError naming every key present in the file that no read_* consumed.
-  void check_unused() const;
+  // Throws ConfigError naming every key in the file (and --set) that app/config_keys.cpp does not
+  // declare, with the closest declared key, or whose value is not of its declared type. Keys of
+  // other commands' sections are accepted.
+  void check_keys() const;
   // The resolved configuration (every key read, with its value) as YAML text.
   std::string resolved_yaml() const;
   // The same as (dotted key, value) pairs sorted by key, each value as one line of YAML flow
@@ -50,6 +58,9 @@ class Config {
   const std::string& source() const;
 
  private:
+  template <typename T>
+  void read_value(const std::string& key, T* value);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -8,6 +8,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/command_keys.h"
 #include "app/config.h"
 #include "app/eval_common.h"
 #include "app/options_io.h"
@@ -41,11 +42,10 @@ int run_eval(const EvalFlags& flags) {
   const bool config_has_model = config.has("model");
   const TrainConfig setup = read_train_config(config);
   EvalRunOptions options = read_eval_run_options(config);
-  read_pipeline_sections(config, setup.dataset.format);
   if (!flags.pairs.empty()) options.pairs = flags.pairs;
   if (!flags.naive.empty()) options.naive = flags.naive;
   if (flags.no_plots) options.plots = false;
-  config.check_unused();
+  config.check_keys();
   const bool progress = !flags.common.quiet;
 
   Model model = load_checked_model(flags.checkpoint, config_has_model, setup.model);
@@ -126,6 +126,7 @@ int eval_main(int argc, char** argv) {
   EvalFlags flags;
   add_common_flags(app, &flags.common);
   app.add_option("--checkpoint", flags.checkpoint,
+  app.footer(config_help_footer("eval"));
                  "Model checkpoint (e.g. RUN/checkpoints/best.pt)")
       ->required();
   app.add_option("--naive", flags.naive,

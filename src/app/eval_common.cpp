@@ -182,12 +182,6 @@ EvalCallbacks progress_callbacks(bool enabled) {
   return callbacks;
 }
 
-void read_pipeline_sections(Config& config, DatasetFormat format) {
-  if (config.has("synth")) read_synth_options(config);
-  read_eval_run_options(config);
-  read_reloc_run_options(config, format);
-}
-
 void log_split_warnings(const SplitFrames& split) {
   constexpr size_t kMaxShown = 10;
   for (size_t i = 0; i < split.warnings.size() && i < kMaxShown; ++i) {

@@ -54,11 +54,6 @@ std::vector<Frame> frames_with_images(const SplitFrames& split, bool skip,
 // Progress bars for the evaluation stages (no-ops when disabled).
 EvalCallbacks progress_callbacks(bool enabled);
 
-// Reads (and so checks and accepts) the sections of the other pipeline commands that a shared
-// config may hold: synth.* when present, eval.*, reloc.* and report.*, so that one file serves
-// rpr synth, train, eval, reloc and generalize.
-void read_pipeline_sections(Config& config, DatasetFormat format);
-
 // Logs a split's reader warnings (at most 10, then a count).
 void log_split_warnings(const SplitFrames& split);
 

@@ -15,6 +15,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/command_keys.h"
 #include "app/config.h"
 #include "app/eval_common.h"
 #include "app/options_io.h"
@@ -141,7 +142,6 @@ GeneralizePlan read_plan(Config& config, const GeneralizeFlags& flags) {
     throw ConfigError(
         "train.pairs: rpr generalize mines each scene's own training pairs; remove the key");
   }
-  read_reloc_run_options(config, DatasetFormat::kSevenScenes);  // a shared config's reloc section
 
   // The scenes: the dataset section, generalize.scenes, then the synthetic ones.
   std::vector<DatasetOptions>& datasets = plan.datasets;
@@ -203,7 +203,7 @@ GeneralizePlan read_plan(Config& config, const GeneralizeFlags& flags) {
   check.sweep = eval.eval.sweep;
   check.threshold = options.threshold;
   check.threshold_index();  // fails early when the threshold is not in the sweep
-  config.check_unused();
+  config.check_keys();
   plan.config_yaml = config.resolved_yaml();
 
   return plan;
@@ -423,6 +423,7 @@ int generalize_main(int argc, char** argv) {
   GeneralizeFlags flags;
   add_common_flags(app, &flags.common);
   app.add_option("-o,--out", flags.out_dir, "Output directory")->capture_default_str();
+  app.footer(config_help_footer("generalize"));
   app.add_flag("--no-plots", flags.no_plots, "Skip the figures (config report.plots)");
   return parse_and_run(app, argc, argv, [&] { return run_generalize(flags); });
 }

@@ -1,5 +1,6 @@
 #include "app/options_io.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "util/error.h"
@@ -315,6 +316,14 @@ GeneralizeOptions read_generalize_options(Config& config) {
 
 void read_generalize_checkpoints(Config& config, const std::vector<std::string>& scenes,
                                  GeneralizeOptions* options) {
+  for (const std::string& name : config.children("generalize.checkpoints")) {
+    if (std::find(scenes.begin(), scenes.end(), name) == scenes.end()) {
+      std::string list;
+      for (const std::string& scene : scenes) list += (list.empty() ? "" : ", ") + scene;
+      throw ConfigError(str_cat("generalize.checkpoints.", name, ": no scene is named '", name,
+                                "' (scenes: ", list, ")"));
+    }
+  }
   for (const std::string& scene : scenes) {
     std::string path;
     config.read("generalize.checkpoints." + scene, &path);

@@ -10,6 +10,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/command_keys.h"
 #include "app/config.h"
 #include "app/options_io.h"
 #include "data/pair_compare.h"
@@ -61,7 +62,7 @@ int run_mine(const MineFlags& flags) {
           "pairs.anchor_split / pairs.query_split must be train or test (got '", *split, "')"));
     }
   }
-  config.check_unused();
+  config.check_keys();
 
   const SplitFrames anchors = read_split(dataset, anchor_split);
   log_warnings(anchors);
@@ -249,6 +250,7 @@ int pairs_main(int argc, char** argv) {
   app.add_option("-o,--out", mine.out_dir, "Output directory")->capture_default_str();
   app.add_option("--anchor-split", mine.anchor_split, "train or test (config pairs.anchor_split)");
   app.add_option("--query-split", mine.query_split, "train or test (config pairs.query_split)");
+  app.footer(config_help_footer("pairs"));
   app.add_option("-j,--threads", mine.threads, "Threads (0 = all cores; config threads)");
   app.add_flag("--csv", mine.csv, "Also write the pairs as CSV");
 

@@ -9,6 +9,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/command_keys.h"
 #include "app/config.h"
 #include "app/eval_common.h"
 #include "app/options_io.h"
@@ -38,13 +39,12 @@ int run_reloc(const RelocFlags& flags) {
   const bool config_has_model = config.has("model");
   const TrainConfig setup = read_train_config(config);
   RelocRunOptions options = read_reloc_run_options(config, setup.dataset.format);
-  read_pipeline_sections(config, setup.dataset.format);
   if (flags.k > 0) options.reloc.retrieval.k = flags.k;
   if (!flags.fusion.empty()) options.reloc.fusion.method = parse_fusion_method(flags.fusion);
   if (!flags.naive.empty()) options.naive = flags.naive;
   if (flags.no_plots) options.plots = false;
   options.check();
-  config.check_unused();
+  config.check_keys();
   const bool progress = !flags.common.quiet;
 
   Model model = load_checked_model(flags.checkpoint, config_has_model, setup.model);
@@ -116,6 +116,7 @@ int reloc_main(int argc, char** argv) {
   RelocFlags flags;
   add_common_flags(app, &flags.common);
   app.add_option("--checkpoint", flags.checkpoint, "Model checkpoint")->required();
+  app.footer(config_help_footer("reloc"));
   app.add_option("--naive", flags.naive,
                  "Naive-model checkpoint for the baseline row, or 'none' (config eval.naive)");
   app.add_option("-k,--k", flags.k, "Anchors retrieved per query (config reloc.k)");

@@ -12,6 +12,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/command_keys.h"
 #include "app/config.h"
 #include "app/eval_common.h"
 #include "app/options_io.h"
@@ -223,10 +224,9 @@ int run_score(const ScoreFlags& flags) {
   Config config = Config::load(flags.common.config_path, flags.common.overrides);
   const TrainConfig setup = read_train_config(config);
   EvalRunOptions options = read_eval_run_options(config);
-  read_pipeline_sections(config, setup.dataset.format);
   if (!flags.naive.empty()) options.naive = flags.naive;
   if (flags.no_plots) options.plots = false;
-  config.check_unused();
+  config.check_keys();
   std::optional<PoseFileFormat> format;
   if (!flags.format.empty()) format = parse_pose_file_format(flags.format);
   const RelativeConvention convention = parse_relative_convention(flags.convention);

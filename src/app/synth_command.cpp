@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "app/cli.h"
+#include "app/command_keys.h"
 #include "app/commands.h"
 #include "app/config.h"
 #include "app/options_io.h"
@@ -124,7 +125,7 @@ int run_synth(const SynthFlags& flags) {
   Config config = Config::load(flags.common.config_path, flags.common.overrides);
   SynthOptions options = read_synth_options(config);
   if (flags.threads >= 0) options.threads = flags.threads;
-  config.check_unused();
+  config.check_keys();
 
   SynthOutputOptions output;
   output.out_dir = flags.out_dir;
@@ -185,6 +186,7 @@ int synth_main(int argc, char** argv) {
   SynthFlags flags;
   add_common_flags(app, &flags.common);
   app.add_option("-o,--out", flags.out_dir, "Scene directory to create")->capture_default_str();
+  app.footer(config_help_footer("synth"));
   app.add_flag("--force", flags.force,
                "Replace an existing scene written by rpr synth (with --rooms: rooms made with "
                "other settings)");

@@ -10,6 +10,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/command_keys.h"
 #include "app/config.h"
 #include "app/options_io.h"
 #include "app/train_options_io.h"
@@ -88,7 +89,7 @@ int run_train(const TrainFlags& flags) {
 
   Config config = Config::load(config_path, flags.common.overrides);
   TrainConfig setup = read_train_config(config);
-  config.check_unused();
+  config.check_keys();
 
   if (flags.dry_run) {
     std::printf(
@@ -225,6 +226,7 @@ int train_main(int argc, char** argv) {
   TrainFlags flags;
   add_common_flags(app, &flags.common);
   app.add_option("-o,--out", flags.out_dir, "Run directory to create");
+  app.footer(config_help_footer("train"));
   app.add_option("--resume", flags.resume_dir,
                  "Continue the run in this directory from checkpoints/last.pt (its config.yaml "
                  "unless --config is given)");

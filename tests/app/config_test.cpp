@@ -16,7 +16,7 @@ std::string config_error(const std::string& yaml, const std::vector<std::string>
     Config config = Config::load(dir.file("c.yaml"), overrides);
     const DatasetOptions dataset = read_dataset_options(config);
     read_pair_mining_options(config, dataset.format);
-    config.check_unused();
+    config.check_keys();
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -30,7 +30,7 @@ TEST(Config, ValidConfigAndResolvedDefaults) {
   Config config = Config::from_text(std::string(kBase) + "overlap:\n  far: 4.5\n");
   const DatasetOptions dataset = read_dataset_options(config);
   const PairMiningOptions mining = read_pair_mining_options(config, dataset.format);
-  EXPECT_NO_THROW(config.check_unused());
+  EXPECT_NO_THROW(config.check_keys());
   EXPECT_EQ(mining.overlap.frustum.far, 4.5);
   EXPECT_EQ(mining.overlap.frustum.near, 0.1);
   const std::string resolved = config.resolved_yaml();

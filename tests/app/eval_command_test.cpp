@@ -229,7 +229,7 @@ TEST(EvalConfig, KeysReachTheOptions) {
       "report:\n  plots: false\n");
   const EvalRunOptions e = read_eval_run_options(config);
   const RelocRunOptions r = read_reloc_run_options(config, DatasetFormat::kSevenScenes);
-  EXPECT_NO_THROW(config.check_unused());
+  EXPECT_NO_THROW(config.check_keys());
   EXPECT_EQ(e.eval.sweep.thresholds, (std::vector<double>{0.2, 0.4}));
   EXPECT_EQ(e.eval.sweep.mase_reference, MaseReference::kEvaluated);
   EXPECT_EQ(e.eval.sweep.metrics.thresholds, (std::vector<std::pair<double, double>>{{0.1, 3.0}}));
@@ -254,12 +254,11 @@ TEST(EvalConfig, KeysReachTheOptions) {
   }
   Config unequal = Config::from_text("eval:\n  within_m: [0.1, 0.2]\n  within_deg: [1]\n");
   EXPECT_THROW(read_eval_run_options(unequal), ConfigError);
-  // One config for the whole pipeline: eval and reloc accept each other's and synth's keys.
+  // One config for the whole pipeline: eval accepts reloc's and synth's keys unread.
   Config shared = Config::from_text(
       "synth: {width: 64}\neval: {thresholds: [0.3]}\nreloc: {k: 2}\nreport: {plots: false}\n");
   read_eval_run_options(shared);
-  read_pipeline_sections(shared, DatasetFormat::kSevenScenes);
-  EXPECT_NO_THROW(shared.check_unused());
+  EXPECT_NO_THROW(shared.check_keys());
   Config k0 = Config::from_text("reloc:\n  k: 0\n");
   EXPECT_THROW(read_reloc_run_options(k0, DatasetFormat::kSevenScenes), ConfigError);
 }

@@ -148,7 +148,7 @@ TEST(ImageOptions, ReadTrainEvalAndLoaderSections) {
   LoaderOptions loader;
   PairDatasetOptions dataset;
   read_loader_options(config, &loader, &dataset);
-  EXPECT_NO_THROW(config.check_unused());
+  EXPECT_NO_THROW(config.check_keys());
   EXPECT_EQ(train.width, 128);
   EXPECT_EQ(train.resize_mode, ResizeMode::kExact);
   EXPECT_EQ(train.crop, CropMode::kRandom);  // from the train defaults
@@ -170,7 +170,7 @@ TEST(ImageOptions, ReadTrainEvalAndLoaderSections) {
       LoaderOptions l;
       PairDatasetOptions d;
       read_loader_options(c, &l, &d);
-      c.check_unused();
+      c.check_keys();
     } catch (const ConfigError& e) {
       return std::string(e.what());
     }

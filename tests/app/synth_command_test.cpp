@@ -22,7 +22,7 @@ std::string config_error(const std::string& yaml) {
   try {
     Config config = Config::from_text(yaml);
     read_synth_options(config);
-    config.check_unused();
+    config.check_keys();
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -35,7 +35,7 @@ TEST(SynthConfig, ReadsEveryKeyOntoTheOptions) {
       "  sequences: 3\n  frames_per_sequence: 12\n  test_sequences: [1, 3]\n  shadows: false\n"
       "  texture_samples: 1\n  noise: 0\n");
   const SynthOptions o = read_synth_options(config);
-  EXPECT_NO_THROW(config.check_unused());
+  EXPECT_NO_THROW(config.check_keys());
   EXPECT_EQ(o.format, SynthFormat::kCambridge);
   EXPECT_EQ(o.width, 96);
   EXPECT_EQ(o.height, 64);

@@ -66,7 +66,7 @@ std::string config_error(const std::string& yaml) {
   try {
     Config config = Config::from_text(yaml, "test.yaml");
     read_train_config(config);
-    config.check_unused();
+    config.check_keys();
   } catch (const ConfigError& e) {
     return e.what();
   }
@@ -101,6 +101,17 @@ TEST(TrainCommand, DryRunChecksTheConfigWithoutData) {
   EXPECT_NE(err.find("train.epochs must be >= 1"), std::string::npos) << err;
   test::write_file(dir.file("good.yaml"), "dataset: {root: /data/x}\n");
   EXPECT_EQ(run_train({"--config", dir.file("good.yaml"), "--dry-run"}, &err), 0) << err;
+  // One config for the whole pipeline (issue 11): the other commands' sections are accepted, a
+  // misspelled key in any of them is not.
+  const std::string pipeline =
+      "dataset: {root: /data/x}\neval: {thresholds: [0.2, 0.4]}\nreloc: {k: 2}\n"
+      "pairs: {anchor_split: test}\nsynth: {width: 64}\ngeneralize: {threshold: 0.2}\n";
+  test::write_file(dir.file("pipeline.yaml"), pipeline);
+  EXPECT_EQ(run_train({"--config", dir.file("pipeline.yaml"), "--dry-run"}, &err), 0) << err;
+  test::write_file(dir.file("typo.yaml"), pipeline + "eval_: {naive: x}\n");
+  EXPECT_EQ(run_train({"--config", dir.file("typo.yaml"), "--dry-run"}, &err), 2);
+  EXPECT_NE(err.find("unknown config key 'eval_' (did you mean 'eval'?)"), std::string::npos)
+      << err;
 }
 
 TEST(TrainConfig, EveryShippedTrainingConfigParses) {
@@ -119,7 +130,7 @@ TEST(TrainConfig, EveryShippedTrainingConfigParses) {
     ASSERT_TRUE(is_file(path));
     Config config = Config::load(path);
     const TrainConfig setup = read_train_config(config);
-    EXPECT_NO_THROW(config.check_unused());
+    EXPECT_NO_THROW(config.check_keys());
     if (name == "quick") {
       EXPECT_EQ(setup.model.siamese.backbone.width, 16);
       EXPECT_TRUE(setup.samples.cache);
