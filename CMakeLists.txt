@@ -21,6 +21,16 @@ option(RPR_BUILD_TESTS "Build the GoogleTest suites" ON)
 # (about 7x faster than the SSE2 baseline). Turn off to build a binary for other machines.
 option(RPR_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 option(RPR_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# libFuzzer harnesses of every parser (fuzz/, scripts/fuzz.sh): clang only; instruments every
+# library for coverage and builds it with ASan + UBSan (RPR_SANITIZE).
+option(RPR_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)
+if(RPR_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RPR_FUZZ needs clang (-fsanitize=fuzzer); configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++ (scripts/fuzz.sh does)")
+  endif()
+  set(RPR_SANITIZE ON)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Helpers)
@@ -37,4 +47,7 @@ if(RPR_BUILD_TESTS)
 endif()
 if(RPR_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(RPR_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -24,6 +24,9 @@ function(rpr_apply_common target)
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  if(RPR_FUZZ)  # libFuzzer's coverage instrumentation; fuzz/ links the fuzzer's main
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 endfunction()
 
 # rpr_add_library(NAME rpr_geometry SRCS a.cpp b.cpp PUBLIC_LINK ... PRIVATE_LINK ...)

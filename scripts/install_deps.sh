@@ -11,6 +11,7 @@ PACKAGES=(
   python3 python3-numpy python3-torch python3-torchvision
   gnuplot-nox chromium
   libzip-dev zip libcmark-gfm-dev libcmark-gfm-extensions-dev time
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -179,6 +179,18 @@ PairSet read_pair_set(const std::string& npy_path) {
     throw InputError(str_cat(npy_path, ": holds ", header.shape[0], " pairs but the sidecar ",
                              sidecar_path, " says ", count));
   }
+  // The records must be there before they are allocated: a sidecar and header claiming
+  // billions of pairs in a short file are a truncated file, not a reason to allocate.
+  const std::streamoff data_start = npy.tellg();
+  npy.seekg(0, std::ios::end);
+  const std::streamoff data_bytes = npy.tellg() - data_start;
+  npy.seekg(data_start);
+  if (data_start < 0 || data_bytes < 0 ||
+      count > static_cast<uint64_t>(data_bytes) / sizeof(PairRecord)) {
+    throw InputError(str_cat(npy_path, ": truncated (expected ", count, " records of ",
+                             sizeof(PairRecord), " bytes, the file holds ",
+                             std::max<std::streamoff>(data_bytes, 0), " bytes of data)"));
+  }
   set.pairs.resize(count);
   if (!npy.read(reinterpret_cast<char*>(set.pairs.data()),
                 static_cast<std::streamsize>(count * sizeof(PairRecord)))) {

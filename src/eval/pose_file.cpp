@@ -163,9 +163,23 @@ PoseFile read_zip(const std::string& path, std::optional<PoseFileFormat> format,
   std::unique_ptr<zip_file_t, int (*)(zip_file_t*)> file(
       zip_fopen(archive.get(), chosen.c_str(), 0), zip_fclose);
   if (!file) throw InputError(str_cat(path, ": cannot open member ", chosen));
-  std::string text(static_cast<size_t>(stat.size), '\0');
-  if (zip_fread(file.get(), text.data(), stat.size) != static_cast<zip_int64_t>(stat.size)) {
-    throw InputError(str_cat(path, ": member ", chosen, " is truncated or corrupt"));
+  // Read in chunks rather than allocating the size the archive claims: the size fields are
+  // not checked before the data is, and a forged one asks for gigabytes.
+  constexpr zip_uint64_t kMaxMemberBytes = zip_uint64_t{1} << 30;
+  if (stat.size > kMaxMemberBytes) {
+    throw InputError(str_cat(path, ": member ", chosen, " claims ", stat.size,
+                             " bytes; a pose file of at most ", kMaxMemberBytes,
+                             " bytes was expected"));
+  }
+  std::string text;
+  char chunk[65536];
+  zip_int64_t got = 0;
+  while ((got = zip_fread(file.get(), chunk, sizeof(chunk))) > 0 && text.size() <= stat.size) {
+    text.append(chunk, static_cast<size_t>(got));
+  }
+  if (got < 0 || text.size() != stat.size) {
+    throw InputError(str_cat(path, ": member ", chosen, " is truncated or corrupt (", text.size(),
+                             " of ", stat.size, " bytes read)"));
   }
   return parse_pose_text(text, path + ":" + chosen,
                          format ? format : std::optional<PoseFileFormat>(PoseFileFormat::kAbsolute),

@@ -1,5 +1,6 @@
 #include "util/npy.h"
 
+#include <cctype>
 #include <cstring>
 
 #include "util/error.h"
@@ -78,6 +79,14 @@ NpyHeader read_npy_header(std::istream& in, const std::string& path) {
   } else {
     throw InputError(str_cat(path, ": unsupported .npy version ", major));
   }
+  // numpy writes headers of a few hundred bytes (and numpy.load refuses more than 10000 by
+  // default); a larger length is corruption, not a reason to allocate up to 4 GiB.
+  constexpr uint32_t kMaxHeaderBytes = 1 << 20;
+  if (length > kMaxHeaderBytes) {
+    throw InputError(str_cat(path, ": .npy header length ", length,
+                             " bytes is implausible (at most ", kMaxHeaderBytes,
+                             " expected; a corrupt file?)"));
+  }
   std::string dict(length, '\0');
   if (!in.read(dict.data(), length)) throw InputError(str_cat(path, ": truncated .npy header"));
   NpyHeader header;
@@ -89,7 +98,16 @@ NpyHeader read_npy_header(std::istream& in, const std::string& path) {
     if (std::isdigit(static_cast<unsigned char>(shape[i]))) {
       size_t j = i;
       while (j < shape.size() && std::isdigit(static_cast<unsigned char>(shape[j]))) ++j;
-      header.shape.push_back(std::stoull(shape.substr(i, j - i)));
+      uint64_t value = 0;
+      for (size_t k = i; k < j; ++k) {
+        const uint64_t digit = static_cast<uint64_t>(shape[k] - '0');
+        if (value > (UINT64_MAX - digit) / 10) {
+          throw InputError(str_cat(path, ": npy header shape ", shape.substr(i, j - i),
+                                   " does not fit in 64 bits"));
+        }
+        value = 10 * value + digit;
+      }
+      header.shape.push_back(value);
       i = j;
     } else {
       ++i;

@@ -8,3 +8,4 @@ rpr_add_test(LAYER data NAME depth_overlap SRCS depth_overlap_test.cpp LINK rpr_
 rpr_add_test(LAYER data NAME pair_compare SRCS pair_compare_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)
 rpr_add_test(LAYER data NAME synth SRCS synth_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)
 rpr_add_test(LAYER data NAME synth_corpus SRCS synth_corpus_test.cpp LINK rpr_data)
+rpr_add_test(LAYER data NAME fuzz_regressions SRCS fuzz_regressions_test.cpp LINK rpr_data nlohmann_json::nlohmann_json)
