@@ -14,7 +14,6 @@ inline void read_every_section(Config& config) {
   expect_clear_errors([&] { format = read_dataset_options(config).format; });
   expect_clear_errors([&] { read_threads(config, 1); });
   expect_clear_errors([&] { read_overlap_options(config, format); });
-  expect_clear_errors([&] { read_depth_overlap_options(config); });
   expect_clear_errors([&] { read_pair_mining_options(config, format); });
   expect_clear_errors([&] {
     read_image_transform_options(config, "images.train", ImageTransformOptions::train());

@@ -10,6 +10,7 @@
 #   RPR_FUZZ_TORCH=1  also build and run the checkpoint harness in build-fuzz-torch/ (libtorch,
 #                     clang against Debian's gcc-built libtorch; several minutes to compile)
 #   RPR_JOBS=N        compile jobs (default 2)
+#   RPR_FUZZ_BUILD_DIR=DIR  build directory (default build-fuzz; the torch build is DIR-torch)
 # Installs nothing (scripts/install_deps.sh installs clang and its fuzzer runtime).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,8 +18,8 @@ top="$(pwd)"
 seconds="${1:-60}"
 shift || true
 jobs="${RPR_JOBS:-2}"
-dir=build-fuzz
-torch_dir=build-fuzz-torch
+dir="${RPR_FUZZ_BUILD_DIR:-build-fuzz}"
+torch_dir="$dir-torch"
 lock=/tmp/rpr-build.lock
 
 all_targets=(seven_scenes_pose seven_scenes_split intrinsics cambridge pose_list npy pair_file

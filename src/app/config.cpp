@@ -43,6 +43,21 @@ struct Config::Impl {
     set_path(node[head], key.substr(dot + 1), value);
   }
 
+  // The name of a mapping key. YAML allows a mapping, a sequence or null as a key
+  // ("? a: 1"); a config does not: ConfigError naming the line and the section.
+  std::string key_name(const YAML::Node& key, const std::string& section) const {
+    if (key.IsScalar()) return key.Scalar();
+    const YAML::Mark mark = key.Mark();
+    throw ConfigError(str_cat(
+        source, mark.line >= 0 ? str_cat(":", mark.line + 1) : "", ": ",
+        section.empty() ? std::string("a top-level key") : "a key in section '" + section + "'",
+        " is ",
+        key.IsMap()        ? "a mapping"
+        : key.IsSequence() ? "a sequence"
+                           : "null",
+        "; expected a key name"));
+  }
+
   std::string where(const std::string& key, const YAML::Node& node) const {
     const YAML::Mark mark = node.Mark();
     if (mark.line >= 0 && source != "<defaults>" && !source.empty()) {
@@ -290,7 +305,7 @@ std::vector<std::string> Config::children(const std::string& section) const {
   std::vector<std::string> names;
   const YAML::Node node = impl_->find(section);
   if (!node.IsDefined() || !node.IsMap()) return names;
-  for (const auto& item : node) names.push_back(item.first.as<std::string>());
+  for (const auto& item : node) names.push_back(impl_->key_name(item.first, section));
   return names;
 }
 
@@ -303,7 +318,7 @@ void Config::check_keys() const {
   std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& node,
                                                                         const std::string& prefix) {
     for (const auto& item : node) {
-      const std::string name = item.first.as<std::string>();
+      const std::string name = impl_->key_name(item.first, prefix);
       const std::string key = prefix.empty() ? name : prefix + "." + name;
       const YAML::Node& value = item.second;
       if (const ConfigKey* spec = find_config_key(key)) {
