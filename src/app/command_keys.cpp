@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <map>
+#include <regex>
 #include <stdexcept>
 
 #include "app/cli.h"
@@ -53,20 +54,41 @@ bool in_sections(std::string_view key, const std::vector<std::string>& sections)
 }
 
 // The documented defaults: the readers' values on a configuration that sets only the required
-// dataset root.
+// dataset root (and, for the depth scorer's keys, overlap.method: depth).
 std::map<std::string, std::string> default_values() {
-  Config config = Config::from_text("dataset:\n  root: /\n");
-  read_all_sections(config);
   std::map<std::string, std::string> values;
-  for (const auto& [key, value] : config.resolved_values()) values[key] = value;
+  // The second configuration reaches the keys read only with the depth scorer.
+  for (const char* yaml :
+       {"dataset:\n  root: /\n", "dataset:\n  root: /\noverlap:\n  method: depth\n"}) {
+    Config config = Config::from_text(yaml);
+    read_all_sections(config);
+    for (const auto& [key, value] : config.resolved_values()) values.emplace(key, value);
+  }
   return values;
+}
+
+// Numbers as a person writes them: 15 significant digits ("0.1", not the round-trip
+// "0.10000000000000001" of the resolved config.yaml).
+std::string tidy_numbers(const std::string& text) {
+  static const std::regex number("-?[0-9]+\\.[0-9]+(e[-+]?[0-9]+)?");
+  std::string out;
+  auto last = text.cbegin();
+  for (std::sregex_iterator it(text.begin(), text.end(), number), end; it != end; ++it) {
+    out.append(last, text.cbegin() + it->position());
+    char buffer[64];
+    std::snprintf(buffer, sizeof(buffer), "%.15g", std::stod(it->str()));
+    out += buffer;
+    last = text.cbegin() + it->position() + it->length();
+  }
+  out.append(last, text.cend());
+  return out;
 }
 
 std::string default_text(const ConfigKey& key, const std::map<std::string, std::string>& values) {
   if (!key.default_note.empty()) return std::string(key.default_note);
   const auto it = values.find(std::string(key.key));
   if (it == values.end()) return "";
-  return it->second == "\"\"" || it->second == "~" ? "\"\"" : it->second;
+  return it->second == "\"\"" || it->second == "~" ? "\"\"" : tidy_numbers(it->second);
 }
 
 }  // namespace

@@ -14,6 +14,22 @@
 
 namespace rpr {
 
+namespace {
+
+// A list index in a key path ("datasets.1.root").
+bool parse_index(const std::string& text, size_t* index) {
+  if (text.empty() || text.size() > 9) return false;
+  size_t value = 0;
+  for (char c : text) {
+    if (c < '0' || c > '9') return false;
+    value = value * 10 + static_cast<size_t>(c - '0');
+  }
+  *index = value;
+  return true;
+}
+
+}  // namespace
+
 struct Config::Impl {
   YAML::Node root = YAML::Node(YAML::NodeType::Map);
   YAML::Node resolved = YAML::Node(YAML::NodeType::Map);
@@ -24,6 +40,15 @@ struct Config::Impl {
   static YAML::Node find_in(const YAML::Node& node, std::string_view key) {
     const size_t dot = key.find('.');
     const std::string part(key.substr(0, dot));
+    if (node.IsSequence()) {  // "datasets.1.root": element 1 of a list
+      size_t index = 0;
+      if (!parse_index(part, &index) || index >= node.size()) {
+        return YAML::Node(YAML::NodeType::Undefined);
+      }
+      const YAML::Node element = node[index];
+      if (dot == std::string_view::npos) return element;
+      return find_in(element, key.substr(dot + 1));
+    }
     if (!node.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
     const YAML::Node child = node[part];
     if (!child.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
@@ -32,15 +57,37 @@ struct Config::Impl {
   }
   YAML::Node find(const std::string& key) const { return find_in(root, key); }
 
+  // Sets "a.b.c" (creating maps on the way; a numeric part indexes a list, "datasets.1.root",
+  // extended with empty mappings up to that index).
   static void set_path(YAML::Node node, const std::string& key, const YAML::Node& value) {
     const size_t dot = key.find('.');
+    const std::string head = key.substr(0, dot);
+    size_t index = 0;
+    const bool indexed = node.IsSequence() && parse_index(head, &index);
+    if (indexed) {
+      while (node.size() <= index) node.push_back(YAML::Node(YAML::NodeType::Map));
+    }
     if (dot == std::string::npos) {
-      node[key] = value;
+      if (indexed) {
+        node[index] = value;
+      } else {
+        node[head] = value;
+      }
       return;
     }
-    const std::string head = key.substr(0, dot);
-    if (!node[head] || !node[head].IsMap()) node[head] = YAML::Node(YAML::NodeType::Map);
-    set_path(node[head], key.substr(dot + 1), value);
+    const std::string rest = key.substr(dot + 1);
+    size_t next_index = 0;
+    const bool next_is_index = parse_index(rest.substr(0, rest.find('.')), &next_index);
+    const YAML::Node child = indexed ? node[index] : node[head];
+    if (!child || (next_is_index ? !child.IsSequence() : !child.IsMap())) {
+      const YAML::Node fresh(next_is_index ? YAML::NodeType::Sequence : YAML::NodeType::Map);
+      if (indexed) {
+        node[index] = fresh;
+      } else {
+        node[head] = fresh;
+      }
+    }
+    set_path(indexed ? node[index] : node[head], rest, value);
   }
 
   // The name of a mapping key. YAML allows a mapping, a sequence or null as a key
@@ -252,6 +299,8 @@ bool holds(const YAML::Node& node, KeyType type) {
       return holds<std::vector<double>>(node);
     case KeyType::kStrings:
       return holds<std::vector<std::string>>(node);
+    case KeyType::kSections:
+      return node.IsSequence();
   }
   return false;
 }
@@ -270,6 +319,8 @@ const char* expected_text(KeyType type) {
       return KeyTraits<std::vector<double>>::kExpected;
     case KeyType::kStrings:
       return KeyTraits<std::vector<std::string>>::kExpected;
+    case KeyType::kSections:
+      return "a list of mappings";
   }
   return "?";
 }
@@ -301,6 +352,16 @@ bool Config::has(const std::string& key) const {
   return node.IsDefined() && !node.IsNull();
 }
 
+size_t Config::list_size(const std::string& key) const {
+  if (!is_config_list(key)) {
+    throw std::logic_error(str_cat("config key '", key, "' is not declared as a list of sections"));
+  }
+  const YAML::Node node = impl_->find(key);
+  if (!node.IsDefined() || node.IsNull()) return 0;
+  if (!node.IsSequence()) impl_->type_error(key, node, "a list");
+  return node.size();
+}
+
 std::vector<std::string> Config::children(const std::string& section) const {
   std::vector<std::string> names;
   const YAML::Node node = impl_->find(section);
@@ -321,7 +382,14 @@ void Config::check_keys() const {
       const std::string name = impl_->key_name(item.first, prefix);
       const std::string key = prefix.empty() ? name : prefix + "." + name;
       const YAML::Node& value = item.second;
-      if (const ConfigKey* spec = find_config_key(key)) {
+      if (is_config_list(key)) {
+        if (value.IsNull()) continue;
+        if (!value.IsSequence()) impl_->type_error(key, value, "a list of mappings");
+        for (size_t i = 0; i < value.size(); ++i) {
+          if (!value[i].IsMap()) impl_->type_error(str_cat(key, ".", i), value[i], "a mapping");
+          walk(value[i], str_cat(key, ".", i));
+        }
+      } else if (const ConfigKey* spec = find_config_key(key)) {
         if (!value.IsNull() && !holds(value, spec->type)) {
           impl_->type_error(key, value, expected_text(spec->type));
         }

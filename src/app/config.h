@@ -40,6 +40,9 @@ class Config {
   void read(const std::string& key, std::vector<std::string>* value);
 
   bool has(const std::string& key) const;
+  // The number of elements of the list at `key` (0 when absent); ConfigError when it is not a
+  // list. Elements are read as "key.<index>.<name>" ("datasets.1.root").
+  size_t list_size(const std::string& key) const;
   // The names of the keys directly below `section` in the file and overrides ("chess" for
   // generalize.checkpoints.chess), in file order; empty when the section is absent.
   std::vector<std::string> children(const std::string& section) const;

@@ -40,6 +40,11 @@ const std::vector<ConfigKey> kKeys = {
      "0 (rpr synth: 1)"},
     {"threads", kInt, "CPU threads for torch, pair mining and rendering (0: all cores)"},
 
+    // datasets (several scenes)
+    {"datasets", KeyType::kSections,
+     "several scenes (rpr train): a list of mappings, each with the dataset.* keys and an "
+     "overlap section over the top-level one; instead of dataset"},
+
     // dataset
     {"dataset.format", kStr, "7scenes | cambridge | pose_list: which reader"},
     {"dataset.root", kStr, "the scene directory", "required"},
@@ -150,6 +155,8 @@ const std::vector<ConfigKey> kKeys = {
     {"train.min_overlap", kNum, "training pairs: lowest overlap"},
     {"train.max_overlap", kNum, "training pairs: highest overlap"},
     {"train.max_pairs", kInt, "training pairs: random subset cap (0: all)"},
+    {"train.scene_weighting", kStr,
+     "several scenes: proportional (every pair once) | balanced (each scene equally often)"},
     {"train.epochs", kInt, "epochs"},
     {"train.steps_per_epoch", kInt, "steps per epoch (0: one pass over the pairs)"},
     {"train.lr", kNum, "Adam learning rate"},
@@ -260,20 +267,50 @@ std::string to_string(KeyType type) {
       return "list of numbers";
     case KeyType::kStrings:
       return "list of strings";
+    case KeyType::kSections:
+      return "list of sections";
   }
   return "?";
 }
 
 const std::vector<ConfigKey>& config_keys() { return kKeys; }
 
+namespace {
+
+// "datasets.<i>.<rest>" -> the key that declares it ("overlap.<...>" or "dataset.<rest>");
+// empty for any other key.
+std::string element_key(std::string_view key) {
+  constexpr std::string_view kList = "datasets.";
+  if (key.substr(0, kList.size()) != kList) return "";
+  size_t end = kList.size();
+  while (end < key.size() && key[end] >= '0' && key[end] <= '9') ++end;
+  if (end == kList.size()) return "";
+  if (end == key.size()) return "dataset";  // the element itself is a dataset section
+  if (key[end] != '.') return "";
+  const std::string_view rest = key.substr(end + 1);
+  if (rest == "overlap" || rest.substr(0, 8) == "overlap.") return std::string(rest);
+  return "dataset." + std::string(rest);
+}
+
+}  // namespace
+
 const ConfigKey* find_config_key(std::string_view key) {
+  const std::string element = element_key(key);
+  if (!element.empty()) return find_config_key(element);
   for (const ConfigKey& k : kKeys) {
     if (matches(k.key, key)) return &k;
   }
   return nullptr;
 }
 
+bool is_config_list(std::string_view key) {
+  const ConfigKey* k = find_config_key(key);
+  return k != nullptr && k->type == KeyType::kSections;
+}
+
 bool is_config_section(std::string_view prefix) {
+  const std::string element = element_key(prefix);
+  if (!element.empty()) return is_config_section(element);
   for (const ConfigKey& k : kKeys) {
     if (k.key.size() > prefix.size() + 1 && k.key.substr(0, prefix.size()) == prefix &&
         k.key[prefix.size()] == '.') {
@@ -284,6 +321,14 @@ bool is_config_section(std::string_view prefix) {
 }
 
 std::string closest_config_key(std::string_view key) {
+  const std::string element = element_key(key);
+  if (!element.empty()) {  // suggest within the element: "datasets.0.rot" -> "datasets.0.root"
+    const std::string closest = closest_config_key(element);
+    const size_t dot = key.find('.', 9);
+    if (closest.empty()) return "";
+    const std::string stem(key.substr(0, dot + 1));
+    return closest.rfind("dataset.", 0) == 0 ? stem + closest.substr(8) : stem + closest;
+  }
   std::string best;
   size_t best_distance = key.size() / 3 + 1;
   // Candidates: every declared key and every section above one ("eval_" -> "eval").

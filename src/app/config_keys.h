@@ -11,7 +11,10 @@
 //   reference (a test checks that the README documents exactly these keys).
 //
 // A key is a dotted path ("train.lr"). A final component "*" declares a family of keys whose
-// last name is free ("generalize.checkpoints.*": one checkpoint per scene name).
+// last name is free ("generalize.checkpoints.*": one checkpoint per scene name). A key of type
+// kSections is a list whose elements are mappings of other sections' keys: each element of
+// `datasets` takes the dataset.* keys and an `overlap` section ("datasets.1.root" is declared by
+// dataset.root, "datasets.1.overlap.far" by overlap.far).
 
 #include <string>
 #include <string_view>
@@ -19,9 +22,10 @@
 
 namespace rpr {
 
-enum class KeyType { kNumber, kInteger, kBool, kString, kNumbers, kStrings };
+enum class KeyType { kNumber, kInteger, kBool, kString, kNumbers, kStrings, kSections };
 
-// "number", "integer", "bool", "string", "list of numbers", "list of strings".
+// "number", "integer", "bool", "string", "list of numbers", "list of strings",
+// "list of sections".
 std::string to_string(KeyType type);
 
 struct ConfigKey {
@@ -41,6 +45,9 @@ const ConfigKey* find_config_key(std::string_view key);
 
 // True when `prefix` is a section: some declared key starts with "<prefix>.".
 bool is_config_section(std::string_view prefix);
+
+// True when `key` is declared as a list of sections (kSections).
+bool is_config_list(std::string_view key);
 
 // The declared key or section closest to `key` by edit distance (for "did you mean"); empty when
 // none is close (distance > 1/3 of the key's length).

@@ -40,7 +40,7 @@ int run_eval(const EvalFlags& flags) {
   setup_logging(flags.common);
   Config config = Config::load(flags.common.config_path, flags.common.overrides);
   const bool config_has_model = config.has("model");
-  const TrainConfig setup = read_train_config(config);
+  const TrainConfig setup = read_train_config(config, true);
   EvalRunOptions options = read_eval_run_options(config);
   if (!flags.pairs.empty()) options.pairs = flags.pairs;
   if (!flags.naive.empty()) options.naive = flags.naive;

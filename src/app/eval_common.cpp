@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 
@@ -104,6 +105,21 @@ nlohmann::json protocol_json(const std::string& kind, const TrainConfig& setup,
           {"thresholds", thresholds}};
 }
 
+std::vector<std::string> run_scenes(const std::string& run_dir) {
+  const std::string path = join_path(run_dir, kRunConfigFile);
+  if (!is_file(path)) return {};
+  try {
+    Config config = Config::load(path);
+    std::vector<std::string> names;
+    for (const SceneSetup& scene : read_train_config(config).scenes) {
+      names.push_back(scene.dataset.scene_name());
+    }
+    return names;
+  } catch (const std::exception&) {
+    return {};  // not a config rpr train reads (an older or hand-made run): unknown
+  }
+}
+
 Model resolve_naive(const std::string& explicit_path, const std::string& checkpoint,
                     const TrainConfig& setup, const SplitFrames& train, bool progress,
                     std::string* source) {
@@ -117,15 +133,29 @@ Model resolve_naive(const std::string& explicit_path, const std::string& checkpo
     *source = "`" + explicit_path + "`";
     return naive;
   }
+  const std::string scene = setup.dataset.scene_name();
   const std::filesystem::path dir = std::filesystem::path(checkpoint).parent_path();
-  for (const std::filesystem::path& candidate :
-       {dir / kNaiveCheckpointFile, dir.parent_path() / kNaiveCheckpointFile}) {
-    if (is_file(candidate.string())) {
-      Model naive = load_model(candidate.string());
-      if (naive.naive) {
-        *source = "`" + candidate.string() + "` (the checkpoint's run)";
-        return naive;
-      }
+  for (const std::filesystem::path& run : {dir, dir.parent_path()}) {
+    const std::filesystem::path pooled = run / kNaiveCheckpointFile;
+    if (!is_file(pooled.string())) continue;
+    // The run's naive model serves only a scene the run was trained on: its own naive model
+    // (naive_<scene>.pt of a run on several scenes, else naive.pt); any other scene gets a
+    // naive model fit on its own training pairs, so that MASE compares like with like.
+    const std::vector<std::string> trained = run_scenes(run.string());
+    if (!trained.empty() && std::find(trained.begin(), trained.end(), scene) == trained.end()) {
+      std::string list;
+      for (const std::string& t : trained) list += (list.empty() ? "" : ", ") + t;
+      spdlog::info("the checkpoint's run was trained on {}, not on '{}': the naive model is fit on "
+                   "'{}''s own training pairs",
+                   list, scene, scene);
+      break;
+    }
+    const std::filesystem::path own = run / scene_naive_file(scene);
+    const std::filesystem::path candidate = is_file(own.string()) ? own : pooled;
+    Model naive = load_model(candidate.string());
+    if (naive.naive) {
+      *source = "`" + candidate.string() + "` (the checkpoint's run)";
+      return naive;
     }
   }
   const PairSet pairs = training_pairs(setup, train, progress);

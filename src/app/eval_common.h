@@ -38,9 +38,15 @@ nlohmann::json protocol_json(const std::string& kind, const TrainConfig& setup,
                              const SplitFrames& train, const SplitFrames& test,
                              const std::vector<double>& thresholds);
 
-// The naive model: `explicit_path` when set; else naive.pt in the checkpoint's run directory
-// (beside the checkpoint or one level up, as rpr train writes checkpoints/best.pt); else fit on
-// the training pairs. *source says which, for the report.
+// The names of the scenes a run directory's config.yaml trains on (its dataset, or each of its
+// datasets); empty when the directory has no config rpr train can read.
+std::vector<std::string> run_scenes(const std::string& run_dir);
+
+// The naive model: `explicit_path` when set; else, when the evaluated scene is one the
+// checkpoint's run was trained on, the run's naive model of that scene (naive_<scene>.pt of a
+// run on several scenes, else naive.pt; beside the checkpoint or one level up, as rpr train
+// writes checkpoints/best.pt); else fit on the evaluated scene's own training pairs (MASE 1 by
+// construction). *source says which, for the report.
 Model resolve_naive(const std::string& explicit_path, const std::string& checkpoint,
                     const TrainConfig& setup, const SplitFrames& train, bool progress,
                     std::string* source);

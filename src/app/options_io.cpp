@@ -16,72 +16,79 @@ int read_threads(Config& config, int fallback) {
   return threads;
 }
 
-DatasetOptions read_dataset_options(Config& config) {
+DatasetOptions read_dataset_options(Config& config, const std::string& section) {
   DatasetOptions options;
+  const std::string p = section + ".";
   std::string format = to_string(options.format);
-  config.read("dataset.format", &format);
-  check_section("dataset", [&] { options.format = parse_dataset_format(format); });
-  config.read("dataset.root", &options.root);
-  config.read("dataset.name", &options.name);
-  config.read("dataset.train_file", &options.train_file);
-  config.read("dataset.test_file", &options.test_file);
-  config.read("dataset.image_root", &options.image_root);
-  config.read("dataset.max_abs_translation", &options.max_abs_translation);
-  config.read("dataset.rotation_tolerance", &options.rotation_tolerance);
-  config.read("dataset.scale_intrinsics", &options.scale_intrinsics);
-  if (config.has("dataset.camera")) {
+  config.read(p + "format", &format);
+  check_section(section, [&] { options.format = parse_dataset_format(format); });
+  config.read(p + "root", &options.root);
+  config.read(p + "name", &options.name);
+  config.read(p + "train_file", &options.train_file);
+  config.read(p + "test_file", &options.test_file);
+  config.read(p + "image_root", &options.image_root);
+  config.read(p + "max_abs_translation", &options.max_abs_translation);
+  config.read(p + "rotation_tolerance", &options.rotation_tolerance);
+  config.read(p + "scale_intrinsics", &options.scale_intrinsics);
+  if (config.has(p + "camera")) {
     Camera camera = options.default_camera();
-    config.read("dataset.camera.fx", &camera.fx);
-    config.read("dataset.camera.fy", &camera.fy);
-    config.read("dataset.camera.cx", &camera.cx);
-    config.read("dataset.camera.cy", &camera.cy);
-    config.read("dataset.camera.width", &camera.width);
-    config.read("dataset.camera.height", &camera.height);
+    config.read(p + "camera.fx", &camera.fx);
+    config.read(p + "camera.fy", &camera.fy);
+    config.read(p + "camera.cx", &camera.cx);
+    config.read(p + "camera.cy", &camera.cy);
+    config.read(p + "camera.width", &camera.width);
+    config.read(p + "camera.height", &camera.height);
     options.camera = camera;
   }
-  check_section("dataset", [&] { options.check(); });
+  check_section(section, [&] { options.check(); });
   return options;
 }
 
-OverlapOptions read_overlap_options(Config& config, DatasetFormat format) {
-  OverlapOptions options =
-      format == DatasetFormat::kCambridge ? OverlapOptions::outdoor() : OverlapOptions::indoor();
-  std::string method = "frustum";
-  config.read("overlap.method", &method);
-  check_section("overlap", [&] { parse_overlap_method(method); });
-  config.read("overlap.near", &options.frustum.near);
-  config.read("overlap.far", &options.frustum.far);
-  config.read("overlap.grid_u", &options.frustum.grid_u);
-  config.read("overlap.grid_v", &options.frustum.grid_v);
-  config.read("overlap.grid_depth", &options.frustum.grid_depth);
-  config.read("overlap.max_rotation_deg", &options.max_rotation_deg);
+void read_overlap_section(Config& config, const std::string& section, PairMiningOptions* mining) {
+  const std::string p = section + ".";
+  OverlapOptions& options = mining->overlap;
+  std::string method = to_string(mining->method);
+  config.read(p + "method", &method);
+  config.read(p + "near", &options.frustum.near);
+  config.read(p + "far", &options.frustum.far);
+  config.read(p + "grid_u", &options.frustum.grid_u);
+  config.read(p + "grid_v", &options.frustum.grid_v);
+  config.read(p + "grid_depth", &options.frustum.grid_depth);
+  config.read(p + "max_rotation_deg", &options.max_rotation_deg);
   std::string symmetric = to_string(options.symmetry);
-  config.read("overlap.symmetric", &symmetric);
-  check_section("overlap", [&] {
+  config.read(p + "symmetric", &symmetric);
+  check_section(section, [&] {
+    mining->method = parse_overlap_method(method);
     options.symmetry = parse_overlap_symmetry(symmetric);
     options.check();
   });
-  return options;
+  if (mining->method == OverlapMethod::kDepth) {
+    DepthOverlapOptions& depth = mining->depth;
+    config.read(p + "depth.downsample", &depth.downsample);
+    config.read(p + "depth.stride", &depth.stride);
+    config.read(p + "depth.abs_tolerance", &depth.abs_tolerance);
+    config.read(p + "depth.rel_tolerance", &depth.rel_tolerance);
+    config.read(p + "depth.focal", &depth.focal);
+    check_section(p + "depth", [&] { depth.check(); });
+  }
 }
 
-DepthOverlapOptions read_depth_overlap_options(Config& config) {
-  DepthOverlapOptions options;
-  config.read("overlap.depth.downsample", &options.downsample);
-  config.read("overlap.depth.stride", &options.stride);
-  config.read("overlap.depth.abs_tolerance", &options.abs_tolerance);
-  config.read("overlap.depth.rel_tolerance", &options.rel_tolerance);
-  config.read("overlap.depth.focal", &options.focal);
-  check_section("overlap.depth", [&] { options.check(); });
-  return options;
+OverlapOptions default_overlap_options(DatasetFormat format) {
+  return format == DatasetFormat::kCambridge ? OverlapOptions::outdoor()
+                                             : OverlapOptions::indoor();
+}
+
+OverlapOptions read_overlap_options(Config& config, DatasetFormat format) {
+  PairMiningOptions mining;
+  mining.overlap = default_overlap_options(format);
+  read_overlap_section(config, "overlap", &mining);
+  return mining.overlap;
 }
 
 PairMiningOptions read_pair_mining_options(Config& config, DatasetFormat format) {
   PairMiningOptions options;
-  options.overlap = read_overlap_options(config, format);
-  std::string method = to_string(options.method);
-  config.read("overlap.method", &method);
-  options.method = parse_overlap_method(method);
-  if (options.method == OverlapMethod::kDepth) options.depth = read_depth_overlap_options(config);
+  options.overlap = default_overlap_options(format);
+  read_overlap_section(config, "overlap", &options);
   config.read("pairs.min_score", &options.min_score);
   config.read("pairs.max_score", &options.max_score);
   config.read("threads", &options.threads);

@@ -14,22 +14,27 @@
 
 namespace rpr {
 
-// dataset.format, root, name, train_file, test_file, image_root, max_abs_translation,
-// rotation_tolerance, camera.{fx, fy, cx, cy, width, height}.
-DatasetOptions read_dataset_options(Config& config);
+// <section>.{format, root, name, train_file, test_file, image_root, max_abs_translation,
+// rotation_tolerance, scale_intrinsics, camera.{fx, fy, cx, cy, width, height}}; section
+// "dataset", or "datasets.<i>" for an element of a datasets list.
+DatasetOptions read_dataset_options(Config& config, const std::string& section = "dataset");
 
 // The top-level `threads` key (0: all cores), `fallback` when absent; negative is a ConfigError.
 int read_threads(Config& config, int fallback);
 
-// overlap.{near, far, grid_u, grid_v, grid_depth, max_rotation_deg, symmetric}; defaults are
 // OverlapOptions::outdoor() for Cambridge, OverlapOptions::indoor() otherwise.
+OverlapOptions default_overlap_options(DatasetFormat format);
+
+// <section>.{method (frustum | depth), near, far, grid_u, grid_v, grid_depth, max_rotation_deg,
+// symmetric} and, for the depth scorer, <section>.depth.{downsample, stride, abs_tolerance,
+// rel_tolerance, focal}, each over the value already in *mining (its default). Section
+// "overlap", or "datasets.<i>.overlap" over the top-level values.
+void read_overlap_section(Config& config, const std::string& section, PairMiningOptions* mining);
+
+// The overlap section over the format's defaults (default_overlap_options).
 OverlapOptions read_overlap_options(Config& config, DatasetFormat format);
 
-// overlap.depth.{downsample, stride, abs_tolerance, rel_tolerance, focal}.
-DepthOverlapOptions read_depth_overlap_options(Config& config);
-
-// pairs.{min_score, max_score} plus the overlap section (overlap.method frustum | depth, and
-// overlap.depth.* for depth) and the top-level threads key.
+// pairs.{min_score, max_score}, the overlap section and the top-level threads key.
 PairMiningOptions read_pair_mining_options(Config& config, DatasetFormat format);
 
 // <section>.{width, height, resize_mode, resize, resize_width, resize_height, crop, scale_min,

@@ -37,7 +37,7 @@ int run_reloc(const RelocFlags& flags) {
   setup_logging(flags.common);
   Config config = Config::load(flags.common.config_path, flags.common.overrides);
   const bool config_has_model = config.has("model");
-  const TrainConfig setup = read_train_config(config);
+  const TrainConfig setup = read_train_config(config, true);
   RelocRunOptions options = read_reloc_run_options(config, setup.dataset.format);
   if (flags.k > 0) options.reloc.retrieval.k = flags.k;
   if (!flags.fusion.empty()) options.reloc.fusion.method = parse_fusion_method(flags.fusion);

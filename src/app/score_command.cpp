@@ -222,7 +222,7 @@ int score_absolute_file(const ScoreFlags& flags, const TrainConfig& setup,
 int run_score(const ScoreFlags& flags) {
   setup_logging(flags.common);
   Config config = Config::load(flags.common.config_path, flags.common.overrides);
-  const TrainConfig setup = read_train_config(config);
+  const TrainConfig setup = read_train_config(config, true);
   EvalRunOptions options = read_eval_run_options(config);
   if (!flags.naive.empty()) options.naive = flags.naive;
   if (flags.no_plots) options.plots = false;

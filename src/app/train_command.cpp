@@ -129,37 +129,55 @@ int run_train(const TrainFlags& flags) {
   const bool writer = distributed.rank == 0;
   if (!writer) spdlog::set_level(spdlog::level::warn);
 
-  const SplitFrames frames = read_split(setup.dataset, "train");
-  log_warnings(frames);
-  PairSet pairs;
+  // Each scene's pairs, mined and divided within the scene (several scenes: issue 10).
+  const bool several = setup.scenes.size() > 1;
+  std::vector<ScenePairs> scenes;
   std::string pair_source;
-  if (!setup.pairs_file.empty()) {
-    pairs = read_pair_set(setup.pairs_file);
-    pair_source = setup.pairs_file;
-    spdlog::info("{} pairs read from {}", pairs.pairs.size(), pair_source);
-  } else {
-    PairMiningStats stats;
-    Progress progress("mining training pairs", frames.frames.size(), !flags.common.quiet && writer);
-    std::vector<PairRecord> records =
-        mine_pairs(frames.frames, frames.frames, true, setup.mining, &stats,
-                   [&](uint64_t rows) { progress.add(rows); });
-    progress.finish();
-    pairs = make_pair_set(setup.dataset, frames, frames, setup.mining, std::move(records), stats);
-    pair_source = join_path(run_dir, "pairs_train_train.npy");
-    spdlog::info("{} train x train pairs with overlap in [{}, {}] mined in {:.1f} s",
-                 pairs.pairs.size(), setup.mining.min_score, setup.mining.max_score, stats.seconds);
-    if (pairs.pairs.empty()) {
-      throw InputError(str_cat("no pair of the train split of '", setup.dataset.scene_name(),
-                               "' has overlap in [", setup.mining.min_score, ", ",
-                               setup.mining.max_score, "]: lower train.min_overlap"));
+  for (const SceneSetup& scene : setup.scenes) {
+    const SplitFrames frames = read_split(scene.dataset, "train");
+    log_warnings(frames);
+    PairSet pairs;
+    std::string source;
+    if (!setup.pairs_file.empty()) {
+      pairs = read_pair_set(setup.pairs_file);
+      source = setup.pairs_file;
+      spdlog::info("{} pairs read from {}", pairs.pairs.size(), source);
+    } else {
+      PairMiningStats stats;
+      Progress progress(several ? "mining training pairs of " + scene.dataset.scene_name()
+                                : std::string("mining training pairs"),
+                        frames.frames.size(), !flags.common.quiet && writer);
+      std::vector<PairRecord> records =
+          mine_pairs(frames.frames, frames.frames, true, scene.mining, &stats,
+                     [&](uint64_t rows) { progress.add(rows); });
+      progress.finish();
+      pairs =
+          make_pair_set(scene.dataset, frames, frames, scene.mining, std::move(records), stats);
+      source = join_path(run_dir, several ? "pairs_train_train_" + scene.dataset.scene_name() +
+                                                ".npy"
+                                          : std::string("pairs_train_train.npy"));
+      spdlog::info("{}{} train x train pairs with overlap in [{}, {}] mined in {:.1f} s",
+                   several ? scene.dataset.scene_name() + ": " : std::string(),
+                   pairs.pairs.size(), scene.mining.min_score, scene.mining.max_score,
+                   stats.seconds);
+      if (pairs.pairs.empty()) {
+        throw InputError(str_cat("no pair of the train split of '", scene.dataset.scene_name(),
+                                 "' has overlap in [", scene.mining.min_score, ", ",
+                                 scene.mining.max_score, "]: lower train.min_overlap"));
+      }
     }
   }
-  const TrainValidationPairs split = split_train_validation(
-      pairs, frames.frames, setup.selection, setup.validation, setup.train.seed, pair_source);
-  if (writer && setup.pairs_file.empty()) {
-    ensure_directory(run_dir);
-    write_pair_set(pair_source, pairs);
-  }
+    TrainValidationPairs split = split_train_validation(
+        pairs, frames.frames, setup.selection, setup.validation, setup.train.seed, source);
+    if (writer && setup.pairs_file.empty()) {
+      ensure_directory(run_dir);
+      write_pair_set(source, pairs);
+    }
+    pair_source += (pair_source.empty() ? "" : ", ") + source;
+    scenes.push_back({scene.dataset.scene_name(), frames.frames, std::move(split)});
+  const CombinedScenes combined =
+      combine_scenes(scenes, setup.selection.scene_weighting, setup.train.seed);
+  const TrainValidationPairs& split = combined.split;
   std::string held;
   for (const std::string& s : split.held_out) held += (held.empty() ? "" : ", ") + s;
   spdlog::info("{} training pairs, {} validation pairs ({}{}){}", split.train.pairs.size(),
@@ -170,8 +188,24 @@ int run_train(const TrainFlags& flags) {
                                       "train.max_pairs)")
                             : std::string());
 
-  TrainJob job =
-      make_train_job(setup, split, frames.frames, run_dir, config.resolved_yaml(), pair_source);
+  if (several) {
+    for (const SceneRange& r : combined.scenes) {
+      spdlog::info("  scene {}: {} frames, {} training pairs, {} validation pairs", r.name,
+                   r.frame_end - r.frame_begin, r.train_end - r.train_begin,
+                   r.validation_end - r.validation_begin);
+    }
+    if (setup.selection.scene_weighting == SceneWeighting::kBalanced) {
+      spdlog::info("  balanced: {} repeated pairs make every scene {} samples per pass",
+                   split.train.pairs.size() - combined.own_train_pairs,
+                   split.train.pairs.size() / combined.scenes.size());
+    }
+  }
+  TrainJob job = make_train_job(setup, split, combined.frames, run_dir, config.resolved_yaml(),
+                                pair_source);
+  if (several) {
+    job.scenes = combined.scenes;
+    job.own_train_pairs = combined.own_train_pairs;
+  }
   job.distributed = distributed;
   spdlog::info(
       "training ResNet-{} (width {}, {} stem) at {}x{} on {} thread(s){}, batch {} x {} "

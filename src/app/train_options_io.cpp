@@ -103,14 +103,54 @@ PairSelectionOptions read_pair_selection_options(Config& config) {
   config.read("train.min_overlap", &options.min_overlap);
   config.read("train.max_overlap", &options.max_overlap);
   config.read("train.max_pairs", &options.max_pairs);
-  check_section("train", [&] { options.check(); });
+  std::string weighting = to_string(options.scene_weighting);
+  config.read("train.scene_weighting", &weighting);
+  check_section("train", [&] {
+    options.scene_weighting = parse_scene_weighting(weighting);
+    options.check();
+  });
   return options;
 }
 
-TrainConfig read_train_config(Config& config) {
-  const DatasetOptions dataset = read_dataset_options(config);
+TrainConfig read_train_config(Config& config, bool dataset_overrides_list) {
+  const size_t listed = config.list_size("datasets");
+  const bool single = listed == 0 || (dataset_overrides_list && config.has("dataset"));
+  if (!single && config.has("dataset")) {
+    throw ConfigError(
+        "dataset and datasets are both set: give one scene under dataset or several under "
+        "datasets");
+  }
+  const std::string first = single ? "dataset" : "datasets.0";
+  const DatasetOptions dataset = read_dataset_options(config, first);
   TrainConfig out = read_train_settings(config, dataset.format);
   out.dataset = dataset;
+  if (single) {
+    out.scenes.push_back({dataset, out.mining});
+    return out;
+  }
+  if (!out.pairs_file.empty()) {
+    throw ConfigError("train.pairs: a pair file holds one scene's pairs; with datasets each "
+                      "scene's pairs are mined (remove train.pairs)");
+  }
+  for (size_t i = 0; i < listed; ++i) {
+    const std::string section = str_cat("datasets.", i);
+    SceneSetup scene;
+    scene.dataset = i == 0 ? dataset : read_dataset_options(config, section);
+    // The top-level overlap section over the scene format's defaults, then the scene's own.
+    scene.mining = out.mining;
+    scene.mining.overlap = default_overlap_options(scene.dataset.format);
+    read_overlap_section(config, "overlap", &scene.mining);
+    read_overlap_section(config, section + ".overlap", &scene.mining);
+    for (size_t j = 0; j < i; ++j) {
+      if (out.scenes[j].dataset.scene_name() == scene.dataset.scene_name()) {
+        throw ConfigError(str_cat("datasets.", i, ": scene name '", scene.dataset.scene_name(),
+                                  "' is also datasets.", j,
+                                  "'s (set datasets.<i>.name to tell them apart)"));
+      }
+    }
+    out.scenes.push_back(scene);
+  }
+  out.mining = out.scenes.front().mining;
   return out;
 }
 

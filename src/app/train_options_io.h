@@ -33,12 +33,20 @@ TrainOptions read_train_options(Config& config);
 // validation.{mode, sequences, holdout, fraction, max_pairs, every_epochs}.
 ValidationOptions read_validation_options(Config& config);
 
-// train.{min_overlap, max_overlap, max_pairs}.
+// train.{min_overlap, max_overlap, max_pairs, scene_weighting}.
 PairSelectionOptions read_pair_selection_options(Config& config);
+
+// One scene of a run: its dataset and how its pairs are mined.
+struct SceneSetup {
+  DatasetOptions dataset;
+  PairMiningOptions mining;
+};
 
 // Everything `rpr train` reads.
 struct TrainConfig {
-  DatasetOptions dataset;
+  std::vector<SceneSetup> scenes;  // the dataset section, or each element of datasets (its
+                                   // overlap section over the top-level one); at least one
+  DatasetOptions dataset;          // the first scene's (what eval, reloc and score evaluate)
   PairMiningOptions mining;            // overlap.*; its score range follows train.min/max_overlap
                                        // unless pairs.min_score / pairs.max_score are set
   std::string pairs_file;              // train.pairs: a pair file of the train split to use
@@ -54,7 +62,11 @@ struct TrainConfig {
   TrainOptions train;                       // train.*, seed, threads
   double distributed_timeout_s = 300.0;     // distributed.timeout_s: collective timeout, > 0
 };
-TrainConfig read_train_config(Config& config);
+// With several scenes (datasets), scenes holds each and dataset / mining the first's; both
+// dataset and datasets set is a ConfigError, unless dataset_overrides_list (rpr eval, reloc,
+// score: a run trained on a list is evaluated on the scene given by dataset.*, the list is
+// then not read).
+TrainConfig read_train_config(Config& config, bool dataset_overrides_list = false);
 // Everything read_train_config reads except the dataset section (left at its defaults with
 // `format`, which picks the overlap defaults): for commands whose scenes come from elsewhere.
 TrainConfig read_train_settings(Config& config, DatasetFormat format);

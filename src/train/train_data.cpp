@@ -15,6 +15,7 @@ namespace {
 // Stream identifiers for mix_seed, so the subsets do not correlate with the loader's order.
 constexpr uint64_t kFractionStream = 0x7661'6c69'6461'7465ULL;
 constexpr uint64_t kSubsampleStream = 0x7375'6273'616d'706cULL;
+constexpr uint64_t kBalanceStream = 0x6261'6c61'6e63'6521ULL;
 
 PairSet with_pairs(const PairSet& like, std::vector<PairRecord> pairs) {
   PairSet set;
@@ -152,6 +153,80 @@ TrainValidationPairs split_train_validation(const PairSet& pairs, const std::vec
     out.validation =
         subsample_pairs(out.validation, static_cast<size_t>(validation.max_pairs), seed + 1);
   }
+  return out;
+}
+
+CombinedScenes combine_scenes(const std::vector<ScenePairs>& scenes, SceneWeighting weighting,
+                              uint64_t seed) {
+  if (scenes.empty()) throw InputError("combine_scenes: no scene");
+  CombinedScenes out;
+  std::set<std::string> names;
+  size_t largest = 0;
+  for (const ScenePairs& scene : scenes) {
+    if (!names.insert(scene.name).second) {
+      throw InputError(str_cat("two scenes are named '", scene.name,
+                               "' (scene names must differ: set dataset.name)"));
+    }
+    largest = std::max(largest, scene.split.train.pairs.size());
+  }
+  PairSetInfo& info = out.split.train.info;
+  info = scenes.front().split.train.info;
+  info.scene.clear();
+  info.anchor_names.clear();
+  info.query_names.clear();
+  std::vector<PairRecord>& train = out.split.train.pairs;
+  std::vector<PairRecord>& validation = out.split.validation.pairs;
+  for (const ScenePairs& scene : scenes) {
+    SceneRange range;
+    range.name = scene.name;
+    range.frame_begin = out.frames.size();
+    const uint32_t offset = static_cast<uint32_t>(range.frame_begin);
+    out.frames.insert(out.frames.end(), scene.frames.begin(), scene.frames.end());
+    range.frame_end = out.frames.size();
+    const PairSetInfo& own = scene.split.train.info;
+    info.scene += (info.scene.empty() ? "" : "+") + scene.name;
+    info.anchor_names.insert(info.anchor_names.end(), own.anchor_names.begin(),
+                             own.anchor_names.end());
+    info.query_names.insert(info.query_names.end(), own.query_names.begin(),
+                            own.query_names.end());
+    auto shifted = [offset](PairRecord record) {
+      record.anchor += offset;
+      record.query += offset;
+      return record;
+    };
+    range.train_begin = train.size();
+    for (const PairRecord& r : scene.split.train.pairs) train.push_back(shifted(r));
+    range.train_end = train.size();
+    range.validation_begin = validation.size();
+    for (const PairRecord& r : scene.split.validation.pairs) validation.push_back(shifted(r));
+    range.validation_end = validation.size();
+    out.split.held_out.insert(out.split.held_out.end(), scene.split.held_out.begin(),
+                              scene.split.held_out.end());
+    out.split.outside_overlap += scene.split.outside_overlap;
+    out.split.dropped += scene.split.dropped;
+    out.split.capped += scene.split.capped;
+    out.scenes.push_back(range);
+  }
+  out.own_train_pairs = train.size();
+  if (weighting == SceneWeighting::kBalanced) {
+    for (size_t s = 0; s < out.scenes.size(); ++s) {
+      const SceneRange& range = out.scenes[s];
+      const size_t count = range.train_end - range.train_begin;
+      if (count == 0) continue;
+      // Whole seeded permutations of the scene's pairs until it has `largest` samples.
+      std::vector<size_t> order(count);
+      Rng rng(mix_seed(seed, kBalanceStream, s, count));
+      for (size_t added = count; added < largest;) {
+        std::iota(order.begin(), order.end(), range.train_begin);
+        for (size_t i = count - 1; i > 0; --i) std::swap(order[i], order[rng.below(i + 1)]);
+        for (size_t i = 0; i < count && added < largest; ++i, ++added) {
+          const PairRecord repeat = train[order[i]];  // (push_back may reallocate)
+          train.push_back(repeat);
+        }
+      }
+    }
+  }
+  out.split.validation.info = info;
   return out;
 }
 

@@ -45,4 +45,37 @@ PairSet subsample_pairs(const PairSet& pairs, size_t max_pairs, uint64_t seed);
 // The labels anchor_from_query of the set's pairs.
 std::vector<Rigid3> pair_labels(const PairSet& pairs);
 
+// Several scenes in one run (issue 10). Each scene's pairs are mined and divided within the
+// scene; combine_scenes concatenates the scenes' frames and offsets their pair indices, so a
+// pair never joins frames of two scenes.
+struct ScenePairs {
+  std::string name;           // the scene's name (unique in a run)
+  std::vector<Frame> frames;  // its train-split frames
+  TrainValidationPairs split;  // its pairs, divided within the scene
+};
+
+// Where a scene's pairs sit in the combined sets: training pairs [train_begin, train_end) (its
+// own pairs, once; balanced repeats come after every scene's own pairs), validation pairs
+// [validation_begin, validation_end), frames [frame_begin, frame_end).
+struct SceneRange {
+  std::string name;
+  size_t frame_begin = 0, frame_end = 0;
+  size_t train_begin = 0, train_end = 0;
+  size_t validation_begin = 0, validation_end = 0;
+};
+
+struct CombinedScenes {
+  std::vector<Frame> frames;    // every scene's frames, scene by scene
+  TrainValidationPairs split;   // the combined training and validation pairs over `frames`
+  std::vector<SceneRange> scenes;
+  size_t own_train_pairs = 0;   // training pairs before the balanced repeats
+};
+
+// Concatenates the scenes (at least one). With SceneWeighting::kBalanced each scene's training
+// pairs are repeated in a seeded order (from `seed`) up to the largest scene's count and the
+// repeats appended, so every scene has as many training samples; validation pairs are never
+// repeated. Throws InputError when two scenes have the same name.
+CombinedScenes combine_scenes(const std::vector<ScenePairs>& scenes, SceneWeighting weighting,
+                              uint64_t seed);
+
 }  // namespace rpr

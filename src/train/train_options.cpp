@@ -100,6 +100,17 @@ void ValidationOptions::check() const {
   }
 }
 
+SceneWeighting parse_scene_weighting(const std::string& text) {
+  if (text == "proportional") return SceneWeighting::kProportional;
+  if (text == "balanced") return SceneWeighting::kBalanced;
+  throw ConfigError(
+      str_cat("scene_weighting must be 'proportional' or 'balanced' (got '", text, "')"));
+}
+
+std::string to_string(SceneWeighting weighting) {
+  return weighting == SceneWeighting::kBalanced ? "balanced" : "proportional";
+}
+
 void PairSelectionOptions::check() const {
   if (!(min_overlap >= 0 && min_overlap <= 1)) {
     throw ConfigError(str_cat("min_overlap must be in [0, 1] (got ", min_overlap, ")"));

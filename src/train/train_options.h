@@ -41,7 +41,9 @@ struct TrainOptions {
                                     // not depend on the batch, e.g. for small batches or the
                                     // distributed-equivalence test
   bool channels_last = true;        // convolution weights and image batches in NHWC memory order,
-                                    // oneDNN's faster layout on CPU (10-20% here); the same maths
+                                    // oneDNN's faster layout on CPU (10-20% here); the same maths;
+                                    // only for backbone widths divisible by 8 (narrower ones hit
+                                    // a oneDNN out-of-bounds write on AVX2: trainer.cpp)
   bool init_from_naive = true;      // start the decoder's heads at the naive model's prediction
                                     // (the mean training label), so training starts at MASE ~1
   int checkpoint_every_steps = 0;   // also write last.pt every N steps; 0: only per epoch
@@ -79,12 +81,23 @@ struct ValidationOptions {
   void check() const;  // throws ConfigError naming the field
 };
 
+// How batches draw scenes when a run trains on several (TrainConfig::scenes):
+//   proportional: every training pair once per pass, so scenes appear as often as they have pairs;
+//   balanced:     each scene's pairs are repeated (in a seeded order) up to the largest scene's
+//                 count, so every scene appears equally often.
+enum class SceneWeighting { kProportional, kBalanced };
+
+// "proportional" / "balanced"; throws ConfigError naming the accepted values.
+SceneWeighting parse_scene_weighting(const std::string& text);
+std::string to_string(SceneWeighting weighting);
+
 // Which mined pairs train: the overlap range, and an optional cap.
 struct PairSelectionOptions {
   double min_overlap = 0.3;  // training (and validation) pairs have overlap >= this, in [0, 1]
   double max_overlap = 1.0;  // and <= this, in [min_overlap, 1]
   int max_pairs = 0;         // keep a fixed random subset of at most this many training
-                             // pairs; 0: all
+                             // pairs (per scene); 0: all
+  SceneWeighting scene_weighting = SceneWeighting::kProportional;  // several scenes
 
   void check() const;  // throws ConfigError naming the field
 };

@@ -26,6 +26,7 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int64_t kTrainerFormat = 1;
 constexpr const char* kStepHeader = "step,epoch,loss,loss_t,loss_q,alpha,beta,lr,pairs_per_s";
+constexpr const char* kSceneHeader = "epoch,step,scene,pairs,median_t,median_r,mase_t,mase_r";
 constexpr const char* kEpochHeader =
     "epoch,step,loss,loss_t,loss_q,alpha,beta,lr,val_pairs,val_median_t_m,val_median_r_deg,"
     "val_mase_t,val_mase_r,val_mase_t_l2,val_mase_r_l2,seconds";
@@ -38,6 +39,17 @@ std::string fmt(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.6g", value);
   return buffer;
+}
+
+NaivePrediction prediction_of(const NaiveModelImpl& naive) {
+  const torch::Tensor t = naive.translation();
+  const torch::Tensor q = naive.rotation();
+  NaivePrediction prediction;
+  prediction.translation =
+      Eigen::Vector3d(t[0].item<double>(), t[1].item<double>(), t[2].item<double>());
+  prediction.rotation = Eigen::Quaterniond(q[0].item<double>(), q[1].item<double>(),
+                                           q[2].item<double>(), q[3].item<double>());
+  return prediction;
 }
 
 // An append-only CSV log, flushed row by row; on resume the rows past the checkpoint's step are
@@ -137,6 +149,10 @@ class Trainer {
   std::string hash_;
   std::unique_ptr<CsvLog> step_log_;
   std::unique_ptr<CsvLog> epoch_log_;
+  std::unique_ptr<CsvLog> scene_log_;          // several scenes
+  bool channels_last_ = false;                 // train.channels_last where it is safe
+  std::vector<Model> scene_naive_;             // several scenes: each one's naive model
+  std::vector<NaivePrediction> scene_prediction_;
   // Log window.
   double window_loss_ = 0, window_loss_t_ = 0, window_loss_q_ = 0;
   int64_t window_steps_ = 0;
@@ -181,17 +197,25 @@ void Trainer::setup() {
   ModelOptions naive_options;
   naive_options.type = ModelType::kNaive;
   Model naive = build_model(naive_options);
-  naive.naive->fit(pair_labels(job_.train_pairs->pairs()));
-  naive_ = naive.naive;
-  {
-    const torch::Tensor t = naive_->translation();
-    const torch::Tensor q = naive_->rotation();
-    naive_prediction_.translation =
-        Eigen::Vector3d(t[0].item<double>(), t[1].item<double>(), t[2].item<double>());
-    naive_prediction_.rotation = Eigen::Quaterniond(q[0].item<double>(), q[1].item<double>(),
-                                                    q[2].item<double>(), q[3].item<double>());
+  std::vector<Rigid3> labels = pair_labels(job_.train_pairs->pairs());
+  if (!job_.scenes.empty() && job_.own_train_pairs > 0 && job_.own_train_pairs < labels.size()) {
+    labels.resize(job_.own_train_pairs);  // not the balanced repeats
   }
-  if (job_.train.channels_last) to_channels_last(*model_.siamese);
+  naive.naive->fit(labels);
+  naive_ = naive.naive;
+  naive_prediction_ = prediction_of(*naive_);
+  for (const SceneRange& scene : job_.scenes) {
+    Model own = build_model(naive_options);
+    own.naive->fit(std::vector<Rigid3>(labels.begin() + scene.train_begin,
+                                       labels.begin() + scene.train_end));
+    scene_naive_.push_back(own);
+    scene_prediction_.push_back(prediction_of(*own.naive));
+  }
+  // oneDNN's NHWC convolution kernels in libtorch 1.13 write out of bounds for convolutions with
+  // fewer output channels than one AVX2 vector (8 floats): seen as heap corruption with the
+  // light stem at width 4 on one thread (AMD EPYC, AVX2). Such narrow backbones stay NCHW.
+  channels_last_ = job_.train.channels_last && job_.model.siamese.backbone.width % 8 == 0;
+  if (channels_last_) to_channels_last(*model_.siamese);
   if (job_.train.init_from_naive) {
     torch::NoGradGuard no_grad;
     model_.siamese->decoder()->set_bias(naive_->translation(), naive_->rotation());
@@ -253,6 +277,13 @@ void Trainer::setup() {
     // Written once the checkpoint (on resume) was accepted, so a refused resume changes nothing.
     write_text_atomic(path(kRunConfigFile), job_.config_yaml);
     save_model(path(kNaiveCheckpointFile), naive);
+    for (size_t i = 0; i < job_.scenes.size(); ++i) {
+      save_model(path(scene_naive_file(job_.scenes[i].name).c_str()), scene_naive_[i]);
+    }
+    if (!job_.scenes.empty()) {
+      scene_log_ = std::make_unique<CsvLog>(path(kSceneLogFile), kSceneHeader);
+      scene_log_->open(control_.resume, state_.step, 1);
+    }
     step_log_ = std::make_unique<CsvLog>(path(kStepLogFile), kStepHeader);
     epoch_log_ = std::make_unique<CsvLog>(path(kEpochLogFile), kEpochHeader);
     step_log_->open(control_.resume, state_.step, 0);
@@ -393,7 +424,7 @@ void Trainer::step_once(const Batch& batch, bool want_stop, bool* stop) {
   // The loader's buffers outlive the step; from_blob does not copy.
   torch::Tensor pairs =
       torch::from_blob(const_cast<float*>(batch.images.data()), batch.image_shape, torch::kFloat32);
-  if (job_.train.channels_last) pairs = pairs_channels_last(pairs);
+  if (channels_last_) pairs = pairs_channels_last(pairs);
   const torch::Tensor labels =
       torch::from_blob(const_cast<float*>(batch.labels.data()), {b, kPoseValues}, torch::kFloat32);
   const torch::Tensor t_true = labels.slice(1, 0, 3);
@@ -498,7 +529,7 @@ ValidationResult Trainer::validate() {
     const int64_t b = static_cast<int64_t>(batch->size());
     torch::Tensor pairs =
         torch::from_blob(batch->images.data(), batch->image_shape, torch::kFloat32);
-    if (job_.train.channels_last) pairs = pairs_channels_last(pairs);
+    if (channels_last_) pairs = pairs_channels_last(pairs);
     const PosePrediction prediction = model_.siamese->forward(pairs);
     const torch::Tensor rows =
         torch::cat({prediction.translation, normalize_quaternion(prediction.rotation)}, 1);
@@ -525,6 +556,25 @@ ValidationResult Trainer::validate() {
   }
   const MetricReport report = compute_metrics(truth_poses, predicted_poses, naive_prediction_);
   ValidationResult result;
+  for (size_t s = 0; s < job_.scenes.size(); ++s) {
+    const SceneRange& scene = job_.scenes[s];
+    ValidationResult::Scene row;
+    row.name = scene.name;
+    row.pairs = scene.validation_end - scene.validation_begin;
+    if (row.pairs > 0) {
+      const auto from = static_cast<std::ptrdiff_t>(scene.validation_begin);
+      const auto to = static_cast<std::ptrdiff_t>(scene.validation_end);
+      const MetricReport own = compute_metrics(
+          std::vector<Rigid3>(truth_poses.begin() + from, truth_poses.begin() + to),
+          std::vector<Rigid3>(predicted_poses.begin() + from, predicted_poses.begin() + to),
+          scene_prediction_[s]);
+      row.median_t = own.median_t;
+      row.median_r = own.median_r;
+      row.mase_t = own.translation.mase_l1;
+      row.mase_r = own.rotation.mase_l1;
+    }
+    result.scenes.push_back(row);
+  }
   result.pairs = n;
   result.median_t = report.median_t;
   result.median_r = report.median_r;
@@ -577,6 +627,16 @@ void Trainer::end_epoch(TrainSummary* summary) {
                       fmt(v.mase_r), ",", fmt(v.mase_t_l2), ",", fmt(v.mase_r_l2))
             : std::string(",,,,,,"),
         ",", fmt(record.seconds)));
+    if (record.validated && scene_log_) {
+      for (const ValidationResult::Scene& row : v.scenes) {
+        scene_log_->append(str_cat(record.epoch, ",", record.step, ",", row.name, ",", row.pairs,
+                                   ",", fmt(row.median_t), ",", fmt(row.median_r), ",",
+                                   fmt(row.mase_t), ",", fmt(row.mase_r)));
+        spdlog::info("  scene {}: {} validation pairs, median {:.3f} m, {:.2f} deg, MASE t {:.3f}, "
+                     "MASE R {:.3f} (vs its own naive model)",
+                     row.name, row.pairs, row.median_t, row.median_r, row.mase_t, row.mase_r);
+      }
+    }
     if (record.validated) {
       spdlog::info(
           "epoch {}/{}: train loss {:.4f} (L_t {:.4f} m, L_q {:.4f}); validation on {} "
@@ -667,6 +727,8 @@ TrainSummary Trainer::run() {
 }
 
 }  // namespace
+
+std::string scene_naive_file(const std::string& scene) { return "naive_" + scene + ".pt"; }
 
 std::string config_hash(const std::string& config_yaml) {
   uint64_t h = 1469598103934665603ULL;

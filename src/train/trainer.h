@@ -46,6 +46,7 @@
 #include "model/loss.h"
 #include "model/model.h"
 #include "train/distributed.h"
+#include "train/train_data.h"
 #include "train/train_options.h"
 
 namespace rpr {
@@ -60,6 +61,12 @@ struct TrainJob {
   std::shared_ptr<const PairDataset> validation_pairs;  // validation samples (eval transform);
                                                         // null or empty: no validation
   int validation_every_epochs = 1;  // validate every N epochs and after the last
+  // Several scenes (combine_scenes): where each scene's pairs are. Empty: one scene. With
+  // scenes, the pooled naive model is fit on the first own_train_pairs training pairs (not the
+  // balanced repeats), each scene gets its own naive model (naive_<scene>.pt) and validation
+  // is reported per scene too (log_validation_scenes.csv, each against its scene's naive model).
+  std::vector<SceneRange> scenes;
+  size_t own_train_pairs = 0;
   std::string run_dir;              // the run directory (created)
   std::string config_yaml;          // the resolved configuration, written as config.yaml; its
                                     // hash is stored in checkpoints
@@ -93,6 +100,12 @@ struct ValidationResult {
   double mase_t_l2 = 0;
   double mase_r_l2 = 0;
   double score() const { return 0.5 * (mase_t + mase_r); }  // best.pt picks the lowest
+  struct Scene {
+    std::string name;
+    size_t pairs = 0;
+    double median_t = 0, median_r = 0, mase_t = 0, mase_r = 0;  // vs the scene's naive model
+  };
+  std::vector<Scene> scenes;  // several scenes: each one's validation pairs
 };
 
 struct EpochRecord {
@@ -142,6 +155,9 @@ double scheduled_lr(const TrainOptions& options, int64_t step, int epoch, int64_
 inline constexpr const char* kRunConfigFile = "config.yaml";
 inline constexpr const char* kStepLogFile = "log_steps.csv";
 inline constexpr const char* kEpochLogFile = "log_epochs.csv";
+inline constexpr const char* kSceneLogFile = "log_validation_scenes.csv";  // several scenes
+// "naive_<scene>.pt": a scene's own naive model in a run trained on several scenes.
+std::string scene_naive_file(const std::string& scene);
 inline constexpr const char* kNaiveCheckpointFile = "naive.pt";
 inline constexpr const char* kLastCheckpointFile = "checkpoints/last.pt";
 inline constexpr const char* kBestCheckpointFile = "checkpoints/best.pt";

@@ -50,6 +50,7 @@ TEST(ConfigKeys, EveryDeclaredKeyIsReadAndEveryReadKeyDeclared) {
   for (const ConfigKey& key : config_keys()) {
     const std::string name(key.key);
     if (name.size() > 2 && name.substr(name.size() - 2) == ".*") continue;  // per-scene keys
+    if (key.type == KeyType::kSections) continue;  // read element by element (list_size)
     if (!read.count(name)) unread.push_back(name);
   }
   EXPECT_TRUE(unread.empty()) << "declared but read by no reader: "

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <algorithm>
+#include <sstream>
+#include <fstream>
 #include <vector>
 
 #include "app/commands.h"
@@ -213,6 +216,131 @@ TEST_F(TrainCommandRun, APairFileFromAnotherDatasetOrSplitIsRefused) {
                       &err),
             1);
   EXPECT_NE(err.find("within one split"), std::string::npos) << err;
+}
+
+// ---- several scenes (issue 10) ---------------------------------------------------------------
+
+// tiny_config with the scenes under datasets (names a and b).
+std::string two_scene_config(const std::string& a, const std::string& b) {
+  std::string text = tiny_config(a);
+  const std::string single = "dataset:\n  format: 7scenes\n  root: " + a + "\n";
+  const size_t at = text.find(single);
+  text.replace(at, single.size(),
+               "datasets:\n  - {format: 7scenes, root: " + a + ", name: a}\n"
+               "  - {format: 7scenes, root: " + b + ", name: b, overlap: {far: 2.5}}\n");
+  return text;
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Every parameter and buffer equal.
+void expect_same_tensors(const std::string& a_path, const std::string& b_path) {
+  const auto a = test::checkpoint_tensors(a_path);
+  const auto b = test::checkpoint_tensors(b_path);
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].first, b[i].first);
+    EXPECT_TRUE(torch::equal(a[i].second, b[i].second)) << a[i].first << " differs";
+  }
+}
+
+TEST_F(TrainCommandRun, SeveralScenesPerSceneNaiveModelsValidationAndExactResume) {
+  const std::string a = test::tiny_scene_dir();
+  const std::string b = test::tiny_second_scene_dir();
+  const std::string config = dir_.file("two.yaml");
+  std::string text = two_scene_config(a, b);
+  text.replace(text.find("train:\n"), 7, "train:\n  scene_weighting: balanced\n");
+  test::write_file(config, text);
+  std::string err;
+  const std::string full = dir_.file("full");
+  ASSERT_EQ(run_train({"--config", config, "--out", full, "--set", "train.epochs=2"}, &err), 0)
+      << err;
+  for (const char* file : {"naive.pt", "naive_a.pt", "naive_b.pt", "pairs_train_train_a.npy",
+                           "pairs_train_train_b.npy", "log_validation_scenes.csv"}) {
+    EXPECT_TRUE(is_file(join_path(full, file))) << file;
+  }
+  // The per-scene overlap section reached scene b's mining, not a's.
+  EXPECT_EQ(read_pair_set(join_path(full, "pairs_train_train_b.npy")).info.overlap.frustum.far,
+            2.5);
+  EXPECT_EQ(read_pair_set(join_path(full, "pairs_train_train_a.npy")).info.overlap.frustum.far,
+            3.0);
+  // Validation per scene: one row per scene and validated epoch.
+  const std::string scenes = read_all(join_path(full, "log_validation_scenes.csv"));
+  EXPECT_EQ(scenes.rfind("epoch,step,scene,pairs,median_t,median_r,mase_t,mase_r\n", 0), 0u);
+  EXPECT_NE(scenes.find(",a,"), std::string::npos) << scenes;
+  EXPECT_NE(scenes.find(",b,"), std::string::npos) << scenes;
+  EXPECT_EQ(std::count(scenes.begin(), scenes.end(), '\n'), 1 + 2 * 2) << scenes;
+
+  // Each scene's naive model is the one a run on that scene alone fits.
+  for (const auto& [name, root] : {std::pair<std::string, std::string>{"a", a}, {"b", b}}) {
+    const std::string single = dir_.file("single_" + name);
+    std::string one = tiny_config(root);
+    if (name == "b") one += "overlap:\n  far: 2.5\n";
+    test::write_file(dir_.file(name + ".yaml"), one);
+    ASSERT_EQ(run_train({"--config", dir_.file(name + ".yaml"), "--out", single, "--stop-after",
+                         "1"},
+                        &err),
+              0)
+        << err;
+    expect_same_tensors(join_path(full, "naive_" + name + ".pt"), join_path(single, "naive.pt"));
+  }
+
+  // Interrupted after 4 of 6 steps and resumed: the same weights as the uninterrupted run.
+  const std::string twin = dir_.file("twin");
+  ASSERT_EQ(run_train({"--config", config, "--out", twin, "--set", "train.epochs=2",
+                       "--stop-after", "4"},
+                      &err),
+            0)
+      << err;
+  ASSERT_EQ(run_train({"--resume", twin}, &err), 0) << err;
+  expect_same_tensors(join_path(full, "checkpoints/last.pt"),
+                      join_path(twin, "checkpoints/last.pt"));
+  EXPECT_EQ(read_all(join_path(full, "log_validation_scenes.csv")),
+            read_all(join_path(twin, "log_validation_scenes.csv")));
+}
+
+TEST(TrainConfig, SeveralScenesBadInput) {
+  // An entry that fails to read names its index and key.
+  EXPECT_NE(config_error("datasets:\n  - {root: /x}\n  - {format: 7scenes}\n")
+                .find("datasets.1.root must be set"),
+            std::string::npos)
+      << config_error("datasets:\n  - {root: /x}\n  - {format: 7scenes}\n");
+  EXPECT_NE(config_error("datasets:\n  - {root: /x}\n  - {root: /y, rot: 1}\n")
+                .find("unknown config key 'datasets.1.rot' (did you mean 'datasets.1.root'?)"),
+            std::string::npos)
+      << config_error("datasets:\n  - {root: /x}\n  - {root: /y, rot: 1}\n");
+  EXPECT_NE(config_error("datasets:\n  - {root: /x, overlap: {far: -1}}\n").find("datasets.0.overlap"),
+            std::string::npos);
+  // Two scenes with the same name.
+  EXPECT_NE(config_error("datasets:\n  - {root: /a/room}\n  - {root: /b/room}\n")
+                .find("scene name 'room' is also datasets.0's"),
+            std::string::npos)
+      << config_error("datasets:\n  - {root: /a/room}\n  - {root: /b/room}\n");
+  EXPECT_NE(config_error("dataset: {root: /x}\ndatasets:\n  - {root: /y}\n").find("both set"),
+            std::string::npos);
+  EXPECT_NE(config_error("datasets: {root: /x}\n").find("expected a list"), std::string::npos)
+      << config_error("datasets: {root: /x}\n");
+  EXPECT_NE(config_error("datasets:\n  - {root: /x}\ntrain: {scene_weighting: equal}\n")
+                .find("train.scene_weighting must be"),
+            std::string::npos);
+  // A valid list: the first scene is the dataset; each keeps its own settings.
+  Config config = Config::from_text(
+      "datasets:\n  - {root: /x/one}\n  - {format: cambridge, root: /y/two}\n");
+  const TrainConfig setup = read_train_config(config);
+  ASSERT_EQ(setup.scenes.size(), 2u);
+  EXPECT_EQ(setup.dataset.root, "/x/one");
+  EXPECT_EQ(setup.scenes[1].dataset.format, DatasetFormat::kCambridge);
+  EXPECT_EQ(setup.scenes[1].mining.overlap.frustum.far, 50.0);  // Cambridge's defaults
+  EXPECT_EQ(setup.scenes[0].mining.overlap.frustum.far, 3.0);
+  EXPECT_NO_THROW(config.check_keys());
+  // eval-style reading: a given dataset wins over the list.
+  Config both = Config::from_text("dataset: {root: /z}\ndatasets:\n  - {root: /x}\n");
+  EXPECT_EQ(read_train_config(both, true).dataset.root, "/z");
 }
 
 }  // namespace

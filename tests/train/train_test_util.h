@@ -22,8 +22,9 @@
 namespace rpr::test {
 
 // 4 sequences x 12 frames at 64x48 (sequence 4 is the test split); written once into `dir`.
-inline void write_tiny_scene(const std::string& dir) {
+inline void write_tiny_scene(const std::string& dir, uint64_t seed = 1) {
   SynthOptions options;
+  options.seed = seed;
   options.width = 64;
   options.height = 48;
   options.sequences = 4;
@@ -38,6 +39,17 @@ inline void write_tiny_scene(const std::string& dir) {
   SynthOutputOptions output;
   output.out_dir = dir;
   write_synth_scene(options, output);
+}
+
+// A second tiny room (seed 2), for runs on several scenes (rendered on first use).
+inline const std::string& tiny_second_scene_dir() {
+  static TempDir dir;
+  static const std::string root = [] {
+    const std::string path = dir.file("scene2");
+    write_tiny_scene(path, 2);
+    return path;
+  }();
+  return root;
 }
 
 // The scene directory of this test process (rendered on first use).

@@ -2,6 +2,8 @@
 // architecture, the learning-rate schedule.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -221,6 +223,98 @@ TEST_F(TrainerTest, UnwritableRunDirectoryIsAClearError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("file/run"), std::string::npos) << e.what();
   }
+}
+
+// Two fake scenes' pair sets (no images): scene a has frames 0..3, scene b frames 0..5.
+std::vector<ScenePairs> fake_scenes(size_t a_pairs, size_t b_pairs) {
+  std::vector<ScenePairs> scenes(2);
+  const size_t frames[2] = {4, 6};
+  const size_t counts[2] = {a_pairs, b_pairs};
+  for (size_t s = 0; s < 2; ++s) {
+    ScenePairs& scene = scenes[s];
+    scene.name = s == 0 ? "a" : "b";
+    for (size_t f = 0; f < frames[s]; ++f) {
+      Frame frame;
+      frame.name = str_cat("seq-01/frame-", f);
+      scene.frames.push_back(frame);
+      scene.split.train.info.anchor_names.push_back(frame.name);
+    }
+    scene.split.train.info.query_names = scene.split.train.info.anchor_names;
+    scene.split.train.info.anchor_split = scene.split.train.info.query_split = "train";
+    for (size_t i = 0; i < counts[s]; ++i) {
+      PairRecord r;
+      r.anchor = static_cast<uint32_t>(i % frames[s]);
+      r.query = static_cast<uint32_t>((i + 1) % frames[s]);
+      r.score = 0.5f;
+      r.tx = static_cast<float>(s * 100 + i);  // identifies the pair
+      scene.split.train.pairs.push_back(r);
+    }
+    PairRecord v;
+    v.anchor = 0;
+    v.query = static_cast<uint32_t>(frames[s] - 1);
+    scene.split.validation.pairs = {v};
+    scene.split.validation.info = scene.split.train.info;
+  }
+  return scenes;
+}
+
+// The scene (0: a, 1: b) of a combined pair by its frame indices; -1 when it crosses.
+int scene_of(const PairRecord& r) {
+  const int anchor = r.anchor < 4 ? 0 : 1;
+  const int query = r.query < 4 ? 0 : 1;
+  return anchor == query ? anchor : -1;
+}
+
+TEST(CombineScenes, PairsNeverCrossScenesAndWeightingDrawsAsSpecified) {
+  const std::vector<ScenePairs> scenes = fake_scenes(3, 10);
+  const CombinedScenes proportional =
+      combine_scenes(scenes, SceneWeighting::kProportional, 5);
+  ASSERT_EQ(proportional.frames.size(), 10u);
+  ASSERT_EQ(proportional.split.train.pairs.size(), 13u);
+  EXPECT_EQ(proportional.own_train_pairs, 13u);
+  ASSERT_EQ(proportional.scenes.size(), 2u);
+  EXPECT_EQ(proportional.scenes[1].frame_begin, 4u);
+  EXPECT_EQ(proportional.scenes[1].train_begin, 3u);
+  EXPECT_EQ(proportional.split.train.info.anchor_names.size(), 10u);
+  size_t counts[2] = {0, 0};
+  for (const PairRecord& r : proportional.split.train.pairs) {
+    ASSERT_NE(scene_of(r), -1) << r.anchor << " " << r.query;
+    ++counts[scene_of(r)];
+    // Each pair is its scene's own pair, shifted by the scene's first frame.
+    EXPECT_EQ(static_cast<int>(r.tx) / 100, scene_of(r));
+  }
+  EXPECT_EQ(counts[0], 3u);  // proportional: each pair once
+  EXPECT_EQ(counts[1], 10u);
+  for (const PairRecord& r : proportional.split.validation.pairs) EXPECT_NE(scene_of(r), -1);
+  EXPECT_EQ(proportional.scenes[1].validation_begin, 1u);
+
+  // Balanced: scene a's 3 pairs repeated up to 10, each of them 3 or 4 times in all.
+  const CombinedScenes balanced = combine_scenes(scenes, SceneWeighting::kBalanced, 5);
+  EXPECT_EQ(balanced.own_train_pairs, 13u);
+  ASSERT_EQ(balanced.split.train.pairs.size(), 20u);
+  counts[0] = counts[1] = 0;
+  std::map<int, int> per_pair;
+  for (const PairRecord& r : balanced.split.train.pairs) {
+    ASSERT_NE(scene_of(r), -1);
+    ++counts[scene_of(r)];
+    if (scene_of(r) == 0) ++per_pair[static_cast<int>(r.tx)];
+  }
+  EXPECT_EQ(counts[0], 10u);
+  EXPECT_EQ(counts[1], 10u);
+  ASSERT_EQ(per_pair.size(), 3u);
+  for (const auto& [pair, n] : per_pair) EXPECT_TRUE(n == 3 || n == 4) << pair << ": " << n;
+  EXPECT_EQ(balanced.split.validation.pairs.size(), 2u);  // never repeated
+  // The same seed gives the same repeats.
+  const CombinedScenes again = combine_scenes(scenes, SceneWeighting::kBalanced, 5);
+  for (size_t i = 0; i < again.split.train.pairs.size(); ++i) {
+    EXPECT_EQ(again.split.train.pairs[i].tx, balanced.split.train.pairs[i].tx);
+  }
+
+  std::vector<ScenePairs> twins = fake_scenes(2, 2);
+  twins[1].name = "a";
+  EXPECT_THROW(combine_scenes(twins, SceneWeighting::kProportional, 5), InputError);
+  EXPECT_EQ(parse_scene_weighting("balanced"), SceneWeighting::kBalanced);
+  EXPECT_THROW(parse_scene_weighting("equal"), ConfigError);
 }
 
 TEST(Schedule, WarmupStepAndCosine) {
