@@ -34,6 +34,7 @@ int run_compare(CompareFlags flags) {
     spdlog::warn("--force: protocol field {} is {} in {} but {} in {}", d.field, d.reference_value,
                  d.reference_run, d.value, d.run);
   }
+  const OutputLock lock = lock_output_dir(flags.out_dir, "rpr compare");
   const ReportFiles files = write_compare_report(flags.out_dir, comparison, flags.options.plots);
   for (const std::string& warning : files.warnings) spdlog::warn("{}", warning);
   size_t flips = 0;

@@ -52,7 +52,7 @@ std::string plot_overlap_histogram(const std::vector<PairStats>& stats, const st
          << " using c:xtic(1)\n";
   const std::string gp = join_path(dir, stem + ".gp");
   write_text_atomic(gp, script.str());
-  run_gnuplot(gp);
+  run_gnuplot_atomic(gp, script.str(), png);
   return join_path(dir, png);
 }
 
@@ -88,7 +88,7 @@ std::string plot_score_scatter(const PairComparison& c, const std::string& dir,
             "'#808080' dt 2\n";
   const std::string gp = join_path(dir, stem + ".gp");
   write_text_atomic(gp, script.str());
-  run_gnuplot(gp);
+  run_gnuplot_atomic(gp, script.str(), png);
   return join_path(dir, png);
 }
 

@@ -1,5 +1,7 @@
 // Writing a synthetic scene to disk in the 7-Scenes or Cambridge layout. Frames are rendered and
 // written in parallel into "<out>.incomplete", which is renamed onto <out> once complete.
+#include <fcntl.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -149,10 +151,18 @@ void write_frame(const SynthScene& scene, const SynthSequence& sequence, int ind
   write_text(base + ".pose.txt", pose_text(sequence.frames[index].world_from_cam));
 }
 
-// Moves the finished staging directory onto out (replacing an old scene when allowed).
+// Moves the finished staging directory onto out (replacing an old scene when allowed). An old
+// scene is swapped with the new one in one step (renameat2 RENAME_EXCHANGE), so <out> holds a
+// complete scene at every moment, and the old one, now in the staging directory, is removed;
+// where the filesystem cannot exchange, it is moved aside first.
 void commit(const std::string& staging, const std::string& out) {
   std::error_code ec;
   std::string replaced;
+  if (fs::exists(out) && !is_empty_directory(out) &&
+      ::renameat2(AT_FDCWD, staging.c_str(), AT_FDCWD, out.c_str(), RENAME_EXCHANGE) == 0) {
+    fs::remove_all(staging, ec);
+    return;
+  }
   if (fs::exists(out)) {
     if (is_empty_directory(out)) {
       fs::remove(out, ec);
@@ -219,7 +229,10 @@ SynthSummary write_synth_scene(const SynthOptions& options, const SynthOutputOpt
   const std::string staging = out + ".incomplete";
   std::error_code ec;
   if (fs::exists(staging)) {
-    if (!fs::exists(join_path(staging, kIncompleteMarker))) {
+    // Left by an interrupted run: a partial scene (its marker) or, killed after the exchange
+    // in commit(), the replaced old scene (its synth.yaml).
+    if (!fs::exists(join_path(staging, kIncompleteMarker)) &&
+        !fs::exists(join_path(staging, kMarkerName))) {
       throw InputError(str_cat(
           staging, ": exists and was not left by rpr synth; remove it or choose another --out"));
     }

@@ -306,7 +306,8 @@ void ReportWriter::write_plot_data(const std::string& name, const std::string& t
 std::string ReportWriter::figure(const std::string& stem, const std::string& script) {
   write_plot_data(stem + ".gp", script);
   try {
-    run_gnuplot(join_path(plots_dir(), stem + ".gp"));
+    // The figure appears complete or not at all (a killed run leaves no partial PNG).
+    run_gnuplot_atomic(join_path(plots_dir(), stem + ".gp"), script, stem + ".png");
   } catch (const InputError& e) {
     warn(str_cat("figure ", stem, ".png not drawn: ", e.what()));
     return "";

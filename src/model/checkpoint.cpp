@@ -118,16 +118,19 @@ torch::serialize::InputArchive open_archive(const std::string& path) {
 }
 
 void save_archive(torch::serialize::OutputArchive& archive, const std::string& path) {
-  AtomicFile file(path);
+  // Serialised in memory first, then written atomically: libtorch's zip writer throws from its
+  // destructor (std::terminate, exit 134) when its stream fails part-way, as on a full disk.
+  std::string bytes;
   try {
-    archive.save_to(file.stream());
+    archive.save_to([&bytes](const void* data, size_t size) -> size_t {
+      bytes.append(static_cast<const char*>(data), size);
+      return size;
+    });
   } catch (const c10::Error& e) {
-    const std::string reason = file.write_error();  // the system's, when a write failed
-    throw InputError(str_cat(path, ": cannot write the archive (",
-                             reason.empty() ? e.what_without_backtrace() : reason.c_str(),
-                             "); the previous file, if any, is unchanged"));
+    throw InputError(
+        str_cat(path, ": cannot serialise the archive (", e.what_without_backtrace(), ")"));
   }
-  file.commit();
+  write_bytes_atomic(path, bytes.data(), bytes.size());
 }
 
 }  // namespace rpr

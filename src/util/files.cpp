@@ -155,11 +155,24 @@ bool is_file(const std::string& path) {
   return fs::is_regular_file(path, ec);
 }
 
+std::string temp_path_beside(const std::string& path) {
+  static std::atomic<int> counter{0};
+  return str_cat(path, ".tmp.", ::getpid(), ".", counter++);
+}
+
+void commit_file(const std::string& tmp, const std::string& path) {
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    ::unlink(tmp.c_str());
+    throw InputError(
+        str_cat(path, ": cannot move the written file into place (", std::strerror(error), ")"));
+  }
+}
+
 AtomicFile::AtomicFile(std::string path, bool /*binary*/)
     : path_(std::move(path)), buffer_(std::make_unique<Buffer>()), out_(buffer_.get()) {
-  static std::atomic<int> counter{0};
   read_budget_from_env();
-  tmp_path_ = str_cat(path_, ".tmp.", ::getpid(), ".", counter++);
+  tmp_path_ = temp_path_beside(path_);
   if (!buffer_->open(tmp_path_)) {
     throw InputError(
         str_cat(path_, ": cannot open for writing (", std::strerror(buffer_->error()), ")"));
@@ -173,10 +186,6 @@ AtomicFile::~AtomicFile() {
   }
 }
 
-std::string AtomicFile::write_error() const {
-  return buffer_->error() != 0 ? std::strerror(buffer_->error()) : "";
-}
-
 void AtomicFile::commit() {
   committed_ = true;  // from here on the temporary file is removed or renamed by commit()
   out_.flush();
@@ -187,12 +196,7 @@ void AtomicFile::commit() {
                              closed ? "stream error" : std::strerror(buffer_->error()),
                              "); the previous file, if any, is unchanged"));
   }
-  if (::rename(tmp_path_.c_str(), path_.c_str()) != 0) {
-    const int error = errno;
-    ::unlink(tmp_path_.c_str());
-    throw InputError(
-        str_cat(path_, ": cannot move the written file into place (", std::strerror(error), ")"));
-  }
+  commit_file(tmp_path_, path_);
 }
 
 void write_text_atomic(const std::string& path, const std::string& text) {

@@ -45,8 +45,6 @@ class AtomicFile {
   void commit();
   const std::string& path() const { return path_; }
   const std::string& temp_path() const { return tmp_path_; }
-  // The system's reason for the first failed write ("No space left on device"), or "".
-  std::string write_error() const;
 
  private:
   class Buffer;
@@ -62,6 +60,14 @@ void write_text_atomic(const std::string& path, const std::string& text);
 
 // Writes the bytes atomically.
 void write_bytes_atomic(const std::string& path, const void* data, size_t size);
+
+// A fresh temporary path beside `path` in AtomicFile's naming, for a file that another program
+// writes (a gnuplot figure): let it write there, then commit_file(tmp, path).
+std::string temp_path_beside(const std::string& path);
+
+// Renames `tmp` onto `path` (atomically replacing it); on failure removes tmp and throws
+// InputError naming path and the system's reason.
+void commit_file(const std::string& tmp, const std::string& path);
 
 // Removes, under `dir` (recursively), the temporary files "<name>.tmp.<pid>.<n>" of
 // AtomicFile writers whose process no longer runs; returns how many were removed. Files of live

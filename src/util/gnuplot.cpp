@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "util/error.h"
+#include "util/files.h"
 
 namespace rpr {
 
@@ -51,6 +52,38 @@ void run_gnuplot(const std::string& script_path) {
     throw InputError(str_cat(script_path, ": gnuplot failed (exit status ",
                              WIFEXITED(status) ? WEXITSTATUS(status) : status, "): ", output));
   }
+}
+
+void run_gnuplot_atomic(const std::string& script_path, const std::string& script,
+                        const std::string& png_name) {
+  const std::string dir = std::filesystem::path(script_path).parent_path().string();
+  const std::string png = dir.empty() ? png_name : join_path(dir, png_name);
+  std::string line = "set output '" + png_name + "'";
+  size_t at = script.find(line);
+  if (at == std::string::npos) {
+    line = "set output " + gnuplot_quote(png_name);
+    at = script.find(line);
+  }
+  if (at == std::string::npos) {
+    run_gnuplot(script_path);
+    return;
+  }
+  const std::string run_script_path = temp_path_beside(script_path);
+  const std::string tmp_png = temp_path_beside(png);
+  std::string run_script = script;
+  run_script.replace(
+      at, line.size(),
+      "set output " + gnuplot_quote(std::filesystem::path(tmp_png).filename().string()));
+  try {
+    write_text_atomic(run_script_path, run_script);
+    run_gnuplot(run_script_path);
+  } catch (...) {
+    std::remove(run_script_path.c_str());
+    std::remove(tmp_png.c_str());
+    throw;
+  }
+  std::remove(run_script_path.c_str());
+  commit_file(tmp_png, png);
 }
 
 std::string gnuplot_quote(const std::string& text) {
