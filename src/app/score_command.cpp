@@ -253,6 +253,7 @@ int run_score(const ScoreFlags& flags) {
       "{}: {} {} predictions ({})", file.source,
       resolved.relative.size() + resolved.absolute.size(), to_string(file.format),
       file.format == PoseFileFormat::kRelative ? to_string(convention) : "world-to-camera");
+  const OutputLock lock = lock_output_dir(flags.out_dir, "rpr score");
   ensure_directory(flags.out_dir);
   write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
   if (file.format == PoseFileFormat::kRelative) {
