@@ -53,6 +53,7 @@ int run_eval(const EvalFlags& flags) {
   log_split_warnings(train);
   const SplitFrames test = read_split(setup.dataset, "test");
   log_split_warnings(test);
+  const OutputLock lock = lock_output_dir(flags.out_dir, "rpr eval");
   ensure_directory(flags.out_dir);
   write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
 
@@ -125,8 +126,8 @@ int eval_main(int argc, char** argv) {
       "rpr eval");
   EvalFlags flags;
   add_common_flags(app, &flags.common);
-  app.add_option("--checkpoint", flags.checkpoint,
   app.footer(config_help_footer("eval"));
+  app.add_option("--checkpoint", flags.checkpoint,
                  "Model checkpoint (e.g. RUN/checkpoints/best.pt)")
       ->required();
   app.add_option("--naive", flags.naive,

@@ -64,6 +64,7 @@ int run_mine(const MineFlags& flags) {
   }
   config.check_keys();
 
+  const OutputLock lock = lock_output_dir(flags.out_dir, "rpr pairs");
   const SplitFrames anchors = read_split(dataset, anchor_split);
   log_warnings(anchors);
   const bool same_split = anchor_split == query_split;
@@ -153,6 +154,7 @@ int run_stats(const StatsFlags& flags) {
   const std::string diameter_md = diameter_markdown(stats);
   std::printf("Pairs per overlap bin\n\n%s\n%s", bins_md.c_str(), diameter_md.c_str());
   if (!flags.out_dir.empty()) {
+    const OutputLock lock = lock_output_dir(flags.out_dir, "rpr pairs stats");
     ensure_directory(flags.out_dir);
     write_text_atomic(join_path(flags.out_dir, "pair_bins.csv"), bins_csv(stats));
     write_text_atomic(join_path(flags.out_dir, "pair_bins.md"), bins_md);
@@ -189,6 +191,7 @@ int run_compare(const CompareFlags& flags) {
   const std::string markdown = comparison_markdown(comparison);
   std::printf("A = %s\nB = %s\n\n%s", flags.a.c_str(), flags.b.c_str(), markdown.c_str());
   if (!flags.out_dir.empty()) {
+    const OutputLock lock = lock_output_dir(flags.out_dir, "rpr pairs compare");
     ensure_directory(flags.out_dir);
     write_text_atomic(join_path(flags.out_dir, "comparison.md"), markdown);
     write_text_atomic(join_path(flags.out_dir, "comparison.json"), comparison_json(comparison));
@@ -247,10 +250,10 @@ int pairs_main(int argc, char** argv) {
       "rpr pairs");
   MineFlags mine;
   add_common_flags(app, &mine.common);
+  app.footer(config_help_footer("pairs"));
   app.add_option("-o,--out", mine.out_dir, "Output directory")->capture_default_str();
   app.add_option("--anchor-split", mine.anchor_split, "train or test (config pairs.anchor_split)");
   app.add_option("--query-split", mine.query_split, "train or test (config pairs.query_split)");
-  app.footer(config_help_footer("pairs"));
   app.add_option("-j,--threads", mine.threads, "Threads (0 = all cores; config threads)");
   app.add_flag("--csv", mine.csv, "Also write the pairs as CSV");
 

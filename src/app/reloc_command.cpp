@@ -61,6 +61,7 @@ int run_reloc(const RelocFlags& flags) {
   const std::vector<Frame> map = frames_with_images(train, options.skip_missing_images, &missing);
   const std::vector<Frame> queries =
       frames_with_images(test, options.skip_missing_images, &missing);
+  const OutputLock lock = lock_output_dir(flags.out_dir, "rpr reloc");
   ensure_directory(flags.out_dir);
   write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
 
@@ -115,8 +116,8 @@ int reloc_main(int argc, char** argv) {
       "rpr reloc");
   RelocFlags flags;
   add_common_flags(app, &flags.common);
-  app.add_option("--checkpoint", flags.checkpoint, "Model checkpoint")->required();
   app.footer(config_help_footer("reloc"));
+  app.add_option("--checkpoint", flags.checkpoint, "Model checkpoint")->required();
   app.add_option("--naive", flags.naive,
                  "Naive-model checkpoint for the baseline row, or 'none' (config eval.naive)");
   app.add_option("-k,--k", flags.k, "Anchors retrieved per query (config reloc.k)");

@@ -132,6 +132,7 @@ int run_synth(const SynthFlags& flags) {
   output.force = flags.force;
   output.preview_only = flags.preview;
   output.config_yaml = config.resolved_yaml();
+  const OutputLock lock = lock_output_beside(flags.out_dir, "rpr synth");
   if (flags.rooms_given) return run_corpus(flags, options);
   check_synth_output_dir(output);  // fail before any work
 
@@ -185,8 +186,8 @@ int synth_main(int argc, char** argv) {
       "rpr synth");
   SynthFlags flags;
   add_common_flags(app, &flags.common);
-  app.add_option("-o,--out", flags.out_dir, "Scene directory to create")->capture_default_str();
   app.footer(config_help_footer("synth"));
+  app.add_option("-o,--out", flags.out_dir, "Scene directory to create")->capture_default_str();
   app.add_flag("--force", flags.force,
                "Replace an existing scene written by rpr synth (with --rooms: rooms made with "
                "other settings)");

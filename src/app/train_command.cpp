@@ -127,6 +127,7 @@ int run_train(const TrainFlags& flags) {
 
   const DistributedOptions distributed = distributed_options_from_env(setup.distributed_timeout_s);
   const bool writer = distributed.rank == 0;
+  const OutputLock lock = writer ? lock_output_dir(run_dir, "rpr train") : OutputLock();
   if (!writer) spdlog::set_level(spdlog::level::warn);
 
   // Each scene's pairs, mined and divided within the scene (several scenes: issue 10).
@@ -166,7 +167,6 @@ int run_train(const TrainFlags& flags) {
                                  scene.mining.max_score, "]: lower train.min_overlap"));
       }
     }
-  }
     TrainValidationPairs split = split_train_validation(
         pairs, frames.frames, setup.selection, setup.validation, setup.train.seed, source);
     if (writer && setup.pairs_file.empty()) {
@@ -175,6 +175,7 @@ int run_train(const TrainFlags& flags) {
     }
     pair_source += (pair_source.empty() ? "" : ", ") + source;
     scenes.push_back({scene.dataset.scene_name(), frames.frames, std::move(split)});
+  }
   const CombinedScenes combined =
       combine_scenes(scenes, setup.selection.scene_weighting, setup.train.seed);
   const TrainValidationPairs& split = combined.split;
@@ -187,7 +188,6 @@ int run_train(const TrainFlags& flags) {
                                       " more training pairs left out by "
                                       "train.max_pairs)")
                             : std::string());
-
   if (several) {
     for (const SceneRange& r : combined.scenes) {
       spdlog::info("  scene {}: {} frames, {} training pairs, {} validation pairs", r.name,
@@ -200,6 +200,7 @@ int run_train(const TrainFlags& flags) {
                    split.train.pairs.size() / combined.scenes.size());
     }
   }
+
   TrainJob job = make_train_job(setup, split, combined.frames, run_dir, config.resolved_yaml(),
                                 pair_source);
   if (several) {
@@ -259,8 +260,8 @@ int train_main(int argc, char** argv) {
       "rpr train");
   TrainFlags flags;
   add_common_flags(app, &flags.common);
-  app.add_option("-o,--out", flags.out_dir, "Run directory to create");
   app.footer(config_help_footer("train"));
+  app.add_option("-o,--out", flags.out_dir, "Run directory to create");
   app.add_option("--resume", flags.resume_dir,
                  "Continue the run in this directory from checkpoints/last.pt (its config.yaml "
                  "unless --config is given)");
