@@ -219,7 +219,12 @@ const std::vector<ConfigKey> kKeys = {
     {"generalize.synthetic_scenes", kInt, "synthetic scenes to make (-1: 3 when no real scene)"},
     {"generalize.synth_seeds", kNums, "their seeds (default 1, 2, ...)"},
     {"generalize.scene_dir", kStr, "where synthetic scenes are written (default <out>/scenes)"},
-    {"generalize.train_scenes", kStrs, "scenes with a model: the rows (default the first)"},
+    {"generalize.mode", kStr,
+     "one_scene (a model per scene) | leave_one_out (per scene, trained on all the others) | "
+     "train_on_all_but (one model, trained on every scene not in held_out)"},
+    {"generalize.held_out", kStrs, "train_on_all_but: the scenes left out of training"},
+    {"generalize.train_scenes", kStrs,
+     "one_scene: scenes with a model, the rows (default the first)"},
     {"generalize.train", kBool, "train rows without a checkpoint"},
     {"generalize.threshold", kNum, "the overlap threshold of the scene x scene tables"},
     {"generalize.similarity_samples", kInt, "images per scene for the similarity matrix"},

@@ -14,8 +14,8 @@
 #include <sstream>
 
 #include "app/cli.h"
-#include "app/commands.h"
 #include "app/command_keys.h"
+#include "app/commands.h"
 #include "app/config.h"
 #include "app/eval_common.h"
 #include "app/options_io.h"
@@ -114,6 +114,38 @@ std::string train_scene_model(const TrainConfig& s, const Scene& scene, const st
   return summary.best_checkpoint.empty() ? summary.last_checkpoint : summary.best_checkpoint;
 }
 
+// A model trained on several scenes (leave_one_out, train_on_all_but): their training pairs
+// combined as rpr train combines a datasets list.
+std::string train_multi_scene_model(const TrainConfig& s, const std::vector<const Scene*>& trained,
+                                    const std::string& run_dir, const std::string& config_yaml,
+                                    bool progress) {
+  std::string names;
+  for (const Scene* scene : trained) names += (names.empty() ? "" : ", ") + scene->name;
+  const std::string last = join_path(run_dir, kLastCheckpointFile);
+  const std::string best = join_path(run_dir, kBestCheckpointFile);
+  if (is_file(last)) {
+    spdlog::info("reusing the model trained on {} in {} (delete it to train again)", names,
+                 run_dir);
+    return is_file(best) ? best : last;
+  }
+  std::vector<ScenePairs> pairs;
+  for (const Scene* scene : trained)
+    pairs.push_back({scene->name, scene->train.frames, scene->training});
+  const CombinedScenes combined = combine_scenes(pairs, s.selection.scene_weighting, s.train.seed);
+  TrainJob job = make_train_job(s, combined.split, combined.frames, run_dir,
+                                config_yaml + "# generalize: trained on " + names + "\n",
+                                "train x train pairs of " + names);
+  job.scenes = combined.scenes;
+  job.own_train_pairs = combined.own_train_pairs;
+  spdlog::info("training on {}: {} training pairs, {} validation pairs, {} epochs", names,
+               combined.split.train.pairs.size(), combined.split.validation.pairs.size(),
+               s.train.epochs);
+  TrainControl control;
+  control.progress = progress;
+  const TrainSummary summary = train(job, control);
+  return summary.best_checkpoint.empty() ? summary.last_checkpoint : summary.best_checkpoint;
+}
+
 // Everything rpr generalize reads before it starts: the options, the scenes and the rows.
 struct GeneralizePlan {
   GeneralizeOptions options;
@@ -124,7 +156,8 @@ struct GeneralizePlan {
   SynthOptions synth;
   std::string scene_dir;
   std::vector<std::string> names;  // every scene
-  std::vector<std::string> rows;   // the scenes a model is trained on (or given for)
+  std::vector<std::string> rows;   // the models: a scene's name (one_scene) or all_but_<...>
+  std::vector<std::vector<std::string>> row_scenes;  // the scenes each row's model trains on
   std::string config_yaml;
 };
 
@@ -177,22 +210,58 @@ GeneralizePlan read_plan(Config& config, const GeneralizeFlags& flags) {
     throw ConfigError(
         "generalize: two scenes have the same name (dataset.name / directory names must differ)");
   }
-  read_generalize_checkpoints(config, names, &options);
-  std::vector<std::string>& rows = plan.rows;
-  rows = options.train_scenes;
-  if (rows.empty()) {
-    for (const std::string& name : names) {
-      if (options.checkpoints.count(name)) rows.push_back(name);
-    }
-    if (rows.empty()) rows.push_back(names.front());
-  }
-  for (const std::string& row : rows) {
-    if (std::find(names.begin(), names.end(), row) == names.end()) {
-      std::string list;
-      for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  std::string scene_list;
+  for (const std::string& n : names) scene_list += (scene_list.empty() ? "" : ", ") + n;
+  const auto known = [&](const std::string& key, const std::string& name) {
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
       throw ConfigError(
-          str_cat("generalize.train_scenes: unknown scene '", row, "' (scenes: ", list, ")"));
+          str_cat("generalize.", key, ": unknown scene '", name, "' (scenes: ", scene_list, ")"));
     }
+  };
+  // The rows: a model per scene (one_scene), or models trained on several scenes.
+  std::vector<std::string>& rows = plan.rows;
+  std::vector<std::vector<std::string>>& row_scenes = plan.row_scenes;
+  const auto all_but = [&](const std::vector<std::string>& left_out) {
+    std::vector<std::string> kept;
+    std::string label = "all_but";
+    for (const std::string& n : names) {
+      if (std::find(left_out.begin(), left_out.end(), n) == left_out.end()) kept.push_back(n);
+    }
+    for (const std::string& n : left_out) label += "_" + n;
+    rows.push_back(label);
+    row_scenes.push_back(kept);
+  };
+  if (options.mode == "leave_one_out") {
+    if (names.size() < 2) {
+      throw ConfigError("generalize.mode leave_one_out needs at least 2 scenes (got " +
+                        std::to_string(names.size()) + ")");
+    }
+    for (const std::string& n : names) all_but({n});
+  } else if (options.mode == "train_on_all_but") {
+    for (const std::string& n : options.held_out) known("held_out", n);
+    if (std::set<std::string>(options.held_out.begin(), options.held_out.end()).size() >=
+        names.size()) {
+      throw ConfigError("generalize.held_out leaves no scene to train on (scenes: " + scene_list +
+                        ")");
+    }
+    all_but(options.held_out);
+  } else {
+    rows = options.train_scenes;
+    if (rows.empty()) {
+      for (const std::string& name : names) {
+        if (config.has("generalize.checkpoints." + name)) rows.push_back(name);
+      }
+      if (rows.empty()) rows.push_back(names.front());
+    }
+    for (const std::string& row : rows) {
+      known("train_scenes", row);
+      row_scenes.push_back({row});
+    }
+  }
+  std::vector<std::string> checkpoint_names = names;
+  checkpoint_names.insert(checkpoint_names.end(), rows.begin(), rows.end());
+  read_generalize_checkpoints(config, checkpoint_names, &options);
+  for (const std::string& row : rows) {
     if (!options.checkpoints.count(row) && !options.train) {
       throw ConfigError(str_cat("generalize: no checkpoint for '", row,
                                 "' (generalize.checkpoints.", row,
@@ -275,14 +344,21 @@ void train_rows(const GeneralizePlan& plan, const std::vector<Scene>& scenes,
     return static_cast<size_t>(std::find(plan.names.begin(), plan.names.end(), name) -
                                plan.names.begin());
   };
-  for (const std::string& row : plan.rows) {
+  for (size_t r = 0; r < plan.rows.size(); ++r) {
+    const std::string& row = plan.rows[r];
     std::string checkpoint;
     if (plan.options.checkpoints.count(row)) {
       checkpoint = plan.options.checkpoints.at(row);
-    } else {
+    } else if (plan.row_scenes[r].size() == 1) {
       checkpoint =
-          train_scene_model(plan.settings, scenes[scene_index(row)],
+          train_scene_model(plan.settings, scenes[scene_index(plan.row_scenes[r][0])],
                             join_path(out_dir, "train_" + row), plan.config_yaml, progress);
+    } else {
+      std::vector<const Scene*> trained;
+      for (const std::string& name : plan.row_scenes[r])
+        trained.push_back(&scenes[scene_index(name)]);
+      checkpoint = train_multi_scene_model(
+          plan.settings, trained, join_path(out_dir, "train_" + row), plan.config_yaml, progress);
     }
     result->trained.push_back(row);
     result->checkpoints.push_back(checkpoint);
@@ -395,6 +471,7 @@ int run_generalize(const GeneralizeFlags& flags) {
   Config config = Config::load(flags.common.config_path, flags.common.overrides);
   const bool progress = !flags.common.quiet;
   GeneralizePlan plan = read_plan(config, flags);
+  const OutputLock lock = lock_output_dir(flags.out_dir, "rpr generalize");
   ensure_directory(flags.out_dir);
   write_text_atomic(join_path(flags.out_dir, "config.yaml"), plan.config_yaml);
   std::vector<Scene> scenes = make_scenes(plan, config, progress);
@@ -422,8 +499,8 @@ int generalize_main(int argc, char** argv) {
       "rpr generalize");
   GeneralizeFlags flags;
   add_common_flags(app, &flags.common);
-  app.add_option("-o,--out", flags.out_dir, "Output directory")->capture_default_str();
   app.footer(config_help_footer("generalize"));
+  app.add_option("-o,--out", flags.out_dir, "Output directory")->capture_default_str();
   app.add_flag("--no-plots", flags.no_plots, "Skip the figures (config report.plots)");
   return parse_and_run(app, argc, argv, [&] { return run_generalize(flags); });
 }

@@ -313,6 +313,8 @@ GeneralizeOptions read_generalize_options(Config& config) {
     options.synth_seeds.push_back(static_cast<int>(seed));
   }
   config.read("generalize.scene_dir", &options.scene_dir);
+  config.read("generalize.mode", &options.mode);
+  config.read("generalize.held_out", &options.held_out);
   config.read("generalize.train_scenes", &options.train_scenes);
   config.read("generalize.train", &options.train);
   config.read("generalize.threshold", &options.threshold);

@@ -40,6 +40,19 @@ void GeneralizeOptions::check() const {
   if (!(threshold >= 0 && threshold <= 1)) {
     throw ConfigError(str_cat("threshold must be in [0, 1] (got ", threshold, ")"));
   }
+  if (mode != "one_scene" && mode != "leave_one_out" && mode != "train_on_all_but") {
+    throw ConfigError(str_cat("mode must be one_scene, leave_one_out or train_on_all_but (got '",
+                              mode, "')"));
+  }
+  if (mode == "train_on_all_but" && held_out.empty()) {
+    throw ConfigError("held_out must name the scenes left out of training (mode train_on_all_but)");
+  }
+  if (mode != "train_on_all_but" && !held_out.empty()) {
+    throw ConfigError(str_cat("held_out is for mode train_on_all_but (mode is ", mode, ")"));
+  }
+  if (mode != "one_scene" && !train_scenes.empty()) {
+    throw ConfigError(str_cat("train_scenes is for mode one_scene (mode is ", mode, ")"));
+  }
   if (similarity_samples < 2) {
     throw ConfigError(str_cat("similarity_samples must be >= 2 (got ", similarity_samples, ")"));
   }

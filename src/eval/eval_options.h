@@ -64,7 +64,13 @@ struct GeneralizeOptions {
                                           // other settings apply to all)
   std::string scene_dir;                  // where synthetic scenes are written (and reused when
                                           // already there); empty: <out>/scenes
-  std::vector<std::string> train_scenes;  // scenes with a model (rows); empty: the first scene
+  std::string mode = "one_scene";  // one_scene: a model per scene of train_scenes (rows);
+                                   // leave_one_out: per scene, a model trained on all the
+                                   // others (row "all_but_<scene>"); train_on_all_but: one
+                                   // model trained on every scene not in held_out
+  std::vector<std::string> held_out;      // train_on_all_but: the scenes left out of training
+  std::vector<std::string> train_scenes;  // one_scene: scenes with a model (rows); empty: the
+                                          // first scene
   std::map<std::string, std::string> checkpoints;  // scene name -> checkpoint (no training)
   bool train = true;            // train the rows without a checkpoint (rpr train's
                                 // settings); false: a missing checkpoint is an error

@@ -263,6 +263,76 @@ TEST(EvalConfig, KeysReachTheOptions) {
   EXPECT_THROW(read_reloc_run_options(k0, DatasetFormat::kSevenScenes), ConfigError);
 }
 
+TEST_F(EvalCommandTest, GeneralizeLeaveOneOutNeverTrainsOnTheSceneItEvaluates) {
+  const std::string out = fixture->dir.file("loo");
+  const std::string config = fixture->dir.file("loo.yaml");
+  std::string text = config_text(fixture->scene, 8);
+  text.replace(text.find("train:\n"), 7,
+               "train:\n  epochs: 1\n  steps_per_epoch: 2\n  deterministic: true\n");
+  text += "images:\n  train: {width: 32, height: 24, resize: 24, scale_min: 1.0}\n";
+  text.replace(text.find("images:\n  eval: {width: 64, height: 48, resize_mode: none}\n"),
+               std::string("images:\n  eval: {width: 64, height: 48, resize_mode: none}\n").size(),
+               "");
+  text +=
+      "  eval: {width: 32, height: 24, resize: 24}\nloader: {batch_size: 2, workers: 1}\n"
+      "validation: {max_pairs: 8}\n"
+      "synth: {width: 64, height: 48, sequences: 3, frames_per_sequence: 12, "
+      "test_sequences: [2], furniture: 4, small_objects: 3, posters: 3, texture_samples: 1, "
+      "shadows: false}\n";
+  const std::string scene_dir = fixture->dir.file("loo_scenes");
+  test::write_file(config, text +
+                               "generalize:\n  mode: leave_one_out\n  synth_seeds: [7, 8]\n"
+                               "  similarity_samples: 4\n  scene_dir: " +
+                               scene_dir + "\n");
+  const test::CommandResult r = run_full(
+      generalize_main, {"generalize", "--quiet", "--config", config, "--out", out, "--no-plots"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json json = nlohmann::json::parse(read(join_path(out, "generalize.json")));
+  const std::vector<std::string> scenes = {"scene", "synth_s7", "synth_s8"};
+  EXPECT_EQ(json["scenes"], scenes);
+  EXPECT_EQ(json["trained"],
+            (std::vector<std::string>{"all_but_scene", "all_but_synth_s7", "all_but_synth_s8"}));
+  EXPECT_EQ(json["cells"].size(), 9u);  // every row on every scene
+  // Each row's run holds the naive models of the scenes it trained on, and never the left-out one.
+  for (const std::string& left_out : scenes) {
+    const std::string run = join_path(out, "train_all_but_" + left_out);
+    for (const std::string& scene : scenes) {
+      EXPECT_EQ(is_file(join_path(run, "naive_" + scene + ".pt")), scene != left_out)
+          << run << " " << scene;
+    }
+  }
+  // train_on_all_but: one row, trained on the scenes not held out.
+  const std::string out2 = fixture->dir.file("all_but");
+  std::string held = text +
+                     "generalize:\n  mode: train_on_all_but\n  held_out: [synth_s8]\n"
+                     "  synth_seeds: [7, 8]\n  similarity_samples: 4\n  scene_dir: " +
+                     scene_dir + "\n";
+  test::write_file(config, held);
+  const test::CommandResult r2 = run_full(
+      generalize_main, {"generalize", "--quiet", "--config", config, "--out", out2, "--no-plots"});
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  const nlohmann::json json2 = nlohmann::json::parse(read(join_path(out2, "generalize.json")));
+  EXPECT_EQ(json2["trained"], std::vector<std::string>{"all_but_synth_s8"});
+  EXPECT_TRUE(is_file(join_path(out2, "train_all_but_synth_s8/naive_scene.pt")));
+  EXPECT_TRUE(is_file(join_path(out2, "train_all_but_synth_s8/naive_synth_s7.pt")));
+  EXPECT_FALSE(is_file(join_path(out2, "train_all_but_synth_s8/naive_synth_s8.pt")));
+  // Bad input: an unknown held-out scene, nothing left to train on, a mode that does not exist.
+  for (const auto& [bad, message] : std::vector<std::pair<std::string, std::string>>{
+           {"  mode: train_on_all_but\n  held_out: [nowhere]\n", "unknown scene 'nowhere'"},
+           {"  mode: train_on_all_but\n  held_out: [scene, synth_s7, synth_s8]\n",
+            "leaves no scene to train on"},
+           {"  mode: all\n", "generalize.mode must be one_scene"}}) {
+    test::write_file(config, text + "generalize:\n" + bad +
+                                 "  synth_seeds: [7, 8]\n"
+                                 "  scene_dir: " +
+                                 scene_dir + "\n");
+    const test::CommandResult e =
+        run_full(generalize_main, {"generalize", "--quiet", "--config", config, "--out", out2});
+    EXPECT_EQ(e.code, 2) << bad;
+    EXPECT_NE(e.err.find(message), std::string::npos) << e.err;
+  }
+}
+
 // ---- rpr score ------------------------------------------------------------------------------
 
 // Rows of a CSV file, split on commas.
