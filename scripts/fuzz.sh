@@ -120,7 +120,13 @@ table=()
 failed=0
 for t in "${targets[@]}"; do
   bin="$dir/fuzz/${t}_fuzzer"
-  if [[ " ${torch_targets[*]} " == *" $t "* ]]; then bin="$torch_dir/fuzz/${t}_fuzzer"; fi
+  leaks=1
+  if [[ " ${torch_targets[*]} " == *" $t "* ]]; then
+    bin="$torch_dir/fuzz/${t}_fuzzer"
+    # libtorch 1.13's zip reader leaks ~900 bytes when it refuses an archive (inside
+    # libtorch_cpu.so, not ours): LeakSanitizer off for this target, ASan and UBSan stay on.
+    leaks=0
+  fi
   seeds "$t"
   crashes="$dir/crashes/$t"
   mkdir -p "$crashes"
@@ -131,7 +137,8 @@ for t in "${targets[@]}"; do
   ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}" \
     UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}" \
     "$bin" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
-      -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus/$t" >"$log" 2>&1
+      -print_final_stats=1 -detect_leaks="$leaks" -artifact_prefix="$crashes/" "$corpus/$t" \
+      >"$log" 2>&1
   rc=$?
   set -e
   execs=$(grep -oE '^stat::number_of_executed_units: *[0-9]+' "$log" | grep -oE '[0-9]+$' || true)

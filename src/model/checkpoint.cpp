@@ -113,6 +113,12 @@ torch::serialize::InputArchive open_archive(const std::string& path) {
   } catch (const c10::Error& e) {
     throw InputError(
         str_cat(path, ": not a readable torch archive (", e.what_without_backtrace(), ")"));
+  } catch (const std::exception& e) {
+    // The pickle and type parsers behind load_from also throw std::runtime_error, whose message
+    // quotes the offending source over several lines: its first line is the reason.
+    const std::string what = e.what();
+    throw InputError(
+        str_cat(path, ": not a readable torch archive (", what.substr(0, what.find('\n')), ")"));
   }
   return archive;
 }
