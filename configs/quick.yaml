@@ -35,7 +35,8 @@ images:
   eval: {width: 96, height: 72, resize_mode: shorter_side, resize: 72, crop: center}
 loader:
   batch_size: 32
-  workers: 2
+  workers: 1                # one decoding thread beside torch's two: 89.7 vs 82.4 pairs/s with 2
+                            # (2 cores, AMD EPYC); the batches are the same either way
   cache: true
   swap_probability: 0.5     # half the pairs as (query, anchor) with the inverted label
 model:

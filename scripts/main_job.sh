@@ -43,8 +43,11 @@ stage "score the relocalization's poses with the overlap-aware protocol; the pro
   --with-baselines --out "$out/compare"
 
 stage "cross-scene generalization (the trained model on two more rooms)"
+# The two extra rooms have 20 camera paths instead of 40 (half the rendering; plenty of test x
+# train pairs for a transfer check).
 "$rpr" generalize --config "$config" --out "$out/generalize" \
   --set generalize.synth_seeds="[2, 3]" --set generalize.scene_dir="$out/generalize_scenes" \
+  --set synth.sequences=20 \
   --set generalize.checkpoints.synth_s1="$checkpoint"
 
 cat > "$out/README.md" <<EOF

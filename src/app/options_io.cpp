@@ -74,8 +74,7 @@ void read_overlap_section(Config& config, const std::string& section, PairMining
 }
 
 OverlapOptions default_overlap_options(DatasetFormat format) {
-  return format == DatasetFormat::kCambridge ? OverlapOptions::outdoor()
-                                             : OverlapOptions::indoor();
+  return format == DatasetFormat::kCambridge ? OverlapOptions::outdoor() : OverlapOptions::indoor();
 }
 
 OverlapOptions read_overlap_options(Config& config, DatasetFormat format) {
@@ -334,6 +333,8 @@ void read_generalize_checkpoints(Config& config, const std::vector<std::string>&
     }
   }
   for (const std::string& scene : scenes) {
+    // A name with a '.' cannot be a key (it would be a deeper path): such a scene is trained.
+    if (scene.find('.') != std::string::npos) continue;
     std::string path;
     config.read("generalize.checkpoints." + scene, &path);
     if (!path.empty()) options->checkpoints[scene] = path;

@@ -74,7 +74,7 @@ RelocRunOptions read_reloc_run_options(Config& config, DatasetFormat format);
 // generalize.{scenes, synthetic_scenes, synth_seeds, scene_dir, train_scenes, train, threshold,
 // similarity_samples}; generalize.checkpoints.<scene> is read per scene by the command, once
 // the scene names are known (read_generalize_checkpoints; a checkpoint for a name that is not
-// one of the scenes is a ConfigError).
+// one of the scenes is a ConfigError; a scene whose name holds a '.' cannot take one).
 GeneralizeOptions read_generalize_options(Config& config);
 void read_generalize_checkpoints(Config& config, const std::vector<std::string>& scenes,
                                  GeneralizeOptions* options);

@@ -29,9 +29,12 @@ struct MetricKeys {
   const char* mase_r;
 };
 
-MetricKeys metric_keys(RunKind kind) {
-  if (kind == RunKind::kAbsolute) return {"median_t", "median_r", "mase_t", "mase_r"};
-  return {"median_t", "median_r", "mase_t_l1", "mase_r_l1"};
+// `direction`: rpr score --translation direction, whose translation error is an angle
+// (median_t_deg).
+MetricKeys metric_keys(RunKind kind, bool direction) {
+  const char* median_t = direction ? "median_t_deg" : "median_t";
+  if (kind == RunKind::kAbsolute) return {median_t, "median_r", "mase_t", "mase_r"};
+  return {median_t, "median_r", "mase_t_l1", "mase_r_l1"};
 }
 
 // The baselines a run of each kind may carry, after "model".
@@ -568,6 +571,12 @@ CompareRun read_compare_run(const std::string& dir, const std::string& name) {
     run.kind = *it == "absolute" ? RunKind::kAbsolute : RunKind::kRelative;
   }
   if (const auto it = root.find("scene"); it != root.end() && it->is_string()) run.scene = *it;
+  if (const auto it = root.find("translation"); it != root.end()) {
+    if (!it->is_string() || (*it != "metric" && *it != "direction")) {
+      bad_key(file, "translation", "\"metric\" or \"direction\"", &*it);
+    }
+    run.direction = *it == "direction";
+  }
   if (const auto it = root.find("protocol"); it != root.end() && !it->is_null()) {
     if (!it->is_object()) bad_key(file, "protocol", "an object", &*it);
     run.protocol = *it;
@@ -575,7 +584,7 @@ CompareRun read_compare_run(const std::string& dir, const std::string& name) {
 
   const json& rows = member(root, "rows", file, "");
   if (!rows.is_array() || rows.empty()) bad_key(file, "rows", "a non-empty array", &rows);
-  const MetricKeys keys = metric_keys(run.kind);
+  const MetricKeys keys = metric_keys(run.kind, run.direction);
   const char* count_key = run.kind == RunKind::kAbsolute ? "queries" : "pairs";
   run.entries.push_back({"model", {}, {}});
   for (const std::string& source : baseline_sources(run.kind)) {
@@ -664,6 +673,16 @@ Comparison compare_runs(const std::vector<CompareRun>& runs, const CompareOption
   }
   Comparison c;
   c.kind = runs.front().kind;
+  c.direction = runs.front().direction;
+  for (const CompareRun& run : runs) {
+    if (run.direction != c.direction) {  // not comparable even with --force: metres vs degrees
+      throw InputError(str_cat(run.path, ": translation errors in ",
+                               run.direction ? "degrees (--translation direction)" : "metres",
+                               ", but ", runs.front().path, "'s are in ",
+                               c.direction ? "degrees" : "metres",
+                               "; compare runs scored the same way"));
+    }
+  }
   c.protocol = runs.front().protocol;
   c.scene = runs.front().scene;
   if (c.protocol.is_object() && c.protocol.contains("dataset")) {
@@ -823,8 +842,11 @@ std::string compare_markdown(const Comparison& c, const CompareFigures& figures)
      << (c.kind == RunKind::kAbsolute ? "queries" : "pairs") << ".\n\n"
      << metric_table(c, "MASE t (rank by MASE t)", &EntryMetrics::mase_t,
                      &CompareEntry::rank_mase_t)
-     << metric_table(c, "median e_t in metres (rank by median e_t)", &EntryMetrics::median_t,
-                     &CompareEntry::rank_median_t)
+     << metric_table(c,
+                     c.direction ? "median e_t in degrees, the angle between translation "
+                                   "directions (rank by median e_t)"
+                                 : "median e_t in metres (rank by median e_t)",
+                     &EntryMetrics::median_t, &CompareEntry::rank_median_t)
      << metric_table(c, "MASE R", &EntryMetrics::mase_r, nullptr)
      << metric_table(c, "median e_R in degrees", &EntryMetrics::median_r, nullptr)
      << markdown_image("MASE t and median e_t vs threshold", figures.errors);

@@ -62,6 +62,8 @@ struct CompareRun {
   std::string path;                   // dir/metrics.json
   std::string name;                   // the entry name of its model
   RunKind kind = RunKind::kRelative;  // from the top-level "kind"
+  bool direction = false;             // top-level "translation": "direction" (rpr score
+                                      // --translation direction): e_t is an angle, median_t_deg
   nlohmann::json protocol;            // the "protocol" object; null when absent
   std::string scene;                  // top-level "scene" ("" when absent)
   std::vector<double> thresholds;     // rows[i].threshold, strictly increasing
@@ -101,6 +103,7 @@ struct CompareEntry {
 
 struct Comparison {
   RunKind kind = RunKind::kRelative;  // the first run's
+  bool direction = false;             // translation errors are angles (all runs alike)
   nlohmann::json protocol;            // the first run's "protocol" (null when absent)
   std::string scene;                  // its protocol's dataset.name, else its "scene"
   std::vector<std::string> runs;      // run names, in order

@@ -172,6 +172,39 @@ TEST(Compare, FindsTheOneFlipAndWhichEntriesSwap) {
   EXPECT_EQ(c.flips[0].better_after, "B");
 }
 
+// rpr score --translation direction runs: the translation error is an angle (median_t_deg).
+json direction_metrics(const std::vector<double>& mase_t, const std::vector<double>& median_deg) {
+  json root = relative_metrics(mase_t, median_deg);
+  root["translation"] = "direction";
+  for (json& row : root["rows"]) {
+    for (const char* source : {"model", "naive"}) {
+      json& m = row[source];
+      m["median_t_deg"] = m["median_t"];
+      m.erase("median_t");
+    }
+  }
+  root["auc"]["median_t_deg"] = root["auc"]["median_t"];
+  root["auc"].erase("median_t");
+  return root;
+}
+
+TEST(Compare, DirectionRunsCompareByAngleAndNeverWithMetricOnes) {
+  test::TempDir dir;
+  const std::string a = write_run(dir, "A", direction_metrics({0.5, 0.4, 0.3}, {3, 2, 1}));
+  const std::string b = write_run(dir, "B", direction_metrics({0.6, 0.3, 0.2}, {4, 1, 2}));
+  const Comparison c = load_comparison({a, b}, CompareOptions{});
+  EXPECT_TRUE(c.direction);
+  EXPECT_DOUBLE_EQ(entry(c, "B").rows[1].median_t, 1.0);  // degrees
+  EXPECT_EQ(entry(c, "A").rank_median_t, (std::vector<int>{1, 2, 1}));
+  const std::string m = write_run(dir, "M", relative_metrics({0.5, 0.4, 0.3}, {0.3, 0.2, 0.1}));
+  CompareOptions force;
+  force.force = true;
+  EXPECT_THAT(input_error([&] {
+                load_comparison({a, m}, force);
+              }),
+              HasSubstr("translation errors in metres, but"));
+}
+
 TEST(Compare, WritesCsvJsonAndTheCard) {
   Runs runs;
   CompareOptions options;
