@@ -92,35 +92,15 @@ void make_synthetic_scene(const SynthOptions& base, int seed, const std::string&
   bar.finish();
 }
 
-std::string train_scene_model(const TrainConfig& s, const Scene& scene, const std::string& run_dir,
-                              const std::string& config_yaml, bool progress) {
-  const std::string last = join_path(run_dir, kLastCheckpointFile);
-  const std::string best = join_path(run_dir, kBestCheckpointFile);
-  if (is_file(last)) {
-    spdlog::info("reusing the model trained on '{}' in {} (delete it to train again)", scene.name,
-                 run_dir);
-    return is_file(best) ? best : last;
-  }
-  const TrainJob job =
-      make_train_job(s, scene.training, scene.train.frames, run_dir,
-                     config_yaml + "# generalize: trained on " + scene.dataset.root + "\n",
-                     scene.name + " train x train pairs");
-  spdlog::info("training on '{}': {} training pairs, {} validation pairs, {} epochs", scene.name,
-               scene.training.train.pairs.size(), scene.training.validation.pairs.size(),
-               s.train.epochs);
-  TrainControl control;
-  control.progress = progress;
-  const TrainSummary summary = train(job, control);
-  return summary.best_checkpoint.empty() ? summary.last_checkpoint : summary.best_checkpoint;
-}
-
-// A model trained on several scenes (leave_one_out, train_on_all_but): their training pairs
-// combined as rpr train combines a datasets list.
-std::string train_multi_scene_model(const TrainConfig& s, const std::vector<const Scene*>& trained,
-                                    const std::string& run_dir, const std::string& config_yaml,
-                                    bool progress) {
+// The model of a row, trained on one scene or on several (leave_one_out, train_on_all_but:
+// their training pairs combined as rpr train combines a datasets list); a model already in
+// run_dir is reused.
+std::string train_row_model(const TrainConfig& s, const std::vector<const Scene*>& trained,
+                            const std::string& run_dir, const std::string& config_yaml,
+                            bool progress) {
   std::string names;
-  for (const Scene* scene : trained) names += (names.empty() ? "" : ", ") + scene->name;
+  for (const Scene* scene : trained) names += (names.empty() ? "'" : "', '") + scene->name;
+  names += "'";
   const std::string last = join_path(run_dir, kLastCheckpointFile);
   const std::string best = join_path(run_dir, kBestCheckpointFile);
   if (is_file(last)) {
@@ -128,17 +108,27 @@ std::string train_multi_scene_model(const TrainConfig& s, const std::vector<cons
                  run_dir);
     return is_file(best) ? best : last;
   }
-  std::vector<ScenePairs> pairs;
-  for (const Scene* scene : trained)
-    pairs.push_back({scene->name, scene->train.frames, scene->training});
-  const CombinedScenes combined = combine_scenes(pairs, s.selection.scene_weighting, s.train.seed);
-  TrainJob job = make_train_job(s, combined.split, combined.frames, run_dir,
-                                config_yaml + "# generalize: trained on " + names + "\n",
-                                "train x train pairs of " + names);
-  job.scenes = combined.scenes;
-  job.own_train_pairs = combined.own_train_pairs;
+  TrainJob job;
+  if (trained.size() == 1) {
+    const Scene& scene = *trained.front();
+    job = make_train_job(s, scene.training, scene.train.frames, run_dir,
+                         config_yaml + "# generalize: trained on " + scene.dataset.root + "\n",
+                         scene.name + " train x train pairs");
+  } else {
+    std::vector<ScenePairs> pairs;
+    for (const Scene* scene : trained) {
+      pairs.push_back({scene->name, scene->train.frames, scene->training});
+    }
+    const CombinedScenes combined =
+        combine_scenes(pairs, s.selection.scene_weighting, s.train.seed);
+    job = make_train_job(s, combined.split, combined.frames, run_dir,
+                         config_yaml + "# generalize: trained on " + names + "\n",
+                         "train x train pairs of " + names);
+    job.scenes = combined.scenes;
+    job.own_train_pairs = combined.own_train_pairs;
+  }
   spdlog::info("training on {}: {} training pairs, {} validation pairs, {} epochs", names,
-               combined.split.train.pairs.size(), combined.split.validation.pairs.size(),
+               job.train_pairs->size(), job.validation_pairs ? job.validation_pairs->size() : 0,
                s.train.epochs);
   TrainControl control;
   control.progress = progress;
@@ -349,16 +339,13 @@ void train_rows(const GeneralizePlan& plan, const std::vector<Scene>& scenes,
     std::string checkpoint;
     if (plan.options.checkpoints.count(row)) {
       checkpoint = plan.options.checkpoints.at(row);
-    } else if (plan.row_scenes[r].size() == 1) {
-      checkpoint =
-          train_scene_model(plan.settings, scenes[scene_index(plan.row_scenes[r][0])],
-                            join_path(out_dir, "train_" + row), plan.config_yaml, progress);
     } else {
       std::vector<const Scene*> trained;
-      for (const std::string& name : plan.row_scenes[r])
+      for (const std::string& name : plan.row_scenes[r]) {
         trained.push_back(&scenes[scene_index(name)]);
-      checkpoint = train_multi_scene_model(
-          plan.settings, trained, join_path(out_dir, "train_" + row), plan.config_yaml, progress);
+      }
+      checkpoint = train_row_model(plan.settings, trained, join_path(out_dir, "train_" + row),
+                                   plan.config_yaml, progress);
     }
     result->trained.push_back(row);
     result->checkpoints.push_back(checkpoint);
