@@ -6,7 +6,8 @@
 #   test images -> cross-scene generalization on two more synthetic rooms -> report.
 # usage: scripts/main_job.sh [OUT_DIR]   (default runs/main; a rerun replaces what it made there)
 #   RPR_BUILD_DIR=DIR: use the rpr already built in DIR instead of building build/ (developers)
-# About 10 minutes on 2 free cores after the build (the build itself is longer on a clean machine).
+# About 15 minutes on 2 free cores after the build (937 s on an AMD EPYC with AVX2, 748 s of it
+# training); the build itself is longer on a clean machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
