@@ -455,8 +455,10 @@ TEST(ScoreRelative, MissingPairsAreFailuresInModelAndLeftOutOfModelPredicted) {
     }
     // The AUC of a metric that is infinite at a threshold is infinite.
     for (const RelativeAuc& a : half.auc) {
-      if (a.key == "mean_r") EXPECT_TRUE(std::isinf(a.model)) << what;
-      if (a.key == "mean_r") EXPECT_TRUE(std::isfinite(a.model_predicted)) << what;
+      if (a.key == "mean_r") {
+        EXPECT_TRUE(std::isinf(a.model)) << what;
+        EXPECT_TRUE(std::isfinite(a.model_predicted)) << what;
+      }
     }
   }
 }
@@ -492,7 +494,9 @@ TEST(ScoreRelative, DirectionModeNamesItsUnitsAndRefusesAbsoluteFiles) {
   for (const MetricDefinition& d :
        relative_metric_definitions(metrics, TranslationError::kDirection)) {
     keys.insert(d.key);
-    if (d.key == "median_t_deg" || d.key == "mean_t_deg") EXPECT_EQ(d.unit, "deg");
+    if (d.key == "median_t_deg" || d.key == "mean_t_deg") {
+      EXPECT_EQ(d.unit, "deg");
+    }
     EXPECT_NE(d.unit, "m") << d.key;  // no translation metric in metres
   }
   for (const char* key : {"median_t_deg", "mean_t_deg", "within_2deg_2deg", "within_5deg_5deg",
