@@ -12,6 +12,6 @@ int reloc_main(int argc, char** argv);       // rpr reloc: relocalization (RPR_W
 int generalize_main(int argc, char** argv);  // rpr generalize: cross-scene (RPR_WITH_EVAL)
 int compare_main(int argc, char** argv);     // rpr compare: evaluated runs side by side
 int score_main(int argc, char** argv);       // rpr score: other methods' poses (RPR_WITH_EVAL)
-int keys_main(int argc, char** argv);        // rpr keys: the configuration keys (app/command_keys.h)
+int keys_main(int argc, char** argv);  // rpr keys: the configuration keys (app/command_keys.h)
 
 }  // namespace rpr

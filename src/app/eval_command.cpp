@@ -7,8 +7,8 @@
 #include <cstdio>
 
 #include "app/cli.h"
-#include "app/commands.h"
 #include "app/command_keys.h"
+#include "app/commands.h"
 #include "app/config.h"
 #include "app/eval_common.h"
 #include "app/options_io.h"

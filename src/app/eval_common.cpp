@@ -145,9 +145,10 @@ Model resolve_naive(const std::string& explicit_path, const std::string& checkpo
     if (!trained.empty() && std::find(trained.begin(), trained.end(), scene) == trained.end()) {
       std::string list;
       for (const std::string& t : trained) list += (list.empty() ? "" : ", ") + t;
-      spdlog::info("the checkpoint's run was trained on {}, not on '{}': the naive model is fit on "
-                   "'{}''s own training pairs",
-                   list, scene, scene);
+      spdlog::info(
+          "the checkpoint's run was trained on {}, not on '{}': the naive model is fit on "
+          "'{}''s own training pairs",
+          list, scene, scene);
       break;
     }
     const std::filesystem::path own = run / scene_naive_file(scene);

@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli.h"
-#include "app/commands.h"
 #include "app/command_keys.h"
+#include "app/commands.h"
 #include "app/config.h"
 #include "app/options_io.h"
 #include "data/pair_compare.h"

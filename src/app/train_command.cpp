@@ -9,8 +9,8 @@
 #include <cstdio>
 
 #include "app/cli.h"
-#include "app/commands.h"
 #include "app/command_keys.h"
+#include "app/commands.h"
 #include "app/config.h"
 #include "app/options_io.h"
 #include "app/train_options_io.h"
@@ -152,23 +152,21 @@ int run_train(const TrainFlags& flags) {
           mine_pairs(frames.frames, frames.frames, true, scene.mining, &stats,
                      [&](uint64_t rows) { progress.add(rows); });
       progress.finish();
-      pairs =
-          make_pair_set(scene.dataset, frames, frames, scene.mining, std::move(records), stats);
-      source = join_path(run_dir, several ? "pairs_train_train_" + scene.dataset.scene_name() +
-                                                ".npy"
-                                          : std::string("pairs_train_train.npy"));
+      pairs = make_pair_set(scene.dataset, frames, frames, scene.mining, std::move(records), stats);
+      source =
+          join_path(run_dir, several ? "pairs_train_train_" + scene.dataset.scene_name() + ".npy"
+                                     : std::string("pairs_train_train.npy"));
       spdlog::info("{}{} train x train pairs with overlap in [{}, {}] mined in {:.1f} s",
-                   several ? scene.dataset.scene_name() + ": " : std::string(),
-                   pairs.pairs.size(), scene.mining.min_score, scene.mining.max_score,
-                   stats.seconds);
+                   several ? scene.dataset.scene_name() + ": " : std::string(), pairs.pairs.size(),
+                   scene.mining.min_score, scene.mining.max_score, stats.seconds);
       if (pairs.pairs.empty()) {
         throw InputError(str_cat("no pair of the train split of '", scene.dataset.scene_name(),
                                  "' has overlap in [", scene.mining.min_score, ", ",
                                  scene.mining.max_score, "]: lower train.min_overlap"));
       }
     }
-    TrainValidationPairs split = split_train_validation(
-        pairs, frames.frames, setup.selection, setup.validation, setup.train.seed, source);
+    TrainValidationPairs split = split_train_validation(pairs, frames.frames, setup.selection,
+                                                        setup.validation, setup.train.seed, source);
     if (writer && setup.pairs_file.empty()) {
       ensure_directory(run_dir);
       write_pair_set(source, pairs);
@@ -201,8 +199,8 @@ int run_train(const TrainFlags& flags) {
     }
   }
 
-  TrainJob job = make_train_job(setup, split, combined.frames, run_dir, config.resolved_yaml(),
-                                pair_source);
+  TrainJob job =
+      make_train_job(setup, split, combined.frames, run_dir, config.resolved_yaml(), pair_source);
   if (several) {
     job.scenes = combined.scenes;
     job.own_train_pairs = combined.own_train_pairs;

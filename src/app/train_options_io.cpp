@@ -129,8 +129,9 @@ TrainConfig read_train_config(Config& config, bool dataset_overrides_list) {
     return out;
   }
   if (!out.pairs_file.empty()) {
-    throw ConfigError("train.pairs: a pair file holds one scene's pairs; with datasets each "
-                      "scene's pairs are mined (remove train.pairs)");
+    throw ConfigError(
+        "train.pairs: a pair file holds one scene's pairs; with datasets each "
+        "scene's pairs are mined (remove train.pairs)");
   }
   for (size_t i = 0; i < listed; ++i) {
     const std::string section = str_cat("datasets.", i);

@@ -44,9 +44,9 @@ struct SceneSetup {
 
 // Everything `rpr train` reads.
 struct TrainConfig {
-  std::vector<SceneSetup> scenes;  // the dataset section, or each element of datasets (its
-                                   // overlap section over the top-level one); at least one
-  DatasetOptions dataset;          // the first scene's (what eval, reloc and score evaluate)
+  std::vector<SceneSetup> scenes;      // the dataset section, or each element of datasets (its
+                                       // overlap section over the top-level one); at least one
+  DatasetOptions dataset;              // the first scene's (what eval, reloc and score evaluate)
   PairMiningOptions mining;            // overlap.*; its score range follows train.min/max_overlap
                                        // unless pairs.min_score / pairs.max_score are set
   std::string pairs_file;              // train.pairs: a pair file of the train split to use

@@ -41,8 +41,8 @@ void GeneralizeOptions::check() const {
     throw ConfigError(str_cat("threshold must be in [0, 1] (got ", threshold, ")"));
   }
   if (mode != "one_scene" && mode != "leave_one_out" && mode != "train_on_all_but") {
-    throw ConfigError(str_cat("mode must be one_scene, leave_one_out or train_on_all_but (got '",
-                              mode, "')"));
+    throw ConfigError(
+        str_cat("mode must be one_scene, leave_one_out or train_on_all_but (got '", mode, "')"));
   }
   if (mode == "train_on_all_but" && held_out.empty()) {
     throw ConfigError("held_out must name the scenes left out of training (mode train_on_all_but)");

@@ -64,10 +64,10 @@ struct GeneralizeOptions {
                                           // other settings apply to all)
   std::string scene_dir;                  // where synthetic scenes are written (and reused when
                                           // already there); empty: <out>/scenes
-  std::string mode = "one_scene";  // one_scene: a model per scene of train_scenes (rows);
-                                   // leave_one_out: per scene, a model trained on all the
-                                   // others (row "all_but_<scene>"); train_on_all_but: one
-                                   // model trained on every scene not in held_out
+  std::string mode = "one_scene";         // one_scene: a model per scene of train_scenes (rows);
+                                          // leave_one_out: per scene, a model trained on all the
+                                          // others (row "all_but_<scene>"); train_on_all_but: one
+                                          // model trained on every scene not in held_out
   std::vector<std::string> held_out;      // train_on_all_but: the scenes left out of training
   std::vector<std::string> train_scenes;  // one_scene: scenes with a model (rows); empty: the
                                           // first scene

@@ -187,8 +187,7 @@ CombinedScenes combine_scenes(const std::vector<ScenePairs>& scenes, SceneWeight
     info.scene += (info.scene.empty() ? "" : "+") + scene.name;
     info.anchor_names.insert(info.anchor_names.end(), own.anchor_names.begin(),
                              own.anchor_names.end());
-    info.query_names.insert(info.query_names.end(), own.query_names.begin(),
-                            own.query_names.end());
+    info.query_names.insert(info.query_names.end(), own.query_names.begin(), own.query_names.end());
     auto shifted = [offset](PairRecord record) {
       record.anchor += offset;
       record.query += offset;

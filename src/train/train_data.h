@@ -49,8 +49,8 @@ std::vector<Rigid3> pair_labels(const PairSet& pairs);
 // scene; combine_scenes concatenates the scenes' frames and offsets their pair indices, so a
 // pair never joins frames of two scenes.
 struct ScenePairs {
-  std::string name;           // the scene's name (unique in a run)
-  std::vector<Frame> frames;  // its train-split frames
+  std::string name;            // the scene's name (unique in a run)
+  std::vector<Frame> frames;   // its train-split frames
   TrainValidationPairs split;  // its pairs, divided within the scene
 };
 
@@ -65,10 +65,10 @@ struct SceneRange {
 };
 
 struct CombinedScenes {
-  std::vector<Frame> frames;    // every scene's frames, scene by scene
-  TrainValidationPairs split;   // the combined training and validation pairs over `frames`
+  std::vector<Frame> frames;   // every scene's frames, scene by scene
+  TrainValidationPairs split;  // the combined training and validation pairs over `frames`
   std::vector<SceneRange> scenes;
-  size_t own_train_pairs = 0;   // training pairs before the balanced repeats
+  size_t own_train_pairs = 0;  // training pairs before the balanced repeats
 };
 
 // Concatenates the scenes (at least one). With SceneWeighting::kBalanced each scene's training

@@ -149,9 +149,9 @@ class Trainer {
   std::string hash_;
   std::unique_ptr<CsvLog> step_log_;
   std::unique_ptr<CsvLog> epoch_log_;
-  std::unique_ptr<CsvLog> scene_log_;          // several scenes
-  bool channels_last_ = false;                 // train.channels_last where it is safe
-  std::vector<Model> scene_naive_;             // several scenes: each one's naive model
+  std::unique_ptr<CsvLog> scene_log_;  // several scenes
+  bool channels_last_ = false;         // train.channels_last where it is safe
+  std::vector<Model> scene_naive_;     // several scenes: each one's naive model
   std::vector<NaivePrediction> scene_prediction_;
   // Log window.
   double window_loss_ = 0, window_loss_t_ = 0, window_loss_q_ = 0;
@@ -206,8 +206,8 @@ void Trainer::setup() {
   naive_prediction_ = prediction_of(*naive_);
   for (const SceneRange& scene : job_.scenes) {
     Model own = build_model(naive_options);
-    own.naive->fit(std::vector<Rigid3>(labels.begin() + scene.train_begin,
-                                       labels.begin() + scene.train_end));
+    own.naive->fit(
+        std::vector<Rigid3>(labels.begin() + scene.train_begin, labels.begin() + scene.train_end));
     scene_naive_.push_back(own);
     scene_prediction_.push_back(prediction_of(*own.naive));
   }
@@ -632,9 +632,10 @@ void Trainer::end_epoch(TrainSummary* summary) {
         scene_log_->append(str_cat(record.epoch, ",", record.step, ",", row.name, ",", row.pairs,
                                    ",", fmt(row.median_t), ",", fmt(row.median_r), ",",
                                    fmt(row.mase_t), ",", fmt(row.mase_r)));
-        spdlog::info("  scene {}: {} validation pairs, median {:.3f} m, {:.2f} deg, MASE t {:.3f}, "
-                     "MASE R {:.3f} (vs its own naive model)",
-                     row.name, row.pairs, row.median_t, row.median_r, row.mase_t, row.mase_r);
+        spdlog::info(
+            "  scene {}: {} validation pairs, median {:.3f} m, {:.2f} deg, MASE t {:.3f}, "
+            "MASE R {:.3f} (vs its own naive model)",
+            row.name, row.pairs, row.median_t, row.median_r, row.mase_t, row.mase_r);
       }
     }
     if (record.validated) {

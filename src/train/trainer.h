@@ -67,10 +67,10 @@ struct TrainJob {
   // is reported per scene too (log_validation_scenes.csv, each against its scene's naive model).
   std::vector<SceneRange> scenes;
   size_t own_train_pairs = 0;
-  std::string run_dir;              // the run directory (created)
-  std::string config_yaml;          // the resolved configuration, written as config.yaml; its
-                                    // hash is stored in checkpoints
-  DistributedOptions distributed;   // single process by default
+  std::string run_dir;             // the run directory (created)
+  std::string config_yaml;         // the resolved configuration, written as config.yaml; its
+                                   // hash is stored in checkpoints
+  DistributedOptions distributed;  // single process by default
 };
 
 // Run-time controls that are not part of the configuration.

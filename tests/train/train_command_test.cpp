@@ -3,10 +3,10 @@
 // checkpoints of another architecture.
 #include <gtest/gtest.h>
 
-#include <string>
 #include <algorithm>
-#include <sstream>
 #include <fstream>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "app/commands.h"
@@ -226,8 +226,10 @@ std::string two_scene_config(const std::string& a, const std::string& b) {
   const std::string single = "dataset:\n  format: 7scenes\n  root: " + a + "\n";
   const size_t at = text.find(single);
   text.replace(at, single.size(),
-               "datasets:\n  - {format: 7scenes, root: " + a + ", name: a}\n"
-               "  - {format: 7scenes, root: " + b + ", name: b, overlap: {far: 2.5}}\n");
+               "datasets:\n  - {format: 7scenes, root: " + a +
+                   ", name: a}\n"
+                   "  - {format: 7scenes, root: " +
+                   b + ", name: b, overlap: {far: 2.5}}\n");
   return text;
 }
 
@@ -282,20 +284,20 @@ TEST_F(TrainCommandRun, SeveralScenesPerSceneNaiveModelsValidationAndExactResume
     std::string one = tiny_config(root);
     if (name == "b") one += "overlap:\n  far: 2.5\n";
     test::write_file(dir_.file(name + ".yaml"), one);
-    ASSERT_EQ(run_train({"--config", dir_.file(name + ".yaml"), "--out", single, "--stop-after",
-                         "1"},
-                        &err),
-              0)
+    ASSERT_EQ(
+        run_train({"--config", dir_.file(name + ".yaml"), "--out", single, "--stop-after", "1"},
+                  &err),
+        0)
         << err;
     expect_same_tensors(join_path(full, "naive_" + name + ".pt"), join_path(single, "naive.pt"));
   }
 
   // Interrupted after 4 of 6 steps and resumed: the same weights as the uninterrupted run.
   const std::string twin = dir_.file("twin");
-  ASSERT_EQ(run_train({"--config", config, "--out", twin, "--set", "train.epochs=2",
-                       "--stop-after", "4"},
-                      &err),
-            0)
+  ASSERT_EQ(
+      run_train({"--config", config, "--out", twin, "--set", "train.epochs=2", "--stop-after", "4"},
+                &err),
+      0)
       << err;
   ASSERT_EQ(run_train({"--resume", twin}, &err), 0) << err;
   expect_same_tensors(join_path(full, "checkpoints/last.pt"),
@@ -314,8 +316,9 @@ TEST(TrainConfig, SeveralScenesBadInput) {
                 .find("unknown config key 'datasets.1.rot' (did you mean 'datasets.1.root'?)"),
             std::string::npos)
       << config_error("datasets:\n  - {root: /x}\n  - {root: /y, rot: 1}\n");
-  EXPECT_NE(config_error("datasets:\n  - {root: /x, overlap: {far: -1}}\n").find("datasets.0.overlap"),
-            std::string::npos);
+  EXPECT_NE(
+      config_error("datasets:\n  - {root: /x, overlap: {far: -1}}\n").find("datasets.0.overlap"),
+      std::string::npos);
   // Two scenes with the same name.
   EXPECT_NE(config_error("datasets:\n  - {root: /a/room}\n  - {root: /b/room}\n")
                 .find("scene name 'room' is also datasets.0's"),
@@ -329,8 +332,8 @@ TEST(TrainConfig, SeveralScenesBadInput) {
                 .find("train.scene_weighting must be"),
             std::string::npos);
   // A valid list: the first scene is the dataset; each keeps its own settings.
-  Config config = Config::from_text(
-      "datasets:\n  - {root: /x/one}\n  - {format: cambridge, root: /y/two}\n");
+  Config config =
+      Config::from_text("datasets:\n  - {root: /x/one}\n  - {format: cambridge, root: /y/two}\n");
   const TrainConfig setup = read_train_config(config);
   ASSERT_EQ(setup.scenes.size(), 2u);
   EXPECT_EQ(setup.dataset.root, "/x/one");

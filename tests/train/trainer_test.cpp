@@ -267,8 +267,7 @@ int scene_of(const PairRecord& r) {
 
 TEST(CombineScenes, PairsNeverCrossScenesAndWeightingDrawsAsSpecified) {
   const std::vector<ScenePairs> scenes = fake_scenes(3, 10);
-  const CombinedScenes proportional =
-      combine_scenes(scenes, SceneWeighting::kProportional, 5);
+  const CombinedScenes proportional = combine_scenes(scenes, SceneWeighting::kProportional, 5);
   ASSERT_EQ(proportional.frames.size(), 10u);
   ASSERT_EQ(proportional.split.train.pairs.size(), 13u);
   EXPECT_EQ(proportional.own_train_pairs, 13u);
