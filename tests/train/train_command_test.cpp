@@ -56,6 +56,7 @@ int run_train(std::vector<std::string> args, std::string* err) {
   args.insert(args.begin(), "train");
   args.push_back("--quiet");
   std::vector<char*> argv;
+  argv.reserve(args.size());
   for (std::string& a : args) argv.push_back(a.data());
   testing::internal::CaptureStderr();
   testing::internal::CaptureStdout();
@@ -252,8 +253,8 @@ void expect_same_tensors(const std::string& a_path, const std::string& b_path) {
 }
 
 TEST_F(TrainCommandRun, SeveralScenesPerSceneNaiveModelsValidationAndExactResume) {
-  const std::string a = test::tiny_scene_dir();
-  const std::string b = test::tiny_second_scene_dir();
+  const std::string& a = test::tiny_scene_dir();
+  const std::string& b = test::tiny_second_scene_dir();
   const std::string config = dir_.file("two.yaml");
   std::string text = two_scene_config(a, b);
   text.replace(text.find("train:\n"), 7, "train:\n  scene_weighting: balanced\n");

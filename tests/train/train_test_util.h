@@ -45,7 +45,7 @@ inline void write_tiny_scene(const std::string& dir, uint64_t seed = 1) {
 inline const std::string& tiny_second_scene_dir() {
   static TempDir dir;
   static const std::string root = [] {
-    const std::string path = dir.file("scene2");
+    std::string path = dir.file("scene2");
     write_tiny_scene(path, 2);
     return path;
   }();
@@ -56,7 +56,7 @@ inline const std::string& tiny_second_scene_dir() {
 inline const std::string& tiny_scene_dir() {
   static TempDir dir;
   static const std::string root = [] {
-    const std::string path = dir.file("scene");
+    std::string path = dir.file("scene");
     write_tiny_scene(path);
     return path;
   }();
