@@ -43,11 +43,14 @@ const std::vector<ConfigKey> kKeys = {
     // datasets (several scenes)
     {"datasets", KeyType::kSections,
      "several scenes (rpr train): a list of mappings, each with the dataset.* keys and an "
-     "overlap section over the top-level one; instead of dataset"},
+     "overlap section over the top-level one, or {corpus: DIR} for every room of a corpus; "
+     "instead of dataset"},
 
     // dataset
     {"dataset.format", kStr, "7scenes | cambridge | pose_list: which reader"},
     {"dataset.root", kStr, "the scene directory", "required"},
+    {"dataset.corpus", kStr,
+     "datasets elements only: a corpus (rpr synth --rooms), each room one scene"},
     {"dataset.name", kStr, "the scene's label in tables (default: the root's last component)"},
     {"dataset.train_file", kStr, "pose_list: the training split's pose list under the root"},
     {"dataset.test_file", kStr, "pose_list: the test split's pose list under the root"},
@@ -142,6 +145,8 @@ const std::vector<ConfigKey> kKeys = {
     {"model.backbone.width", kInt, "channels of the first stage (64: torchvision's)"},
     {"model.backbone.stem", kStr, "standard | light: the first convolution block"},
     {"model.descriptor_dim", kInt, "global descriptor size"},
+    {"model.pool_grid", kNums,
+     "[rows, cols]: the descriptor's average-pooling grid ([1, 1]: global pooling)"},
     {"model.decoder_hidden", kNums, "hidden layer widths of the pose decoder MLP"},
     {"model.pretrained", kStr, "a torchvision backbone export to start from (empty: random)"},
 
@@ -229,6 +234,8 @@ const std::vector<ConfigKey> kKeys = {
     {"generalize.threshold", kNum, "the overlap threshold of the scene x scene tables"},
     {"generalize.similarity_samples", kInt, "images per scene for the similarity matrix"},
     {"generalize.checkpoints.*", kStr, "the checkpoint of the scene named by the last part"},
+    {"generalize.models.*", kStr,
+     "an extra row named by the last part: a checkpoint trained elsewhere, any architecture"},
 };
 
 #undef RPR_IMAGE_KEYS

@@ -241,7 +241,7 @@ GeneralizePlan read_plan(Config& config, const GeneralizeFlags& flags) {
       for (const std::string& name : names) {
         if (config.has("generalize.checkpoints." + name)) rows.push_back(name);
       }
-      if (rows.empty()) rows.push_back(names.front());
+      if (rows.empty() && !config.has("generalize.models")) rows.push_back(names.front());
     }
     for (const std::string& row : rows) {
       known("train_scenes", row);
@@ -251,6 +251,12 @@ GeneralizePlan read_plan(Config& config, const GeneralizeFlags& flags) {
   std::vector<std::string> checkpoint_names = names;
   checkpoint_names.insert(checkpoint_names.end(), rows.begin(), rows.end());
   read_generalize_checkpoints(config, checkpoint_names, &options);
+  // Extra rows: models trained elsewhere, on none of the scenes.
+  for (const auto& [name, path] : options.models) {
+    rows.push_back(name);
+    row_scenes.emplace_back();
+    options.checkpoints[name] = path;
+  }
   for (const std::string& row : rows) {
     if (!options.checkpoints.count(row) && !options.train) {
       throw ConfigError(str_cat("generalize: no checkpoint for '", row,
@@ -365,7 +371,10 @@ std::vector<Model> evaluate_cells(const GeneralizePlan& plan, std::vector<Scene>
   const bool progress = !flags.common.quiet;
   std::vector<Model> models;
   for (size_t r = 0; r < rows.size(); ++r) {
-    Model model = load_checked_model(result.checkpoints[r], has_model_section, settings.model);
+    // A model trained elsewhere (generalize.models) has its own architecture.
+    Model model = load_checked_model(result.checkpoints[r],
+                                     has_model_section && !plan.options.models.count(rows[r]),
+                                     settings.model);
     if (!model.siamese) {
       throw InputError(str_cat(result.checkpoints[r],
                                ": a naive checkpoint; generalize needs the "

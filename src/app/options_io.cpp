@@ -339,6 +339,20 @@ void read_generalize_checkpoints(Config& config, const std::vector<std::string>&
     config.read("generalize.checkpoints." + scene, &path);
     if (!path.empty()) options->checkpoints[scene] = path;
   }
+  for (const std::string& name : config.children("generalize.models")) {
+    if (std::find(scenes.begin(), scenes.end(), name) != scenes.end()) {
+      throw ConfigError(str_cat("generalize.models.", name, ": '", name,
+                                "' is already a scene's or row's name (a scene's model goes under "
+                                "generalize.checkpoints.",
+                                name, ")"));
+    }
+    std::string path;
+    config.read("generalize.models." + name, &path);
+    if (path.empty()) {
+      throw ConfigError(str_cat("generalize.models.", name, ": expected a checkpoint path"));
+    }
+    options->models[name] = path;
+  }
 }
 
 }  // namespace rpr

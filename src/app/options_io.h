@@ -74,7 +74,9 @@ RelocRunOptions read_reloc_run_options(Config& config, DatasetFormat format);
 // generalize.{scenes, synthetic_scenes, synth_seeds, scene_dir, train_scenes, train, threshold,
 // similarity_samples}; generalize.checkpoints.<scene> is read per scene by the command, once
 // the scene names are known (read_generalize_checkpoints; a checkpoint for a name that is not
-// one of the scenes is a ConfigError; a scene whose name holds a '.' cannot take one).
+// one of the scenes is a ConfigError; a scene whose name holds a '.' cannot take one), and so
+// are the extra rows generalize.models.<name> (a name that is a scene's, or an empty path, is a
+// ConfigError).
 GeneralizeOptions read_generalize_options(Config& config);
 void read_generalize_checkpoints(Config& config, const std::vector<std::string>& scenes,
                                  GeneralizeOptions* options);

@@ -1,8 +1,12 @@
 #include "app/train_options_io.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "app/options_io.h"
+#include "data/synth_corpus.h"
 #include "util/error.h"
 
 namespace rpr {
@@ -19,10 +23,17 @@ ModelOptions read_model_options(Config& config) {
   config.read("model.descriptor_dim", &s.descriptor_dim);
   std::vector<double> hidden(s.decoder_hidden.begin(), s.decoder_hidden.end());
   config.read("model.decoder_hidden", &hidden);
+  std::vector<double> grid(s.pool_grid.begin(), s.pool_grid.end());
+  config.read("model.pool_grid", &grid);
   config.read("model.pretrained", &options.pretrained);
   check_section("model", [&] {
     options.type = parse_model_type(type);
     s.backbone.stem = parse_stem_type(stem);
+    if (grid.size() != 2 || grid[0] != std::floor(grid[0]) || grid[1] != std::floor(grid[1]) ||
+        std::abs(grid[0]) > 1e9 || std::abs(grid[1]) > 1e9) {
+      throw ConfigError("pool_grid: expected two integers [rows, cols]");
+    }
+    s.pool_grid = {static_cast<int>(grid[0]), static_cast<int>(grid[1])};
     s.decoder_hidden.clear();
     for (double width : hidden) {
       if (width != std::floor(width) || std::abs(width) > 1e9) {
@@ -112,6 +123,42 @@ PairSelectionOptions read_pair_selection_options(Config& config) {
   return options;
 }
 
+namespace {
+
+// One scene of a datasets list and the element that gave it (its overlap section applies).
+struct ListedScene {
+  std::string section;  // "datasets.<i>"
+  DatasetOptions dataset;
+};
+
+// The scenes of the element `section` of datasets: the element itself, or with a corpus key
+// every room of that corpus (read_synth_corpus checks the directory), 7-Scenes layout each,
+// named room_<seed>.
+std::vector<ListedScene> read_listed_scenes(Config& config, const std::string& section) {
+  std::string corpus;
+  config.read(section + ".corpus", &corpus);
+  if (corpus.empty()) return {{section, read_dataset_options(config, section)}};
+  for (const std::string& key : config.children(section)) {
+    if (key != "corpus" && key != "overlap") {
+      throw ConfigError(str_cat(section,
+                                ": a corpus element takes only corpus and overlap (its "
+                                "rooms are 7-Scenes-layout scenes); remove '",
+                                key, "'"));
+    }
+  }
+  std::vector<ListedScene> scenes;
+  for (const SynthCorpusRoom& room : read_synth_corpus(corpus).rooms) {
+    DatasetOptions dataset;
+    dataset.format = DatasetFormat::kSevenScenes;
+    dataset.root = room.dir;
+    dataset.name = room.name;
+    scenes.push_back({section, dataset});
+  }
+  return scenes;
+}
+
+}  // namespace
+
 TrainConfig read_train_config(Config& config, bool dataset_overrides_list) {
   const size_t listed = config.list_size("datasets");
   const bool single = listed == 0 || (dataset_overrides_list && config.has("dataset"));
@@ -120,32 +167,43 @@ TrainConfig read_train_config(Config& config, bool dataset_overrides_list) {
         "dataset and datasets are both set: give one scene under dataset or several under "
         "datasets");
   }
-  const std::string first = single ? "dataset" : "datasets.0";
-  const DatasetOptions dataset = read_dataset_options(config, first);
-  TrainConfig out = read_train_settings(config, dataset.format);
-  out.dataset = dataset;
   if (single) {
+    if (config.has("dataset.corpus")) {
+      throw ConfigError(
+          "dataset.corpus: a corpus is several scenes; list it under datasets "
+          "(datasets: [{corpus: DIR}])");
+    }
+    const DatasetOptions dataset = read_dataset_options(config, "dataset");
+    TrainConfig out = read_train_settings(config, dataset.format);
+    out.dataset = dataset;
     out.scenes.push_back({dataset, out.mining});
     return out;
   }
+  std::vector<ListedScene> scenes;
+  for (size_t i = 0; i < listed; ++i) {
+    for (ListedScene& scene : read_listed_scenes(config, str_cat("datasets.", i))) {
+      scenes.push_back(std::move(scene));
+    }
+  }
+  TrainConfig out = read_train_settings(config, scenes.front().dataset.format);
+  out.dataset = scenes.front().dataset;
   if (!out.pairs_file.empty()) {
     throw ConfigError(
         "train.pairs: a pair file holds one scene's pairs; with datasets each "
         "scene's pairs are mined (remove train.pairs)");
   }
-  for (size_t i = 0; i < listed; ++i) {
-    const std::string section = str_cat("datasets.", i);
+  for (size_t i = 0; i < scenes.size(); ++i) {
     SceneSetup scene;
-    scene.dataset = i == 0 ? dataset : read_dataset_options(config, section);
-    // The top-level overlap section over the scene format's defaults, then the scene's own.
+    scene.dataset = scenes[i].dataset;
+    // The top-level overlap section over the scene format's defaults, then the element's own.
     scene.mining = out.mining;
     scene.mining.overlap = default_overlap_options(scene.dataset.format);
     read_overlap_section(config, "overlap", &scene.mining);
-    read_overlap_section(config, section + ".overlap", &scene.mining);
+    read_overlap_section(config, scenes[i].section + ".overlap", &scene.mining);
     for (size_t j = 0; j < i; ++j) {
       if (out.scenes[j].dataset.scene_name() == scene.dataset.scene_name()) {
-        throw ConfigError(str_cat("datasets.", i, ": scene name '", scene.dataset.scene_name(),
-                                  "' is also datasets.", j,
+        throw ConfigError(str_cat(scenes[i].section, ": scene name '", scene.dataset.scene_name(),
+                                  "' is also ", scenes[j].section,
                                   "'s (set datasets.<i>.name to tell them apart)"));
       }
     }

@@ -17,8 +17,8 @@
 
 namespace rpr {
 
-// model.{type, backbone.depth, backbone.width, backbone.stem, descriptor_dim, decoder_hidden,
-// pretrained}.
+// model.{type, backbone.depth, backbone.width, backbone.stem, descriptor_dim, pool_grid,
+// decoder_hidden, pretrained}.
 ModelOptions read_model_options(Config& config);
 
 // loss.{form, init_alpha, init_beta}.

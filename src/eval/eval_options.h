@@ -71,7 +71,10 @@ struct GeneralizeOptions {
   std::vector<std::string> held_out;      // train_on_all_but: the scenes left out of training
   std::vector<std::string> train_scenes;  // one_scene: scenes with a model (rows); empty: the
                                           // first scene
-  std::map<std::string, std::string> checkpoints;  // scene name -> checkpoint (no training)
+  std::map<std::string, std::string> checkpoints;  // row name -> checkpoint (no training)
+  std::map<std::string, std::string> models;       // extra rows: name -> the checkpoint of a model
+                                                   // trained elsewhere, on none of the scenes (any
+                                                   // architecture; e.g. models/synth_multiroom.pt)
   bool train = true;            // train the rows without a checkpoint (rpr train's
                                 // settings); false: a missing checkpoint is an error
   double threshold = 0.3;       // threshold of the scene x scene tables (one of

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
+
 #include "model/checkpoint.h"
 #include "util/error.h"
 
@@ -36,6 +38,7 @@ std::string model_options_json(const ModelOptions& options) {
                         {"width", s.backbone.width},
                         {"stem", to_string(s.backbone.stem)}};
     json["descriptor_dim"] = s.descriptor_dim;
+    json["pool_grid"] = s.pool_grid;
     json["decoder_hidden"] = s.decoder_hidden;
   }
   return json.dump();
@@ -53,6 +56,8 @@ ModelOptions model_options_from_json(const std::string& text, const std::string&
       s.backbone.width = backbone.at("width").get<int>();
       s.backbone.stem = parse_stem_type(backbone.at("stem").get<std::string>());
       s.descriptor_dim = json.at("descriptor_dim").get<int>();
+      // Checkpoints written before the pooling grid existed pooled globally.
+      if (json.contains("pool_grid")) s.pool_grid = json.at("pool_grid").get<std::array<int, 2>>();
       s.decoder_hidden = json.at("decoder_hidden").get<std::vector<int>>();
     }
     options.check();

@@ -99,6 +99,11 @@ void RprModelOptions::check() const {
   if (descriptor_dim < 1 || descriptor_dim > 65536) {
     throw ConfigError(str_cat("descriptor_dim must be in [1, 65536] (got ", descriptor_dim, ")"));
   }
+  for (size_t i = 0; i < pool_grid.size(); ++i) {
+    if (pool_grid[i] < 1 || pool_grid[i] > 16) {
+      throw ConfigError(str_cat("pool_grid[", i, "] must be in [1, 16] (got ", pool_grid[i], ")"));
+    }
+  }
   for (size_t i = 0; i < decoder_hidden.size(); ++i) {
     if (decoder_hidden[i] < 1 || decoder_hidden[i] > 65536) {
       throw ConfigError(
@@ -236,13 +241,22 @@ void PoseDecoderImpl::set_bias(const torch::Tensor& translation, const torch::Te
 RprModelImpl::RprModelImpl(const RprModelOptions& options)
     : options_(checked(options)),
       backbone_(register_module("backbone", Backbone(options.backbone))),
-      descriptor_(register_module("descriptor",
-                                  nn::Linear(backbone_->out_channels(), options.descriptor_dim))),
+      descriptor_(register_module(
+          "descriptor",
+          nn::Linear(backbone_->out_channels() * options.pool_grid[0] * options.pool_grid[1],
+                     options.descriptor_dim))),
       decoder_(register_module("decoder",
                                PoseDecoder(options.descriptor_dim, options.decoder_hidden))) {}
 
 torch::Tensor RprModelImpl::descriptor(const torch::Tensor& images) {
-  torch::Tensor features = backbone_->forward(images).mean({2, 3});  // global average pooling
+  torch::Tensor features = backbone_->forward(images);
+  const std::array<int, 2>& grid = options_.pool_grid;
+  if (grid[0] == 1 && grid[1] == 1) {
+    features = features.mean({2, 3});  // global average pooling
+  } else {
+    // [N, C, rows, cols] flattened channel-major: entry c * rows * cols + r * cols + k.
+    features = torch::adaptive_avg_pool2d(features, {grid[0], grid[1]}).flatten(1);
+  }
   return torch::nn::functional::normalize(
       descriptor_(features), torch::nn::functional::NormalizeFuncOptions().p(2).dim(1));
 }

@@ -1,8 +1,9 @@
 #pragma once
 // The Siamese relative pose regressor (SPEC section 5): one ResNet backbone shared by both
-// images of a pair, a descriptor head (global average pooling, linear to descriptor_dim,
-// L2-normalised) and a pose decoder (an MLP on the concatenation [d_anchor, d_query] with a
-// translation head (3) and a quaternion head (4, w x y z)).
+// images of a pair, a descriptor head (average pooling of the last feature map to a grid of
+// pool_grid cells, 1 x 1 being global average pooling; the cells' features flattened, linear to
+// descriptor_dim, L2-normalised) and a pose decoder (an MLP on the concatenation [d_anchor,
+// d_query] with a translation head (3) and a quaternion head (4, w x y z)).
 //
 // Tensor conventions:
 //   pairs       float [B, 2, 3, H, W]; index 0 of dim 1 is the anchor, 1 the query
@@ -32,6 +33,7 @@
 
 #include <torch/torch.h>
 
+#include <array>
 #include <vector>
 
 #include "model/backbone.h"
@@ -39,8 +41,13 @@
 namespace rpr {
 
 struct RprModelOptions {
-  BackboneOptions backbone;                      // the shared feature extractor
-  int descriptor_dim = 256;                      // D: descriptor length (the decoder sees 2D)
+  BackboneOptions backbone;  // the shared feature extractor
+  int descriptor_dim = 256;  // D: descriptor length (the decoder sees 2D)
+  // Rows and columns of the average-pooling grid over the backbone's last feature map (adaptive
+  // pooling, so any input size works). {1, 1}: global average pooling, which keeps what the
+  // image shows but not where; a grid keeps the layout, which the relative pose between two
+  // views of a room the model has never seen depends on.
+  std::array<int, 2> pool_grid = {1, 1};
   std::vector<int> decoder_hidden = {512, 256};  // hidden widths of the decoder MLP, each
                                                  // Linear + ReLU; empty: heads on the 2D input
 

@@ -51,6 +51,8 @@ TEST(ConfigKeys, EveryDeclaredKeyIsReadAndEveryReadKeyDeclared) {
     const std::string name(key.key);
     if (name.size() > 2 && name.substr(name.size() - 2) == ".*") continue;  // per-scene keys
     if (key.type == KeyType::kSections) continue;  // read element by element (list_size)
+    // Read only in a datasets element (datasets.<i>.corpus, tests/train/train_command_test.cpp).
+    if (name == "dataset.corpus") continue;
     if (!read.count(name)) unread.push_back(name);
   }
   EXPECT_TRUE(unread.empty()) << "declared but read by no reader: "

@@ -221,6 +221,61 @@ TEST_F(EvalCommandTest, GeneralizeWithGivenCheckpointsMakesSceneBySceneTables) {
   EXPECT_NE(pairs.err.find("train.pairs"), std::string::npos) << pairs.err;
 }
 
+// generalize.models: an extra row for a model trained elsewhere, of another architecture than
+// the config's model section, evaluated on every scene against that scene's own naive model.
+TEST_F(EvalCommandTest, GeneralizeTakesModelsTrainedElsewhereAsExtraRows) {
+  ModelOptions wider;
+  wider.siamese.backbone.width = 16;
+  wider.siamese.backbone.stem = StemType::kLight;
+  wider.siamese.descriptor_dim = 24;
+  wider.siamese.pool_grid = {2, 2};
+  wider.siamese.decoder_hidden = {32};
+  torch::manual_seed(4);
+  const std::string elsewhere = fixture->dir.file("elsewhere.pt");
+  save_model(elsewhere, build_model(wider));
+  const std::string config = fixture->dir.file("generalize_models.yaml");
+  const std::string base = config_text(fixture->scene, 8) +
+                           "generalize:\n  synthetic_scenes: 0\n  train: false\n"
+                           "  similarity_samples: 8\n";
+  test::write_file(config, base + "  checkpoints:\n    scene: " + fixture->checkpoint +
+                               "\n  models:\n    elsewhere: " + elsewhere + "\n");
+  const std::string out = fixture->dir.file("generalize_models");
+  const test::CommandResult result = run_full(
+      generalize_main, {"generalize", "--quiet", "--config", config, "--out", out, "--no-plots"});
+  ASSERT_EQ(result.code, 0) << result.err;
+  const nlohmann::json json = nlohmann::json::parse(read(join_path(out, "generalize.json")));
+  EXPECT_EQ(json["trained"], (std::vector<std::string>{"scene", "elsewhere"}));
+  ASSERT_EQ(json["cells"].size(), 2u);  // two rows x one scene
+  const nlohmann::json& cell = json["cells"][1];
+  EXPECT_EQ(cell["train_scene"], "elsewhere");
+  EXPECT_EQ(cell["eval_scene"], "scene");
+  // Measured against the scene's own naive model: the naive column's MASE is 1.
+  ASSERT_GT(cell["rows"][0]["pairs"].get<int>(), 0);
+  EXPECT_NEAR(cell["rows"][0]["naive"]["mase_t_l1"].get<double>(), 1.0, 1e-9);
+  EXPECT_TRUE(cell["rows"][0]["model"]["mase_t_l1"].is_number());
+  const std::string md = read(join_path(out, "report.md"));
+  EXPECT_NE(md.find("| elsewhere |"), std::string::npos) << md;
+
+  // Only the extra row: no model is trained for the first scene.
+  test::write_file(config, base + "  models:\n    elsewhere: " + elsewhere + "\n");
+  const test::CommandResult only = run_full(
+      generalize_main, {"generalize", "--quiet", "--config", config, "--out", out, "--no-plots"});
+  ASSERT_EQ(only.code, 0) << only.err;
+  EXPECT_EQ(nlohmann::json::parse(read(join_path(out, "generalize.json")))["trained"],
+            std::vector<std::string>{"elsewhere"});
+
+  // A row named like a scene, and a row without a path.
+  for (const auto& [bad, expected] :
+       {std::pair<std::string, std::string>{"    scene: x.pt\n", "already a scene's or row's name"},
+        {"    empty: \"\"\n", "generalize.models.empty: expected a checkpoint path"}}) {
+    test::write_file(config, base + "  models:\n" + bad);
+    const test::CommandResult failed =
+        run_full(generalize_main, {"generalize", "--quiet", "--config", config, "--out", out});
+    EXPECT_EQ(failed.code, 2) << bad;
+    EXPECT_NE(failed.err.find(expected), std::string::npos) << failed.err;
+  }
+}
+
 TEST(EvalConfig, KeysReachTheOptions) {
   Config config = Config::from_text(
       "threads: 1\neval:\n  thresholds: [0.2, 0.4]\n  mase_reference: evaluated\n"

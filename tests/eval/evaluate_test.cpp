@@ -200,6 +200,21 @@ TEST_F(EvaluateTest, CheckpointOfAnotherArchitectureIsAClearError) {
     EXPECT_NE(message.find("\"depth\":34"), std::string::npos) << message;
     EXPECT_NE(message.find("\"depth\":18"), std::string::npos) << message;
   }
+  // A descriptor size or pooling grid other than the checkpoint's (issue 10).
+  for (int variant = 0; variant < 2; ++variant) {
+    configured = model.options;
+    if (variant == 0) configured.siamese.descriptor_dim = 2 * model.options.siamese.descriptor_dim;
+    if (variant == 1) configured.siamese.pool_grid = {2, 2};
+    const std::string expected =
+        variant == 0 ? str_cat("\"descriptor_dim\":", configured.siamese.descriptor_dim)
+                     : std::string("\"pool_grid\":[2,2]");
+    try {
+      check_model_matches(configured, model.options, scene->checkpoint);
+      FAIL() << "expected InputError for variant " << variant;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
   EXPECT_NO_THROW(check_model_matches(model.options, model.options, scene->checkpoint));
 }
 

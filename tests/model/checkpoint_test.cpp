@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "model/model.h"
 #include "test_util.h"
 #include "torch_test_util.h"
@@ -210,6 +212,26 @@ TEST_F(CheckpointTest, OptionsJsonRoundTripAndErrors) {
     EXPECT_THAT(e.what(), HasSubstr("backbone.depth must be 18, 34 or 50"));
   }
   EXPECT_THROW(parse_model_type("siamse"), ConfigError);
+
+  // The pooling grid round-trips; options written before it existed read as global pooling.
+  options.siamese.pool_grid = {3, 4};
+  const ModelOptions gridded = model_options_from_json(model_options_json(options), "x");
+  EXPECT_EQ(gridded.siamese.pool_grid, (std::array<int, 2>{3, 4}));
+  const ModelOptions old = model_options_from_json(
+      "{\"type\":\"siamese\",\"backbone\":{\"depth\":18,\"width\":8,\"stem\":\"standard\"},"
+      "\"descriptor_dim\":8,\"decoder_hidden\":[]}",
+      "old.pt");
+  EXPECT_EQ(old.siamese.pool_grid, (std::array<int, 2>{1, 1}));
+  try {
+    model_options_from_json(
+        "{\"type\":\"siamese\",\"backbone\":{\"depth\":18,\"width\":8,\"stem\":\"standard\"},"
+        "\"descriptor_dim\":8,\"pool_grid\":[0,2],\"decoder_hidden\":[]}",
+        "grid.pt");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("grid.pt: invalid model options"));
+    EXPECT_THAT(e.what(), HasSubstr("pool_grid[0] must be in [1, 16]"));
+  }
 }
 
 }  // namespace

@@ -136,6 +136,49 @@ TEST_F(RprModelTest, DecoderStartsNearIdentityAndTakesBiases) {
   EXPECT_LT(max_abs_diff(pred.translation, torch::tensor({1.0f, 2.0f, 3.0f}).expand({2, 3})), 1e-7);
 }
 
+// The grid descriptor against a second computation: the backbone's map cut into its cells by
+// hand (a 64 x 96 input gives a 2 x 3 map at output stride 32, so a 2 x 3 grid is one feature
+// vector per cell), flattened channel-major and sent through the descriptor layer.
+TEST_F(RprModelTest, GridPoolingKeepsTheLayoutOfTheFeatureMap) {
+  RprModelOptions options = tiny_model_options();
+  options.pool_grid = {2, 3};
+  RprModel model(options);
+  model->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor images = torch::randn({2, 3, 64, 96});
+  const torch::Tensor map = model->backbone()->forward(images);
+  ASSERT_EQ(map.sizes().vec(), (std::vector<int64_t>{2, 64, 2, 3}));
+  std::vector<float> flat;
+  for (int64_t n = 0; n < 2; ++n) {
+    for (int64_t c = 0; c < 64; ++c) {
+      for (int64_t r = 0; r < 2; ++r) {
+        for (int64_t k = 0; k < 3; ++k) flat.push_back(map[n][c][r][k].item<float>());
+      }
+    }
+  }
+  const torch::Tensor features = torch::tensor(flat).reshape({2, 64 * 6});
+  torch::nn::Linear layer = nullptr;
+  for (const auto& child : model->named_children()) {
+    if (child.key() == "descriptor")
+      layer = std::dynamic_pointer_cast<torch::nn::LinearImpl>(child.value());
+  }
+  ASSERT_TRUE(layer);
+  EXPECT_EQ(layer->weight.size(1), 64 * 6);
+  const torch::Tensor projected = layer(features);
+  const torch::Tensor expected = projected / projected.norm(2, {1}, true);
+  EXPECT_LT(max_abs_diff(model->descriptor(images), expected), 1e-5);
+
+  // A coarser grid than the map averages neighbouring cells; global pooling is the 1 x 1 grid.
+  options.pool_grid = {1, 1};
+  RprModel global(options);
+  global->eval();
+  EXPECT_EQ(global->descriptor(images).size(1), 32);
+  options.pool_grid = {4, 4};  // finer than the 2 x 3 map: adaptive pooling repeats cells
+  RprModel fine(options);
+  fine->eval();
+  EXPECT_EQ(fine->descriptor(images).sizes().vec(), (std::vector<int64_t>{2, 32}));
+}
+
 TEST_F(RprModelTest, RejectsBadOptionsAndShapes) {
   RprModelOptions options = tiny_model_options();
   options.descriptor_dim = 0;
@@ -155,6 +198,14 @@ TEST_F(RprModelTest, RejectsBadOptionsAndShapes) {
     FAIL() << "depth 101 accepted";
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("backbone.depth"));
+  }
+  options = tiny_model_options();
+  options.pool_grid = {2, 0};
+  try {
+    options.check();
+    FAIL() << "pool grid 2 x 0 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("pool_grid[1]"));
   }
 
   RprModel model(tiny_model_options());

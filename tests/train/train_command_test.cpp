@@ -13,6 +13,8 @@
 #include "app/config.h"
 #include "app/train_options_io.h"
 #include "data/pair_file.h"
+#include "data/synth.h"
+#include "data/synth_corpus.h"
 #include "train_test_util.h"
 #include "util/error.h"
 #include "util/files.h"
@@ -345,6 +347,62 @@ TEST(TrainConfig, SeveralScenesBadInput) {
   // eval-style reading: a given dataset wins over the list.
   Config both = Config::from_text("dataset: {root: /z}\ndatasets:\n  - {root: /x}\n");
   EXPECT_EQ(read_train_config(both, true).dataset.root, "/z");
+}
+
+// A datasets element {corpus: DIR} is every room of an rpr synth --rooms corpus, each its own
+// scene named room_<seed>, with the element's overlap section; other keys beside it, a corpus
+// under dataset, a directory holding something that is not a room and the same corpus twice
+// are clear errors.
+TEST(TrainConfig, CorpusElementExpandsToItsRooms) {
+  test::TempDir dir;
+  SynthOptions tiny;
+  tiny.width = 48;
+  tiny.height = 36;
+  tiny.sequences = 2;
+  tiny.frames_per_sequence = 4;
+  tiny.test_sequences = {2};
+  tiny.shadows = false;
+  tiny.texture_samples = 1;
+  tiny.threads = 2;
+  tiny.seed = 21;
+  SynthCorpusOptions corpus_options;
+  corpus_options.out_dir = dir.file("corpus");
+  corpus_options.rooms = 2;
+  write_synth_corpus(tiny, corpus_options);
+  const std::string corpus = dir.file("corpus");
+
+  Config config = Config::from_text("datasets:\n  - {corpus: " + corpus +
+                                    ", overlap: {far: 2}}\n  - {root: /x/other}\n");
+  const TrainConfig setup = read_train_config(config);
+  ASSERT_EQ(setup.scenes.size(), 3u);
+  EXPECT_EQ(setup.scenes[0].dataset.scene_name(), "room_21");
+  EXPECT_EQ(setup.scenes[1].dataset.scene_name(), "room_22");
+  EXPECT_EQ(setup.scenes[1].dataset.root, corpus + "/room_22");
+  EXPECT_EQ(setup.scenes[1].dataset.format, DatasetFormat::kSevenScenes);
+  EXPECT_EQ(setup.scenes[0].mining.overlap.frustum.far, 2.0);
+  EXPECT_EQ(setup.scenes[1].mining.overlap.frustum.far, 2.0);
+  EXPECT_EQ(setup.scenes[2].mining.overlap.frustum.far, 3.0);
+  EXPECT_EQ(setup.dataset.root, corpus + "/room_21");
+  EXPECT_NO_THROW(config.check_keys());
+
+  EXPECT_NE(config_error("datasets:\n  - {corpus: " + corpus + ", root: /x}\n")
+                .find("datasets.0: a corpus element takes only corpus and overlap"),
+            std::string::npos)
+      << config_error("datasets:\n  - {corpus: " + corpus + ", root: /x}\n");
+  EXPECT_NE(config_error("dataset: {corpus: " + corpus + "}\n").find("list it under datasets"),
+            std::string::npos)
+      << config_error("dataset: {corpus: " + corpus + "}\n");
+  EXPECT_NE(config_error("datasets:\n  - {corpus: " + corpus + "}\n  - {corpus: " + corpus + "}\n")
+                .find("scene name 'room_21' is also datasets.0's"),
+            std::string::npos);
+  test::write_file(join_path(corpus, "notes.txt"), "not a room\n");
+  Config stray = Config::from_text("datasets:\n  - {corpus: " + corpus + "}\n");
+  try {
+    read_train_config(stray);
+    FAIL() << "a corpus directory with a stray file was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("notes.txt"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

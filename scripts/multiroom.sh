@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# The shipped multi-room model (issue 10), reproduced and measured on rooms it never saw:
+#   1. render the training corpus: 24 rooms, seeds 1001 .. 1024, 12 camera paths each
+#      (runs/corpus, resumable);
+#   2. train configs/multiroom.yaml on it (runs/multiroom);
+#   3. render the held-out rooms: three corpus-style rooms with seeds no training room used
+#      (9001 .. 9003, runs/heldout) and the default-style rooms of seeds 1, 2 and 3 (the main
+#      job's rooms, runs/heldout_default);
+#   4. rpr eval the checkpoint on each held-out room (each against that room's own naive model)
+#      and print MASE t / R at every overlap threshold >= 0.3.
+# usage: scripts/multiroom.sh [CHECKPOINT]
+#   CHECKPOINT given (e.g. models/synth_multiroom.pt): skip steps 1 and 2 and evaluate it.
+#   RPR_BUILD_DIR: the build to use (default build/, built first).
+# Steps 1 and 2 take about 50 minutes on 2 cores; step 3 and 4 about 5.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${RPR_BUILD_DIR:-build}
+if [ "$build" = build ]; then bash scripts/build.sh release >/dev/null; fi
+rpr="./$build/tools/rpr"
+checkpoint=${1:-}
+config=configs/multiroom.yaml
+if [ -z "$checkpoint" ]; then
+  "$rpr" synth --config configs/synth.yaml --rooms 24 --set seed=1001 --set synth.sequences=12 \
+    --out runs/corpus
+  "$rpr" train --config "$config" --out runs/multiroom
+  checkpoint=runs/multiroom/checkpoints/best.pt
+fi
+
+"$rpr" synth --config configs/synth.yaml --rooms 3 --set seed=9001 --set synth.sequences=12 \
+  --out runs/heldout --quiet
+rooms=(runs/heldout/room_9001 runs/heldout/room_9002 runs/heldout/room_9003)
+for seed in 1 2 3; do
+  room=runs/heldout_default/synth_s$seed
+  [ -f "$room/synth.yaml" ] ||
+    "$rpr" synth --config configs/synth.yaml --set seed=$seed --set synth.sequences=20 \
+      --out "$room" --quiet
+  rooms+=("$room")
+done
+
+table=$(mktemp)
+trap 'rm -f "$table"' EXIT
+for room in "${rooms[@]}"; do
+  name=$(basename "$room")
+  out=runs/heldout_eval/$name
+  "$rpr" eval --config "$config" --checkpoint "$checkpoint" --set dataset.format=7scenes \
+    --set dataset.root="$room" --out "$out" --no-plots --quiet
+  /usr/bin/python3 - "$out/metrics.json" "$name" >>"$table" <<'EOF'
+import json, sys
+rows = json.load(open(sys.argv[1]))["rows"]
+cells = []
+for row in rows:
+    if row["threshold"] < 0.3 - 1e-9:
+        continue
+    m = row["model"]
+    if row["pairs"] == 0 or m.get("mase_t_l1") is None:
+        cells.append("n/a")
+    else:
+        cells.append(f'{m["mase_t_l1"]:.2f} / {m["mase_r_l1"]:.2f}')
+print(f"| {sys.argv[2]} | " + " | ".join(cells) + " |")
+EOF
+done
+echo "## $checkpoint on held-out rooms: MASE t / R (L1) per overlap threshold (naive = 1)"
+echo
+echo "| room | >= 0.3 | >= 0.4 | >= 0.5 | >= 0.6 | >= 0.7 | >= 0.8 | >= 0.9 |"
+echo "|---|---|---|---|---|---|---|---|"
+cat "$table"
