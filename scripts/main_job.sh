@@ -6,8 +6,8 @@
 #   test images -> cross-scene generalization on two more synthetic rooms -> report.
 # usage: scripts/main_job.sh [OUT_DIR]   (default runs/main; a rerun replaces what it made there)
 #   RPR_BUILD_DIR=DIR: use the rpr already built in DIR instead of building build/ (developers)
-# About 15 minutes on 2 free cores after the build (937 s on an AMD EPYC with AVX2, 748 s of it
-# training); the build itself is longer on a clean machine.
+# At most 15 minutes on 2 free cores after the build (604 s on an AMD EPYC with AVX-512, 423 s of
+# it training; 937 s on one with AVX2 only); the build itself is longer on a clean machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -43,13 +43,14 @@ stage "score the relocalization's poses with the overlap-aware protocol; the pro
 "$rpr" compare "$out/score_reloc" "$out/score_retrieval" --names model,retrieval_only \
   --with-baselines --out "$out/compare"
 
-stage "cross-scene generalization (the trained model on two more rooms)"
+stage "cross-scene generalization (the trained model and the shipped multi-room model on three rooms)"
 # The two extra rooms have 20 camera paths instead of 40 (half the rendering; plenty of test x
 # train pairs for a transfer check).
 "$rpr" generalize --config "$config" --out "$out/generalize" \
   --set generalize.synth_seeds="[2, 3]" --set generalize.scene_dir="$out/generalize_scenes" \
   --set synth.sequences=20 \
-  --set generalize.checkpoints.synth_s1="$checkpoint"
+  --set generalize.checkpoints.synth_s1="$checkpoint" \
+  --set generalize.models.synth_multiroom=models/synth_multiroom.pt
 
 cat > "$out/README.md" <<EOF
 # rpr main job

@@ -2,27 +2,39 @@
 # The shipped multi-room model (issue 10), reproduced and measured on rooms it never saw:
 #   1. render the training corpus: 24 rooms, seeds 1001 .. 1024, 12 camera paths each
 #      (runs/corpus, resumable);
-#   2. train configs/multiroom.yaml on it (runs/multiroom);
+#   2. train configs/multiroom.yaml on it (runs/multiroom; two data-parallel processes);
 #   3. render the held-out rooms: three corpus-style rooms with seeds no training room used
 #      (9001 .. 9003, runs/heldout) and the default-style rooms of seeds 1, 2 and 3 (the main
 #      job's rooms, runs/heldout_default);
 #   4. rpr eval the checkpoint on each held-out room (each against that room's own naive model)
 #      and print MASE t / R at every overlap threshold >= 0.3.
-# usage: scripts/multiroom.sh [CHECKPOINT]
-#   CHECKPOINT given (e.g. models/synth_multiroom.pt): skip steps 1 and 2 and evaluate it.
-#   RPR_BUILD_DIR: the build to use (default build/, built first).
-# Steps 1 and 2 take about 50 minutes on 2 cores; step 3 and 4 about 5.
+# usage: scripts/multiroom.sh [CHECKPOINT [CONFIG]]
+#   CHECKPOINT given (e.g. models/synth_multiroom.pt): skip steps 1 and 2 and evaluate it with
+#   CONFIG (default: the .yaml beside it of the same name, else its run's config.yaml, else
+#   configs/multiroom.yaml).
+#   RPR_EVAL_OUT: where the evaluations go (default runs/heldout_eval).
+#   RPR_BUILD_DIR: an rpr already built there (default: build/, built first).
+# Steps 1 and 2 take about 50 minutes on 2 cores (10 and 40); steps 3 and 4 about 5.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${RPR_BUILD_DIR:-build}
-if [ "$build" = build ]; then bash scripts/build.sh release >/dev/null; fi
+if [ -z "${RPR_BUILD_DIR:-}" ]; then bash scripts/build.sh release >/dev/null; fi
 rpr="./$build/tools/rpr"
 checkpoint=${1:-}
-config=configs/multiroom.yaml
+config=${2:-}
+if [ -z "$config" ]; then
+  config=configs/multiroom.yaml
+  if [ -n "$checkpoint" ] && [ -f "${checkpoint%.pt}.yaml" ]; then config=${checkpoint%.pt}.yaml
+  elif [ -n "$checkpoint" ] && [ -f "$(dirname "$(dirname "$checkpoint")")/config.yaml" ]; then
+    config=$(dirname "$(dirname "$checkpoint")")/config.yaml
+  fi
+fi
+eval_out=${RPR_EVAL_OUT:-runs/heldout_eval}
 if [ -z "$checkpoint" ]; then
   "$rpr" synth --config configs/synth.yaml --rooms 24 --set seed=1001 --set synth.sequences=12 \
     --out runs/corpus
-  "$rpr" train --config "$config" --out runs/multiroom
+  # Two data-parallel processes of one thread each (configs/multiroom.yaml says why).
+  tools/launch_local.sh 2 "$rpr" train --config "$config" --out runs/multiroom
   checkpoint=runs/multiroom/checkpoints/best.pt
 fi
 
@@ -41,9 +53,9 @@ table=$(mktemp)
 trap 'rm -f "$table"' EXIT
 for room in "${rooms[@]}"; do
   name=$(basename "$room")
-  out=runs/heldout_eval/$name
+  out=$eval_out/$name
   "$rpr" eval --config "$config" --checkpoint "$checkpoint" --set dataset.format=7scenes \
-    --set dataset.root="$room" --out "$out" --no-plots --quiet
+    --set dataset.root="$room" --set threads=0 --out "$out" --no-plots --quiet >/dev/null
   /usr/bin/python3 - "$out/metrics.json" "$name" >>"$table" <<'EOF'
 import json, sys
 rows = json.load(open(sys.argv[1]))["rows"]
@@ -59,7 +71,7 @@ for row in rows:
 print(f"| {sys.argv[2]} | " + " | ".join(cells) + " |")
 EOF
 done
-echo "## $checkpoint on held-out rooms: MASE t / R (L1) per overlap threshold (naive = 1)"
+echo "## $checkpoint ($config) on held-out rooms: MASE t / R (L1) per overlap threshold (naive = 1)"
 echo
 echo "| room | >= 0.3 | >= 0.4 | >= 0.5 | >= 0.6 | >= 0.7 | >= 0.8 | >= 0.9 |"
 echo "|---|---|---|---|---|---|---|---|"
