@@ -116,6 +116,7 @@ std::string train_row_model(const TrainConfig& s, const std::vector<const Scene*
                          scene.name + " train x train pairs");
   } else {
     std::vector<ScenePairs> pairs;
+    pairs.reserve(trained.size());
     for (const Scene* scene : trained) {
       pairs.push_back({scene->name, scene->train.frames, scene->training});
     }

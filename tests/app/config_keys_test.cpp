@@ -223,7 +223,7 @@ TEST(ConfigKeys, ReadmeDocumentsExactlyTheDeclaredKeys) {
     } else {
       names.push_back(text);
     }
-    for (std::string name : names) {
+    for (const std::string& name : names) {
       if (name.size() > 2 && name.substr(name.size() - 2) == ".*") {
         if (!is_config_section(name.substr(0, name.size() - 2)) && !find_config_key(name)) {
           stale.push_back(name);

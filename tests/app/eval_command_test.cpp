@@ -268,7 +268,10 @@ TEST_F(EvalCommandTest, GeneralizeTakesModelsTrainedElsewhereAsExtraRows) {
   for (const auto& [bad, expected] :
        {std::pair<std::string, std::string>{"    scene: x.pt\n", "already a scene's or row's name"},
         {"    empty: \"\"\n", "generalize.models.empty: expected a checkpoint path"}}) {
-    test::write_file(config, base + "  models:\n" + bad);
+    std::string text = base;
+    text += "  models:\n";
+    text += bad;
+    test::write_file(config, text);
     const test::CommandResult failed =
         run_full(generalize_main, {"generalize", "--quiet", "--config", config, "--out", out});
     EXPECT_EQ(failed.code, 2) << bad;
@@ -377,10 +380,13 @@ TEST_F(EvalCommandTest, GeneralizeLeaveOneOutNeverTrainsOnTheSceneItEvaluates) {
            {"  mode: train_on_all_but\n  held_out: [scene, synth_s7, synth_s8]\n",
             "leaves no scene to train on"},
            {"  mode: all\n", "generalize.mode must be one_scene"}}) {
-    test::write_file(config, text + "generalize:\n" + bad +
-                                 "  synth_seeds: [7, 8]\n"
-                                 "  scene_dir: " +
-                                 scene_dir + "\n");
+    std::string yaml = text;
+    yaml += "generalize:\n";
+    yaml += bad;
+    yaml += "  synth_seeds: [7, 8]\n  scene_dir: ";
+    yaml += scene_dir;
+    yaml += "\n";
+    test::write_file(config, yaml);
     const test::CommandResult e =
         run_full(generalize_main, {"generalize", "--quiet", "--config", config, "--out", out2});
     EXPECT_EQ(e.code, 2) << bad;
@@ -434,7 +440,7 @@ std::string relative_file_from(const std::string& predictions_csv, const std::st
 }
 
 std::string eval_once() {
-  const std::string out = fixture->dir.file("score_eval");
+  std::string out = fixture->dir.file("score_eval");
   if (!is_file(join_path(out, "metrics.csv"))) {
     EXPECT_EQ(run(eval_main, {"eval", "--quiet", "--no-plots", "--config", fixture->config,
                               "--checkpoint", fixture->checkpoint, "--out", out}),

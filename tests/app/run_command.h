@@ -19,6 +19,7 @@ inline CommandResult run_command(int (*entry)(int, char**), const std::string& n
                                  std::vector<std::string> args) {
   args.insert(args.begin(), name);
   std::vector<char*> argv;
+  argv.reserve(args.size());
   for (std::string& a : args) argv.push_back(a.data());
   testing::internal::CaptureStdout();
   testing::internal::CaptureStderr();
