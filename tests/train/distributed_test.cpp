@@ -166,13 +166,27 @@ TEST_F(Distributed, TwoProcessesMatchOneProcessWithTheCombinedBatch) {
   const Model initial = build_model(equivalence_job(data, dir.file("x"), 4).model);
   const auto initial_params = initial.module()->named_parameters();
   int changed = 0;
+  // Parameters: the two runs' updates (final - initial) agree to 1% of their norm, and no entry
+  // differs by more than one learning-rate step. Elementwise closeness alone is too strict: the
+  // gradient sums run in another order (2 + 2 pairs, all-reduced, vs 4), and Adam turns a float
+  // difference in a near-zero gradient entry into a difference of up to lr per step (1.4e-4 on
+  // an AMD EPYC with AVX-512). A gradient that is not averaged over the ranks, a rank training on
+  // the wrong shard or parameters that are not broadcast break both bounds.
   for (size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a[i].first, b[i].first);
-    EXPECT_TRUE(torch::allclose(a[i].second, b[i].second, 1e-4, 1e-5))
-        << a[i].first << ": max difference "
-        << (a[i].second - b[i].second).abs().max().item<double>();
+    const double max_difference = (a[i].second - b[i].second).abs().max().item<double>();
     if (const torch::Tensor* p = initial_params.find(a[i].first); p != nullptr) {
       changed += !torch::allclose(*p, a[i].second);
+      const torch::Tensor update_a = a[i].second - *p;
+      const torch::Tensor update_b = b[i].second - *p;
+      const double norm = update_a.norm().item<double>();
+      const double gap = (update_a - update_b).norm().item<double>();
+      EXPECT_LE(gap, 1e-2 * norm + 1e-7)
+          << a[i].first << ": update norm " << norm << ", difference " << gap;
+      EXPECT_LE(max_difference, 1e-3) << a[i].first;
+    } else {  // buffers (BatchNorm statistics)
+      EXPECT_TRUE(torch::allclose(a[i].second, b[i].second, 1e-4, 1e-5))
+          << a[i].first << ": max difference " << max_difference;
     }
   }
   EXPECT_GT(changed, 10) << "training changed too few tensors for a meaningful comparison";
