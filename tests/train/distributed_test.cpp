@@ -40,10 +40,11 @@ int free_port() {
   addr.sin_family = AF_INET;
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
   addr.sin_port = 0;
-  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr));
   socklen_t length = sizeof(addr);
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &length);
+  const bool bound = ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) == 0 &&
+                     ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &length) == 0;
   ::close(fd);
+  EXPECT_TRUE(bound) << "no free port on 127.0.0.1";
   return ntohs(addr.sin_port);
 }
 
@@ -98,6 +99,7 @@ Child spawn_rank(int rank, int world, int port, const std::string& scene,
   env.push_back("RPR_TEST_BATCH=" + std::to_string(batch));
   if (die_at_step > 0) env.push_back("RPR_TEST_DIE_AT_STEP=" + std::to_string(die_at_step));
   std::vector<char*> envp;
+  envp.reserve(env.size() + 1);
   for (std::string& s : env) envp.push_back(s.data());
   envp.push_back(nullptr);
   std::string exe = "/proc/self/exe";
@@ -146,7 +148,7 @@ class Distributed : public ::testing::Test {
 
 TEST_F(Distributed, TwoProcessesMatchOneProcessWithTheCombinedBatch) {
   TempDir dir;
-  const std::string scene = test::tiny_scene_dir();
+  const std::string& scene = test::tiny_scene_dir();
   const test::TinyData data = test::tiny_data(scene);
   TrainControl quiet;
   quiet.progress = false;
@@ -200,7 +202,7 @@ TEST_F(Distributed, TwoProcessesMatchOneProcessWithTheCombinedBatch) {
 
 TEST_F(Distributed, ADeadRankMakesTheOtherStopWithAClearError) {
   TempDir dir;
-  const std::string scene = test::tiny_scene_dir();
+  const std::string& scene = test::tiny_scene_dir();
   const int port = free_port();
   const auto start = std::chrono::steady_clock::now();
   const Child rank0 = spawn_rank(0, 2, port, scene, dir.file("ddp"), 2, dir.file("rank0.log"), 2);
