@@ -27,6 +27,8 @@
 #include "model/loss.h"
 #include "model/model.h"
 #include "train/trainer.h"
+#include "util/allocator.h"
+#include "util/blas_threads.h"
 
 namespace {
 
@@ -63,6 +65,7 @@ int64_t parameter_count(const rpr::Model& model) {
 
 double compute_rate(const Preset& p, int warmup, int steps) {
   torch::manual_seed(0);
+  const rpr::ScopedBlasThreads blas(rpr::TrainOptions().blas_threads);  // as the trainer does
   rpr::Model model = rpr::build_model(model_options(p));
   rpr::PoseLoss loss;
   std::vector<torch::Tensor> params = model.siamese->parameters();
@@ -156,6 +159,7 @@ int main(int argc, char** argv) {
   const int steps = argc > 4 ? std::atoi(argv[4]) : 10;
   const std::string wanted = argc > 5 ? argv[5] : "resnet18_224,quick";
   constexpr int kWarmup = 2;
+  rpr::retain_freed_memory();  // as the rpr command does
   torch::set_num_threads(threads);
   std::stringstream list(wanted);
   std::string name;

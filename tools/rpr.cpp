@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "util/allocator.h"
 
 namespace {
 
@@ -49,6 +50,7 @@ void print_usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  rpr::retain_freed_memory();  // before the first tensor: see util/allocator.h
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
     print_usage();
     return argc < 2 ? 2 : 0;

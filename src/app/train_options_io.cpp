@@ -66,6 +66,7 @@ TrainOptions read_train_options(Config& config) {
   if (seed < 0) throw ConfigError(str_cat("seed must be >= 0 (got ", seed, ")"));
   options.seed = static_cast<uint64_t>(seed);
   options.threads = read_threads(config, options.threads);
+  config.read("train.blas_threads", &options.blas_threads);
   config.read("train.epochs", &options.epochs);
   config.read("train.steps_per_epoch", &options.steps_per_epoch);
   config.read("train.lr", &options.lr);

@@ -75,6 +75,10 @@ void TrainOptions::check() const {
   if (threads < 0) {
     throw ConfigError(str_cat("threads must be >= 0 (0: all cores) (got ", threads, ")"));
   }
+  if (blas_threads < 0) {
+    throw ConfigError(str_cat("blas_threads must be >= 0 (0: the BLAS library's default) (got ",
+                              blas_threads, ")"));
+  }
   if (checkpoint_every_steps < 0) {
     throw ConfigError(
         str_cat("checkpoint_every_steps must be >= 0 (0: off) (got ", checkpoint_every_steps, ")"));

@@ -33,6 +33,9 @@ struct TrainOptions {
   double step_gamma = 0.1;                      // step schedule: decay factor, in (0, 1]
   double min_lr_factor = 0.0;       // cosine schedule: final lr as a fraction of lr, in [0, 1]
   int threads = 0;                  // torch intra-op threads; 0: all cores
+  int blas_threads = 1;             // the BLAS library's own pool while training (OpenBLAS,
+                                    // BLIS); 0: the library's default. 1 keeps its threads
+                                    // from spinning against torch's (util/blas_threads.h)
   bool deterministic = false;       // one thread and one fixed order of work, so that a run and its
                                     // interrupted-and-resumed twin end with identical weights
   uint64_t seed = 0;                // the one seed: torch's generator, pair order, augmentation

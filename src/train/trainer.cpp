@@ -14,6 +14,7 @@
 #include "eval/metrics.h"
 #include "model/checkpoint.h"
 #include "train/train_data.h"
+#include "util/blas_threads.h"
 #include "util/error.h"
 #include "util/files.h"
 #include "util/progress.h"
@@ -134,6 +135,7 @@ class Trainer {
   int rank_ = 0;
   int world_ = 1;
   std::unique_ptr<ProcessGroup> group_;
+  std::unique_ptr<ScopedBlasThreads> blas_threads_;  // train.blas_threads, restored at the end
   Model model_;
   PoseLoss loss_{nullptr};
   NaiveModel naive_{nullptr};
@@ -174,6 +176,8 @@ void Trainer::setup() {
   rank_ = job_.distributed.rank;
   world_ = job_.distributed.world_size;
   torch::set_num_threads(job_.train.resolved_threads());
+  blas_threads_ = std::make_unique<ScopedBlasThreads>(job_.train.blas_threads);
+  spdlog::debug("train.blas_threads: {}", blas_threads_->description());
   hash_ = config_hash(job_.config_yaml);
 
   const std::string last = path(kLastCheckpointFile);

@@ -1,5 +1,6 @@
 // The trainer: exact resume, refusals on resume, the NaN stop, checkpoints of another
 // architecture, the learning-rate schedule.
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <map>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "train_test_util.h"
+#include "util/blas_threads.h"
 #include "util/error.h"
 #include "util/files.h"
 
@@ -337,6 +339,45 @@ TEST(Schedule, WarmupStepAndCosine) {
   EXPECT_NEAR(scheduled_lr(options, 100, 0, 100), 0.1, 1e-12);
 }
 
+// OpenBLAS's own thread count, read through its C interface (nullptr: another BLAS).
+int (*openblas_threads())() {
+  return reinterpret_cast<int (*)()>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+}
+
+TEST_F(TrainerTest, TrainingNarrowsTheBlasPoolAndRestoresIt) {
+  const auto get = openblas_threads();
+  if (get == nullptr) GTEST_SKIP() << "libtorch is not linked against OpenBLAS here";
+  const ScopedBlasThreads outer(3);  // a known pool size to come back to
+  ASSERT_EQ(get(), 3) << outer.description();
+  {
+    const ScopedBlasThreads inner(1);
+    EXPECT_EQ(get(), 1);
+    EXPECT_NE(inner.description().find("OpenBLAS: 3 -> 1"), std::string::npos)
+        << inner.description();
+  }
+  EXPECT_EQ(get(), 3);
+  {
+    const ScopedBlasThreads untouched(0);
+    EXPECT_EQ(get(), 3);
+  }
+
+  TempDir dir;
+  TrainJob job = test::tiny_job(*data_, dir.file("run"), 1, 2, 4);
+  ASSERT_EQ(job.train.blas_threads, 1);  // the default
+  std::vector<int> seen;
+  TrainControl control;
+  control.on_step = [&](const TrainControl::StepInfo&) { seen.push_back(get()); };
+  ASSERT_TRUE(train(job, control).finished);
+  EXPECT_EQ(seen, std::vector<int>({1, 1}));
+  EXPECT_EQ(get(), 3);  // restored when training ends
+
+  job = test::tiny_job(*data_, dir.file("run0"), 1, 1, 4);
+  job.train.blas_threads = 0;  // the library's own pool, untouched
+  seen.clear();
+  ASSERT_TRUE(train(job, control).finished);
+  EXPECT_EQ(seen, std::vector<int>({3}));
+}
+
 TEST(TrainOptionsCheck, NamesTheField) {
   TrainOptions options;
   options.lr = 0;
@@ -345,6 +386,14 @@ TEST(TrainOptionsCheck, NamesTheField) {
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(), "lr must be > 0 (got 0)");
+  }
+  options = TrainOptions();
+  options.blas_threads = -1;
+  try {
+    options.check();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "blas_threads must be >= 0 (0: the BLAS library's default) (got -1)");
   }
   PairSelectionOptions selection;
   selection.min_overlap = 0.6;
