@@ -8,7 +8,8 @@
 // The ResNet-18 preset decodes every image (the image cache is cold in the first epoch); the
 // quick preset warms its image cache first (it trains several epochs with loader.cache on).
 //
-// usage: bench_train SCENE PAIRS.npy [threads (2)] [steps (10)] [presets (resnet18_224,quick)]
+// usage: bench_train SCENE PAIRS.npy [threads (2)] [steps (30)] [presets (resnet18_224,quick)]
+// The quick preset times 4 x steps (its steps are about 40 times cheaper).
 #include <torch/torch.h>
 #include <unistd.h>
 
@@ -43,11 +44,12 @@ struct Preset {
   int resize;
   int batch;
   bool warm_cache;
+  int step_factor;  // timed steps: steps x this (the quick preset's steps are 40x cheaper)
 };
 
 const std::vector<Preset> kPresets = {
-    {"resnet18_224", 64, rpr::StemType::kStandard, 224, 224, 256, 8, false},
-    {"quick", 16, rpr::StemType::kLight, 96, 72, 72, 32, true},
+    {"resnet18_224", 64, rpr::StemType::kStandard, 224, 224, 256, 8, false, 1},
+    {"quick", 16, rpr::StemType::kLight, 96, 72, 72, 32, true, 4},
 };
 
 rpr::ModelOptions model_options(const Preset& p) {
@@ -156,7 +158,7 @@ int main(int argc, char** argv) {
   const std::string scene = argv[1];
   const std::string pair_file = argv[2];
   const int threads = argc > 3 ? std::atoi(argv[3]) : 2;
-  const int steps = argc > 4 ? std::atoi(argv[4]) : 10;
+  const int steps = argc > 4 ? std::atoi(argv[4]) : 30;
   const std::string wanted = argc > 5 ? argv[5] : "resnet18_224,quick";
   constexpr int kWarmup = 2;
   rpr::retain_freed_memory();  // as the rpr command does
@@ -168,11 +170,12 @@ int main(int argc, char** argv) {
       if (p.name != name) continue;
       const int64_t parameters = parameter_count(rpr::build_model(model_options(p)));
       try {
-        const double e2e = end_to_end_rate(p, scene, pair_file, threads, kWarmup, steps);
+        const int timed = steps * p.step_factor;
+        const double e2e = end_to_end_rate(p, scene, pair_file, threads, kWarmup, timed);
         std::printf("%s,cpp_e2e,%.2f,%lld\n", p.name.c_str(), e2e,
                     static_cast<long long>(parameters));
         std::fflush(stdout);
-        const double compute = compute_rate(p, kWarmup, steps);
+        const double compute = compute_rate(p, kWarmup, timed);
         std::printf("%s,cpp_compute,%.2f,%lld\n", p.name.c_str(), compute,
                     static_cast<long long>(parameters));
         std::fflush(stdout);

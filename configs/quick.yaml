@@ -1,11 +1,11 @@
 # Quick CPU training on the default synthetic scene (issue 4): a narrow ResNet-18 (width 16,
 # light stem) at 96x72 with the image cache on, Adam 1e-3 with a cosine schedule, 8 epochs of
-# 300 steps (77k pairs); about 7 minutes on 2 free cores (~190 pairs/s). Validation: queries
+# 300 steps (77k pairs); about 5 minutes on 2 free cores (~260 pairs/s). Validation: queries
 # from the last train sequence (an unseen trajectory), anchors from the others; MASE < 1 means
 # better than the naive model. Measured on the default scene (27 training paths, 2 cores, OpenBLAS;
-# scripts/main_job.sh): 7.4 min with mining and caching, validation MASE t 0.407 / R 0.259 after
-# epoch 8; on the test split (rpr eval) MASE t 0.20-0.67 and R 0.39-0.58 at every threshold
-# 0.1 .. 0.9 (the naive model: 1).
+# scripts/main_job.sh, 2026-12-18): 295 s of training, validation MASE t 0.48 / R 0.37 after
+# epoch 8; on the test split (rpr eval) MASE t 0.24-0.69 and R 0.43-0.61 at the thresholds
+# 0.1 .. 0.9 (the naive model: 1). 12 epochs (7.2 min): test MASE t 0.24-0.66, hardly better.
 #   rpr synth --config configs/synth.yaml --out runs/synth
 #   rpr train --config configs/quick.yaml --out runs/quick
 seed: 1

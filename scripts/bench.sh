@@ -28,5 +28,5 @@ fi
 if [ -x ./build/bench/bench_train ]; then
   echo
   echo "## Training throughput vs the PyTorch peer"
-  RPR_NO_BUILD=1 bash scripts/bench_train.sh "$(nproc)" 12
+  RPR_NO_BUILD=1 bash scripts/bench_train.sh "$(nproc)" 30
 fi
