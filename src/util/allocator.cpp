@@ -20,12 +20,13 @@ AllocatorPolicy retain_freed_memory() {
       return;
     }
 #if defined(__GLIBC__)
-    // No mmap()ed blocks: every block comes from the arenas' heaps and goes back to them. The
-    // top of the main heap is never trimmed, and it grows in 64 MiB steps.
+    // No mmap()ed blocks: every block comes from the arenas' heaps and goes back to them. Free
+    // memory at the top of a heap is returned to the kernel only beyond 1 GiB, and the main heap
+    // grows in 64 MiB steps.
     const bool ok = mallopt(M_MMAP_MAX, 0) == 1 && mallopt(M_TRIM_THRESHOLD, 1 << 30) == 1 &&
                     mallopt(M_TOP_PAD, 64 << 20) == 1;
     policy.applied = ok;
-    policy.detail = ok ? "glibc malloc: no mmap blocks, no trimming, 64 MiB top pad"
+    policy.detail = ok ? "glibc malloc: no mmap blocks, trim threshold 1 GiB, 64 MiB top pad"
                        : "glibc malloc: mallopt refused the settings";
 #else
     policy.detail = "not glibc: allocator left as it is";
