@@ -148,6 +148,14 @@ const std::vector<ConfigKey> kKeys = {
     {"model.pool_grid", kNums,
      "[rows, cols]: the descriptor's average-pooling grid ([1, 1]: global pooling)"},
     {"model.decoder_hidden", kNums, "hidden layer widths of the pose decoder MLP"},
+    {"model.decoder_input", kStr,
+     "descriptors | correlation: the decoder reads the two descriptors, or the cosines between "
+     "every cell of the two feature maps"},
+    {"model.correlation_dim", kInt, "correlation decoder: channels of each cell's feature"},
+    {"model.correlation_grid", kNums,
+     "correlation decoder: [rows, cols] of cells the feature map is pooled to"},
+    {"model.correlation_stage", kInt,
+     "correlation decoder: the backbone stage whose map is correlated (3 or 4)"},
     {"model.pretrained", kStr, "a torchvision backbone export to start from (empty: random)"},
 
     // loss

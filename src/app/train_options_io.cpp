@@ -1,5 +1,6 @@
 #include "app/train_options_io.h"
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -10,6 +11,18 @@
 #include "util/error.h"
 
 namespace rpr {
+namespace {
+
+// Two integers [rows, cols] of the model section's key `name`.
+std::array<int, 2> grid_of(const std::vector<double>& grid, const char* name) {
+  if (grid.size() != 2 || grid[0] != std::floor(grid[0]) || grid[1] != std::floor(grid[1]) ||
+      std::abs(grid[0]) > 1e9 || std::abs(grid[1]) > 1e9) {
+    throw ConfigError(str_cat(name, ": expected two integers [rows, cols]"));
+  }
+  return {static_cast<int>(grid[0]), static_cast<int>(grid[1])};
+}
+
+}  // namespace
 
 ModelOptions read_model_options(Config& config) {
   ModelOptions options;
@@ -25,15 +38,19 @@ ModelOptions read_model_options(Config& config) {
   config.read("model.decoder_hidden", &hidden);
   std::vector<double> grid(s.pool_grid.begin(), s.pool_grid.end());
   config.read("model.pool_grid", &grid);
+  std::string decoder_input = to_string(s.decoder_input);
+  config.read("model.decoder_input", &decoder_input);
+  config.read("model.correlation_dim", &s.correlation_dim);
+  config.read("model.correlation_stage", &s.correlation_stage);
+  std::vector<double> correlation_grid(s.correlation_grid.begin(), s.correlation_grid.end());
+  config.read("model.correlation_grid", &correlation_grid);
   config.read("model.pretrained", &options.pretrained);
   check_section("model", [&] {
     options.type = parse_model_type(type);
     s.backbone.stem = parse_stem_type(stem);
-    if (grid.size() != 2 || grid[0] != std::floor(grid[0]) || grid[1] != std::floor(grid[1]) ||
-        std::abs(grid[0]) > 1e9 || std::abs(grid[1]) > 1e9) {
-      throw ConfigError("pool_grid: expected two integers [rows, cols]");
-    }
-    s.pool_grid = {static_cast<int>(grid[0]), static_cast<int>(grid[1])};
+    s.decoder_input = parse_decoder_input(decoder_input);
+    s.pool_grid = grid_of(grid, "pool_grid");
+    s.correlation_grid = grid_of(correlation_grid, "correlation_grid");
     s.decoder_hidden.clear();
     for (double width : hidden) {
       if (width != std::floor(width) || std::abs(width) > 1e9) {

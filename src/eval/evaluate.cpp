@@ -49,15 +49,14 @@ torch::Tensor index_tensor(const std::vector<uint32_t>& indices, size_t begin, s
 
 }  // namespace
 
-DescriptorMatrix compute_descriptors(Model& model, const std::vector<Frame>& frames,
-                                     const ImageTransformOptions& transform,
-                                     const InferenceOptions& options,
-                                     const EvalCallbacks& callbacks) {
+DescriptorMatrix compute_codes(Model& model, const std::vector<Frame>& frames,
+                               const ImageTransformOptions& transform,
+                               const InferenceOptions& options, const EvalCallbacks& callbacks) {
   options.check();
   if (!model.siamese) {
     throw InputError("descriptors need the Siamese model; a naive model has no image descriptors");
   }
-  const int64_t dim = model.siamese->options().descriptor_dim;
+  const int64_t dim = model.siamese->code_dim();
   DescriptorMatrix out(static_cast<Eigen::Index>(frames.size()), dim);
   if (frames.empty()) return out;
   torch::set_num_threads(resolve_threads(options.threads));
@@ -68,7 +67,7 @@ DescriptorMatrix compute_descriptors(Model& model, const std::vector<Frame>& fra
   while (std::optional<Batch> batch = loader.next()) {
     const torch::Tensor images =
         torch::from_blob(batch->images.data(), batch->image_shape, torch::kFloat32);
-    const torch::Tensor d = model.siamese->descriptor(images).contiguous();
+    const torch::Tensor d = model.siamese->encode(images).contiguous();
     const float* data = d.data_ptr<float>();
     for (size_t i = 0; i < batch->size(); ++i) {
       std::copy(data + i * dim, data + (i + 1) * dim, out.row(batch->indices[i]).data());
@@ -77,6 +76,16 @@ DescriptorMatrix compute_descriptors(Model& model, const std::vector<Frame>& fra
   }
   end(callbacks);
   return out;
+}
+
+DescriptorMatrix compute_descriptors(Model& model, const std::vector<Frame>& frames,
+                                     const ImageTransformOptions& transform,
+                                     const InferenceOptions& options,
+                                     const EvalCallbacks& callbacks) {
+  DescriptorMatrix codes = compute_codes(model, frames, transform, options, callbacks);
+  const Eigen::Index d = model.siamese->options().descriptor_dim;
+  if (codes.cols() == d) return codes;
+  return codes.leftCols(d);
 }
 
 std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_descriptors,
@@ -98,9 +107,9 @@ std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_de
     std::fill(out.begin(), out.end(), constant);
     return out;
   }
-  const int64_t dim = model.siamese->options().descriptor_dim;
+  const int64_t dim = model.siamese->code_dim();
   if (anchor_descriptors.cols() != dim || query_descriptors.cols() != dim) {
-    throw InputError(str_cat("decode_pairs: descriptors of ", anchor_descriptors.cols(), " / ",
+    throw InputError(str_cat("decode_pairs: image codes of ", anchor_descriptors.cols(), " / ",
                              query_descriptors.cols(), " dimensions, the model's are ", dim));
   }
   for (size_t i = 0; i < n; ++i) {
@@ -113,6 +122,32 @@ std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_de
   torch::set_num_threads(resolve_threads(options.threads));
   torch::NoGradGuard no_grad;
   model.siamese->eval();
+  const auto store = [&](size_t start, const PosePrediction& p) {
+    const torch::Tensor t = p.translation.contiguous();
+    const torch::Tensor q = p.rotation.contiguous();
+    const float* t_data = t.data_ptr<float>();
+    const float* q_data = q.data_ptr<float>();
+    parallel_for(static_cast<size_t>(t.size(0)), options.threads, 4096,
+                 [&](size_t b, size_t e, int) {
+                   for (size_t i = b; i < e; ++i)
+                     out[start + i] = pose_of(t_data, q_data, static_cast<int64_t>(i));
+                 });
+  };
+  if (model.siamese->correlation()) {
+    // The correlation volume is per pair: gather both codes of each pair and decode them.
+    const torch::Tensor a_codes = as_tensor(anchor_descriptors);
+    const torch::Tensor q_codes = as_tensor(query_descriptors);
+    begin(callbacks, "decoding pairs", n);
+    for (size_t start = 0; start < n; start += options.decode_batch) {
+      const size_t stop = std::min(n, start + static_cast<size_t>(options.decode_batch));
+      store(start,
+            model.siamese->decode(a_codes.index_select(0, index_tensor(anchors, start, stop)),
+                                  q_codes.index_select(0, index_tensor(queries, start, stop))));
+      advance(callbacks, stop - start);
+    }
+    end(callbacks);
+    return out;
+  }
   // The decoder's first layer once per image (PoseDecoderImpl's factorisation), then per pair
   // only a gather, an addition and the later layers.
   PoseDecoder decoder = model.siamese->decoder();
@@ -121,16 +156,8 @@ std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_de
   begin(callbacks, "decoding pairs", n);
   for (size_t start = 0; start < n; start += options.decode_batch) {
     const size_t stop = std::min(n, start + static_cast<size_t>(options.decode_batch));
-    const PosePrediction p = decoder->decode_projected(
-        p_anchor, p_query, index_tensor(anchors, start, stop), index_tensor(queries, start, stop));
-    const torch::Tensor t = p.translation.contiguous();
-    const torch::Tensor q = p.rotation.contiguous();
-    const float* t_data = t.data_ptr<float>();
-    const float* q_data = q.data_ptr<float>();
-    parallel_for(stop - start, options.threads, 4096, [&](size_t b, size_t e, int) {
-      for (size_t i = b; i < e; ++i)
-        out[start + i] = pose_of(t_data, q_data, static_cast<int64_t>(i));
-    });
+    store(start, decoder->decode_projected(p_anchor, p_query, index_tensor(anchors, start, stop),
+                                           index_tensor(queries, start, stop)));
     advance(callbacks, stop - start);
   }
   end(callbacks);
@@ -259,9 +286,9 @@ RelativeEvaluation evaluate_relative(Model& model, Model& naive, const PairSet& 
   const auto start = std::chrono::steady_clock::now();
   if (needs_images) {
     anchor_descriptors =
-        compute_descriptors(model, used_anchors.frames, transform, options.inference, callbacks);
+        compute_codes(model, used_anchors.frames, transform, options.inference, callbacks);
     query_descriptors =
-        compute_descriptors(model, used_queries.frames, transform, options.inference, callbacks);
+        compute_codes(model, used_queries.frames, transform, options.inference, callbacks);
     result.images = used_anchors.frames.size() + used_queries.frames.size();
   }
   result.descriptor_seconds = seconds_since(start);
@@ -314,13 +341,15 @@ RelocResult relocalize(Model& model, Model* naive, const std::vector<Frame>& map
     throw InputError("the naive model given is a Siamese checkpoint; expected a naive model");
   }
   const DescriptorMatrix map_descriptors =
-      compute_descriptors(model, map, transform, inference, callbacks);
+      compute_codes(model, map, transform, inference, callbacks);
   const DescriptorMatrix query_descriptors =
-      compute_descriptors(model, queries, transform, inference, callbacks);
+      compute_codes(model, queries, transform, inference, callbacks);
   RetrievalOptions retrieval = options.retrieval;
   if (retrieval.threads == 0) retrieval.threads = inference.threads;
-  const DescriptorDatabase database(map_descriptors, retrieval);
-  const Neighbours neighbours = database.search(query_descriptors, retrieval.k);
+  // Retrieval on the descriptors, the codes' first columns (RprModelImpl::encode).
+  const Eigen::Index d = model.siamese->options().descriptor_dim;
+  const DescriptorDatabase database(map_descriptors.leftCols(d), retrieval);
+  const Neighbours neighbours = database.search(query_descriptors.leftCols(d), retrieval.k);
   const RelativePosePredictor model_predictor = [&](const std::vector<uint32_t>& a,
                                                     const std::vector<uint32_t>& q) {
     return decode_pairs(model, map_descriptors, query_descriptors, a, q, inference, callbacks);

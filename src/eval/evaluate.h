@@ -31,19 +31,27 @@ struct EvalCallbacks {
   std::function<void()> end;
 };
 
-// Descriptors [frames x D] of `model` (which must be the Siamese model) for the frames' images,
-// computed in order with the eval transform. Throws InputError naming the frame for a missing
-// or corrupt image, and for a naive model (it has no descriptors).
+// Image codes [frames x code_dim] of `model` (which must be the Siamese model) for the frames'
+// images, computed in order with the eval transform: what decode_pairs decodes, the descriptor
+// in the first D columns (RprModelImpl::encode). Throws InputError naming the frame for a
+// missing or corrupt image, and for a naive model (it has no descriptors).
+DescriptorMatrix compute_codes(Model& model, const std::vector<Frame>& frames,
+                               const ImageTransformOptions& transform,
+                               const InferenceOptions& options,
+                               const EvalCallbacks& callbacks = {});
+
+// Only the descriptors [frames x D] (retrieval, descriptor similarity), as compute_codes.
 DescriptorMatrix compute_descriptors(Model& model, const std::vector<Frame>& frames,
                                      const ImageTransformOptions& transform,
                                      const InferenceOptions& options,
                                      const EvalCallbacks& callbacks = {});
 
 // The decoder's anchor_from_query for pairs (anchor_descriptors.row(anchors[i]),
-// query_descriptors.row(queries[i])), in batches of options.decode_batch. A naive model needs
-// no descriptors (the matrices may be empty). Quaternions are normalised (w >= 0). The
-// decoder's first layer runs once per descriptor row (PoseDecoderImpl::project_anchor /
-// project_query), then per pair only the rest of the decoder (decode_projected).
+// query_descriptors.row(queries[i])) of image codes (compute_codes), in batches of
+// options.decode_batch. A naive model needs no codes (the matrices may be empty). Quaternions
+// are normalised (w >= 0). The descriptor decoder's first layer runs once per row
+// (PoseDecoderImpl::project_anchor / project_query), then per pair only the rest of the decoder
+// (decode_projected); the correlation decoder runs whole per pair.
 std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_descriptors,
                                  const DescriptorMatrix& query_descriptors,
                                  const std::vector<uint32_t>& anchors,

@@ -127,6 +127,10 @@ BackboneImpl::BackboneImpl(const BackboneOptions& options)
 }
 
 torch::Tensor BackboneImpl::forward(const torch::Tensor& images) {
+  return stage4(through_stage3(images));
+}
+
+torch::Tensor BackboneImpl::through_stage3(const torch::Tensor& images) {
   if (images.dim() != 4 || images.size(1) != 3) {
     throw InputError(str_cat("backbone: expected images [N, 3, H, W], got ", images.sizes()));
   }
@@ -134,8 +138,11 @@ torch::Tensor BackboneImpl::forward(const torch::Tensor& images) {
   if (options_.stem == StemType::kStandard) x = torch::max_pool2d(x, 3, 2, 1);
   x = layer1_->forward(x);
   x = layer2_->forward(x);
-  x = layer3_->forward(x);
-  return layer4_->forward(x);
+  return layer3_->forward(x);
+}
+
+torch::Tensor BackboneImpl::stage4(const torch::Tensor& stage3_map) {
+  return layer4_->forward(stage3_map);
 }
 
 int BackboneImpl::stride() const { return options_.stem == StemType::kStandard ? 32 : 16; }

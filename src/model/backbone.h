@@ -77,6 +77,12 @@ class BackboneImpl : public torch::nn::Module {
   // images [N, 3, H, W] float -> feature map [N, out_channels(), H / s, W / s] (s = stride(),
   // rounded up per layer as convolutions do).
   torch::Tensor forward(const torch::Tensor& images);
+  // The map after stage 3 (output stride stride() / 2), and stage 4 on it:
+  // forward(x) == stage4(through_stage3(x)).
+  torch::Tensor through_stage3(const torch::Tensor& images);
+  torch::Tensor stage4(const torch::Tensor& stage3_map);
+  // Channels of stage k's map (1..4; 4: out_channels()).
+  int stage_channels(int stage) const { return out_channels_ >> (4 - stage); }
 
   // Channels of the feature map: 8 * width (BasicBlock) or 32 * width (Bottleneck).
   int out_channels() const { return out_channels_; }

@@ -40,6 +40,14 @@ std::string model_options_json(const ModelOptions& options) {
     json["descriptor_dim"] = s.descriptor_dim;
     json["pool_grid"] = s.pool_grid;
     json["decoder_hidden"] = s.decoder_hidden;
+    // Only with the correlation decoder, so that the descriptor decoder's options read as
+    // before (and match the checkpoints written before decoder_input existed).
+    if (s.decoder_input == DecoderInput::kCorrelation) {
+      json["decoder_input"] = to_string(s.decoder_input);
+      json["correlation_dim"] = s.correlation_dim;
+      json["correlation_grid"] = s.correlation_grid;
+      json["correlation_stage"] = s.correlation_stage;
+    }
   }
   return json.dump();
 }
@@ -59,6 +67,12 @@ ModelOptions model_options_from_json(const std::string& text, const std::string&
       // Checkpoints written before the pooling grid existed pooled globally.
       if (json.contains("pool_grid")) s.pool_grid = json.at("pool_grid").get<std::array<int, 2>>();
       s.decoder_hidden = json.at("decoder_hidden").get<std::vector<int>>();
+      if (json.contains("decoder_input")) {
+        s.decoder_input = parse_decoder_input(json.at("decoder_input").get<std::string>());
+        s.correlation_dim = json.at("correlation_dim").get<int>();
+        s.correlation_grid = json.at("correlation_grid").get<std::array<int, 2>>();
+        s.correlation_stage = json.at("correlation_stage").get<int>();
+      }
     }
     options.check();
   } catch (const nlohmann::json::exception& e) {

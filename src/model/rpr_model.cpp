@@ -32,6 +32,9 @@ double input_scale(int descriptor_dim) { return std::sqrt(static_cast<double>(de
 // chunks make the GEMMs slower (bench/bench_eval.cpp).
 constexpr int64_t kChunkRows = 4096;
 
+// Channels of the correlation decoder's two convolutions.
+constexpr int kCorrelationChannels = 64;
+
 // Row i - begin of out [end - begin, h] = P_a[anchor_rows[i]] + P_q[query_rows[i]], through a
 // ReLU when kRelu, for i in [begin, end): one pass, each output row written once. Serial, as is
 // linear_into's pass (below).
@@ -90,6 +93,17 @@ const RprModelOptions& checked(const RprModelOptions& options) {
 
 }  // namespace
 
+std::string to_string(DecoderInput input) {
+  return input == DecoderInput::kDescriptors ? "descriptors" : "correlation";
+}
+
+DecoderInput parse_decoder_input(const std::string& text) {
+  if (text == "descriptors") return DecoderInput::kDescriptors;
+  if (text == "correlation") return DecoderInput::kCorrelation;
+  throw ConfigError(
+      str_cat("decoder_input must be 'descriptors' or 'correlation' (got '", text, "')"));
+}
+
 void RprModelOptions::check() const {
   try {
     backbone.check();
@@ -102,6 +116,18 @@ void RprModelOptions::check() const {
   for (size_t i = 0; i < pool_grid.size(); ++i) {
     if (pool_grid[i] < 1 || pool_grid[i] > 16) {
       throw ConfigError(str_cat("pool_grid[", i, "] must be in [1, 16] (got ", pool_grid[i], ")"));
+    }
+  }
+  if (correlation_dim < 1 || correlation_dim > 4096) {
+    throw ConfigError(str_cat("correlation_dim must be in [1, 4096] (got ", correlation_dim, ")"));
+  }
+  if (correlation_stage != 3 && correlation_stage != 4) {
+    throw ConfigError(str_cat("correlation_stage must be 3 or 4 (got ", correlation_stage, ")"));
+  }
+  for (size_t i = 0; i < correlation_grid.size(); ++i) {
+    if (correlation_grid[i] < 1 || correlation_grid[i] > 32) {
+      throw ConfigError(
+          str_cat("correlation_grid[", i, "] must be in [1, 32] (got ", correlation_grid[i], ")"));
     }
   }
   for (size_t i = 0; i < decoder_hidden.size(); ++i) {
@@ -238,27 +264,120 @@ void PoseDecoderImpl::set_bias(const torch::Tensor& translation, const torch::Te
   rotation_->bias.copy_(rotation.reshape({4}));
 }
 
+CorrelationDecoderImpl::CorrelationDecoderImpl(int in_channels, int feature_dim,
+                                               std::array<int, 2> grid,
+                                               const std::vector<int>& hidden)
+    : feature_dim_(feature_dim),
+      grid_(grid),
+      project_(
+          register_module("project", nn::Conv2d(nn::Conv2dOptions(in_channels, feature_dim, 1)))),
+      conv_(register_module(
+          "conv",
+          nn::Sequential(
+              nn::Conv2d(nn::Conv2dOptions(grid[0] * grid[1], kCorrelationChannels, 3).padding(1)),
+              nn::ReLU(),
+              nn::Conv2d(
+                  nn::Conv2dOptions(kCorrelationChannels, kCorrelationChannels, 3).padding(1)),
+              nn::ReLU()))),
+      mlp_(register_module("mlp", make_mlp(kCorrelationChannels * grid[0] * grid[1], hidden))),
+      translation_(register_module(
+          "translation", nn::Linear(mlp_out(kCorrelationChannels * grid[0] * grid[1], hidden), 3))),
+      rotation_(register_module(
+          "rotation", nn::Linear(mlp_out(kCorrelationChannels * grid[0] * grid[1], hidden), 4))) {
+  torch::NoGradGuard no_grad;
+  translation_->bias.zero_();
+  rotation_->bias.copy_(torch::tensor({1.0f, 0.0f, 0.0f, 0.0f}));
+}
+
+torch::Tensor CorrelationDecoderImpl::encode(const torch::Tensor& feature_map) {
+  // Pooling first: the projection is linear, so it commutes with averaging, on fewer cells.
+  torch::Tensor x = torch::adaptive_avg_pool2d(feature_map, {grid_[0], grid_[1]});
+  x = torch::nn::functional::normalize(project_(x),
+                                       torch::nn::functional::NormalizeFuncOptions().p(2).dim(1));
+  return x.flatten(1);
+}
+
+PosePrediction CorrelationDecoderImpl::forward(const torch::Tensor& c_anchor,
+                                               const torch::Tensor& c_query) {
+  if (c_anchor.dim() != 2 || c_anchor.size(1) != code_dim() ||
+      !c_anchor.sizes().equals(c_query.sizes())) {
+    throw InputError(str_cat("correlation decoder: expected two code tensors [B, ", code_dim(),
+                             "], got ", c_anchor.sizes(), " and ", c_query.sizes()));
+  }
+  const int64_t b = c_anchor.size(0), g = cells();
+  const torch::Tensor a = c_anchor.view({b, feature_dim_, g});
+  const torch::Tensor q = c_query.view({b, feature_dim_, g});
+  // volume[b, i, j] = <anchor cell i, query cell j>: channel i, query cell j on the grid.
+  torch::Tensor x = torch::bmm(a.transpose(1, 2), q).view({b, g, grid_[0], grid_[1]});
+  x = conv_->forward(x).flatten(1);
+  if (!mlp_->is_empty()) x = mlp_->forward(x);
+  return {translation_(x), rotation_(x)};
+}
+
+void CorrelationDecoderImpl::set_bias(const torch::Tensor& translation,
+                                      const torch::Tensor& rotation) {
+  torch::NoGradGuard no_grad;
+  translation_->bias.copy_(translation.reshape({3}));
+  rotation_->bias.copy_(rotation.reshape({4}));
+}
+
 RprModelImpl::RprModelImpl(const RprModelOptions& options)
     : options_(checked(options)),
       backbone_(register_module("backbone", Backbone(options.backbone))),
       descriptor_(register_module(
           "descriptor",
           nn::Linear(backbone_->out_channels() * options.pool_grid[0] * options.pool_grid[1],
-                     options.descriptor_dim))),
-      decoder_(register_module("decoder",
-                               PoseDecoder(options.descriptor_dim, options.decoder_hidden))) {}
+                     options.descriptor_dim))) {
+  if (options.decoder_input == DecoderInput::kDescriptors) {
+    decoder_ =
+        register_module("decoder", PoseDecoder(options.descriptor_dim, options.decoder_hidden));
+  } else {
+    correlation_ = register_module(
+        "decoder", CorrelationDecoder(backbone_->stage_channels(options.correlation_stage),
+                                      options.correlation_dim, options.correlation_grid,
+                                      options.decoder_hidden));
+  }
+}
 
-torch::Tensor RprModelImpl::descriptor(const torch::Tensor& images) {
-  torch::Tensor features = backbone_->forward(images);
+torch::Tensor RprModelImpl::descriptor_of(const torch::Tensor& features) {
   const std::array<int, 2>& grid = options_.pool_grid;
+  torch::Tensor pooled;
   if (grid[0] == 1 && grid[1] == 1) {
-    features = features.mean({2, 3});  // global average pooling
+    pooled = features.mean({2, 3});  // global average pooling
   } else {
     // [N, C, rows, cols] flattened channel-major: entry c * rows * cols + r * cols + k.
-    features = torch::adaptive_avg_pool2d(features, {grid[0], grid[1]}).flatten(1);
+    pooled = torch::adaptive_avg_pool2d(features, {grid[0], grid[1]}).flatten(1);
   }
   return torch::nn::functional::normalize(
-      descriptor_(features), torch::nn::functional::NormalizeFuncOptions().p(2).dim(1));
+      descriptor_(pooled), torch::nn::functional::NormalizeFuncOptions().p(2).dim(1));
+}
+
+torch::Tensor RprModelImpl::descriptor(const torch::Tensor& images) {
+  return descriptor_of(backbone_->forward(images));
+}
+
+int64_t RprModelImpl::code_dim() const {
+  return options_.descriptor_dim + (correlation_ ? correlation_->code_dim() : 0);
+}
+
+torch::Tensor RprModelImpl::correlation_codes(const torch::Tensor& images,
+                                              torch::Tensor* descriptors) {
+  if (options_.correlation_stage == 4) {
+    const torch::Tensor features = backbone_->forward(images);
+    if (descriptors) *descriptors = descriptor_of(features);
+    return correlation_->encode(features);
+  }
+  const torch::Tensor stage3 = backbone_->through_stage3(images);
+  // Training (no descriptors wanted) skips stage 4: nothing on the decoder's path needs it.
+  if (descriptors) *descriptors = descriptor_of(backbone_->stage4(stage3));
+  return correlation_->encode(stage3);
+}
+
+torch::Tensor RprModelImpl::encode(const torch::Tensor& images) {
+  if (!correlation_) return descriptor(images);
+  torch::Tensor d;
+  const torch::Tensor codes = correlation_codes(images, &d);
+  return torch::cat({d, codes}, 1);
 }
 
 PosePrediction RprModelImpl::forward(const torch::Tensor& pairs) {
@@ -267,13 +386,35 @@ PosePrediction RprModelImpl::forward(const torch::Tensor& pairs) {
   }
   const int64_t b = pairs.size(0);
   // [B, 2, 3, H, W] -> [2B, 3, H, W]: rows 2i and 2i+1 are pair i's anchor and query.
-  torch::Tensor d = descriptor(pairs.reshape({2 * b, 3, pairs.size(3), pairs.size(4)}));
-  d = d.view({b, 2, -1});
+  const torch::Tensor images = pairs.reshape({2 * b, 3, pairs.size(3), pairs.size(4)});
+  if (correlation_) {
+    // The descriptor head is not on the decoder's path, so training skips it.
+    const torch::Tensor c = correlation_codes(images, nullptr).view({b, 2, -1});
+    return correlation_->forward(c.select(1, 0), c.select(1, 1));
+  }
+  const torch::Tensor d = descriptor(images).view({b, 2, -1});
   return decoder_->forward(d.select(1, 0), d.select(1, 1));
 }
 
-PosePrediction RprModelImpl::decode(const torch::Tensor& d_anchor, const torch::Tensor& d_query) {
-  return decoder_->forward(d_anchor, d_query);
+PosePrediction RprModelImpl::decode(const torch::Tensor& c_anchor, const torch::Tensor& c_query) {
+  if (!correlation_) return decoder_->forward(c_anchor, c_query);
+  const int64_t d = options_.descriptor_dim;
+  for (const torch::Tensor* c : {&c_anchor, &c_query}) {
+    if (c->dim() != 2 || c->size(1) != code_dim()) {
+      throw InputError(str_cat("decode: expected codes [B, ", code_dim(), "], got ", c->sizes()));
+    }
+  }
+  return correlation_->forward(c_anchor.narrow(1, d, code_dim() - d),
+                               c_query.narrow(1, d, code_dim() - d));
+}
+
+void RprModelImpl::set_decoder_bias(const torch::Tensor& translation,
+                                    const torch::Tensor& rotation) {
+  if (correlation_) {
+    correlation_->set_bias(translation, rotation);
+  } else {
+    decoder_->set_bias(translation, rotation);
+  }
 }
 
 }  // namespace rpr

@@ -34,11 +34,26 @@
 #include <torch/torch.h>
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "model/backbone.h"
 
 namespace rpr {
+
+// What the pose decoder sees of a pair.
+enum class DecoderInput {
+  // "descriptors": the MLP on the two retrieval descriptors [d_anchor, d_query] (PoseDecoder).
+  kDescriptors,
+  // "correlation": the cosine similarities between every cell of the anchor's feature map and
+  // every cell of the query's (CorrelationDecoder): where each part of one image went in the
+  // other, not what the room looks like.
+  kCorrelation,
+};
+
+// "descriptors" / "correlation"; parse_decoder_input throws ConfigError naming the values.
+std::string to_string(DecoderInput input);
+DecoderInput parse_decoder_input(const std::string& text);
 
 struct RprModelOptions {
   BackboneOptions backbone;  // the shared feature extractor
@@ -50,6 +65,16 @@ struct RprModelOptions {
   std::array<int, 2> pool_grid = {1, 1};
   std::vector<int> decoder_hidden = {512, 256};  // hidden widths of the decoder MLP, each
                                                  // Linear + ReLU; empty: heads on the 2D input
+  DecoderInput decoder_input = DecoderInput::kDescriptors;
+  // Correlation decoder only: channels of the per-cell features (a 1 x 1 projection of the
+  // backbone's map, L2-normalised per cell) and the grid of cells the map is average-pooled to
+  // (adaptive, so any input size gives the same decoder; 5 x 6 is the map of a 72 x 96 input
+  // with the light stem).
+  int correlation_dim = 64;
+  std::array<int, 2> correlation_grid = {5, 6};
+  // Which backbone stage's map is correlated: 4 (the last, output stride 16 with the light stem)
+  // or 3 (twice as fine: [9, 12] cells for a 72 x 96 input).
+  int correlation_stage = 4;
 
   // Throws ConfigError naming the field; checks backbone with the "backbone." prefix.
   void check() const;
@@ -117,10 +142,51 @@ class PoseDecoderImpl : public torch::nn::Module {
 };
 TORCH_MODULE(PoseDecoder);
 
+// The correlation decoder. An image's code is its feature map projected to K = correlation_dim
+// channels by a 1 x 1 convolution, average-pooled to the G = rows x cols cells of
+// correlation_grid and L2-normalised per cell: [N, K * G], channel-major (entry k * G + cell).
+// A pair's correlation volume C [G, rows, cols] holds in channel i, at query cell j, the cosine
+// of anchor cell i and query cell j; two 3 x 3 convolutions (64 channels, ReLU) turn it into
+// 64 x G numbers, the MLP of decoder_hidden and the two heads into the pose. The volume only
+// says which cell went where (a coarse flow field), whatever the room's textures, so what the
+// decoder learns is the geometry of the motion rather than the appearance of the training rooms.
+// Keys: project.*, conv.0.*, conv.2.*, mlp.*, translation.*, rotation.*.
+class CorrelationDecoderImpl : public torch::nn::Module {
+ public:
+  CorrelationDecoderImpl(int in_channels, int feature_dim, std::array<int, 2> grid,
+                         const std::vector<int>& hidden);
+
+  // Backbone map [N, C, h, w] -> codes [N, K * G].
+  torch::Tensor encode(const torch::Tensor& feature_map);
+  // codes [B, K * G] of anchors and queries -> prediction for the B pairs.
+  PosePrediction forward(const torch::Tensor& c_anchor, const torch::Tensor& c_query);
+  int64_t code_dim() const { return static_cast<int64_t>(feature_dim_) * cells(); }
+  void set_bias(const torch::Tensor& translation, const torch::Tensor& rotation);
+
+ private:
+  int64_t cells() const { return static_cast<int64_t>(grid_[0]) * grid_[1]; }
+
+  int feature_dim_;
+  std::array<int, 2> grid_;
+  torch::nn::Conv2d project_;
+  torch::nn::Sequential conv_;
+  torch::nn::Sequential mlp_;
+  torch::nn::Linear translation_;
+  torch::nn::Linear rotation_;
+};
+TORCH_MODULE(CorrelationDecoder);
+
 // The Siamese regressor. Keys: backbone.* (torchvision names), descriptor.{weight, bias},
-// decoder.*. Both images of every pair go through the one backbone in one batched call, so
-// BatchNorm sees anchors and queries together and both branches' gradients accumulate on the
-// same parameters.
+// decoder.* (PoseDecoder or CorrelationDecoder, as decoder_input says).
+//
+// An image's code is what the decoder reads of it: its descriptor with decoder_input
+// descriptors; with correlation the descriptor followed by the correlation features,
+// [N, D + K * G], so that evaluation computes one matrix per image set and retrieves on its
+// first D columns. (With correlation the descriptor head gets no gradient from the pose loss:
+// the retrieval descriptor is then a fixed random projection of the trained backbone's pooled
+// features, which preserves their cosine similarities.) Both images of every pair go through the
+// one backbone in one batched call, so BatchNorm sees anchors and queries together and both
+// branches' gradients accumulate on the same parameters.
 class RprModelImpl : public torch::nn::Module {
  public:
   explicit RprModelImpl(const RprModelOptions& options = {});
@@ -129,18 +195,31 @@ class RprModelImpl : public torch::nn::Module {
   PosePrediction forward(const torch::Tensor& pairs);
   // images [N, 3, H, W] -> L2-normalised descriptors [N, D] (for retrieval and decode()).
   torch::Tensor descriptor(const torch::Tensor& images);
-  // Only the decoder, on precomputed descriptors [B, D] of anchors and queries.
-  PosePrediction decode(const torch::Tensor& d_anchor, const torch::Tensor& d_query);
+  // images [N, 3, H, W] -> codes [N, code_dim()] (see above).
+  torch::Tensor encode(const torch::Tensor& images);
+  int64_t code_dim() const;
+  // Only the decoder, on precomputed codes [B, code_dim()] of anchors and queries.
+  PosePrediction decode(const torch::Tensor& c_anchor, const torch::Tensor& c_query);
+  // Sets the pose heads' biases (PoseDecoderImpl::set_bias).
+  void set_decoder_bias(const torch::Tensor& translation, const torch::Tensor& rotation);
 
   Backbone backbone() const { return backbone_; }
+  // The descriptor decoder; null with decoder_input correlation.
   PoseDecoder decoder() const { return decoder_; }
+  CorrelationDecoder correlation() const { return correlation_; }
   const RprModelOptions& options() const { return options_; }
 
  private:
   RprModelOptions options_;
   Backbone backbone_;
+  // The descriptor of a backbone map [N, C, h, w].
+  torch::Tensor descriptor_of(const torch::Tensor& features);
+  // The correlation codes [N, K * G] and, when `descriptors` is given, the descriptors into it.
+  torch::Tensor correlation_codes(const torch::Tensor& images, torch::Tensor* descriptors);
+
   torch::nn::Linear descriptor_;
-  PoseDecoder decoder_;
+  PoseDecoder decoder_{nullptr};
+  CorrelationDecoder correlation_{nullptr};
 };
 TORCH_MODULE(RprModel);
 

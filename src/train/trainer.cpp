@@ -222,7 +222,7 @@ void Trainer::setup() {
   if (channels_last_) to_channels_last(*model_.siamese);
   if (job_.train.init_from_naive) {
     torch::NoGradGuard no_grad;
-    model_.siamese->decoder()->set_bias(naive_->translation(), naive_->rotation());
+    model_.siamese->set_decoder_bias(naive_->translation(), naive_->rotation());
   }
 
   params_ = model_.siamese->parameters();

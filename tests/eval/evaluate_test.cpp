@@ -25,6 +25,7 @@ struct TinyScene {
   SplitFrames train, test;
   PairSet pairs;  // test x train, score > 0
   std::string checkpoint;
+  std::string correlation_checkpoint;  // the same with model.decoder_input correlation
   ImageTransformOptions transform;
 };
 
@@ -64,6 +65,11 @@ class EvaluateTest : public ::testing::Test {
     options.siamese.decoder_hidden = {32};
     scene->checkpoint = scene->dir.file("model.pt");
     save_model(scene->checkpoint, build_model(options));
+    options.siamese.decoder_input = DecoderInput::kCorrelation;
+    options.siamese.correlation_dim = 8;
+    options.siamese.correlation_grid = {3, 4};  // the 64 x 48 input's map at output stride 16
+    scene->correlation_checkpoint = scene->dir.file("correlation.pt");
+    save_model(scene->correlation_checkpoint, build_model(options));
     scene->transform = ImageTransformOptions::eval();
     scene->transform.width = 64;
     scene->transform.height = 48;
@@ -86,6 +92,8 @@ class EvaluateTest : public ::testing::Test {
     o.inference.decode_batch = 7;  // several decoder batches
     return o;
   }
+
+ public:
   static std::vector<Rigid3> labels(const PairSet& pairs) {
     std::vector<Rigid3> out;
     for (const PairRecord& p : pairs.pairs) out.push_back(p.anchor_from_query());
@@ -93,17 +101,19 @@ class EvaluateTest : public ::testing::Test {
   }
 };
 
-TEST_F(EvaluateTest, DecoderOnCachedDescriptorsEqualsTheFullForwardPass) {
-  Model model = load_model(scene->checkpoint);
-  Model naive = fit_naive_model(labels(scene->pairs));
+// Evaluation (codes cached per image, decoded per pair) against the whole Siamese network on
+// the images of pair 5, for the checkpoint's model.
+void expect_cached_codes_match_the_forward_pass(const std::string& checkpoint,
+                                                const EvalOptions& options) {
+  Model model = load_model(checkpoint);
+  Model naive = fit_naive_model(EvaluateTest::labels(scene->pairs));
   const RelativeEvaluation r = evaluate_relative(model, naive, scene->pairs, scene->train.frames,
-                                                 scene->test.frames, scene->transform, options());
+                                                 scene->test.frames, scene->transform, options);
   ASSERT_EQ(r.predictions.size(), scene->pairs.pairs.size());
   EXPECT_EQ(r.sweep.rows.size(), 9u);
   EXPECT_EQ(r.sweep.rows[0].pairs,
             static_cast<size_t>(std::count_if(scene->pairs.pairs.begin(), scene->pairs.pairs.end(),
                                               [](const PairRecord& p) { return p.score >= 0.1; })));
-  // Pair 5 through the whole Siamese network on its two images.
   const PairPrediction& p = r.predictions[5];
   ImageTransform transform(scene->transform);
   std::vector<float> images(2 * transform.output_floats());
@@ -127,6 +137,31 @@ TEST_F(EvaluateTest, DecoderOnCachedDescriptorsEqualsTheFullForwardPass) {
     queries.insert(pair.query);
   }
   EXPECT_EQ(r.images, anchors.size() + queries.size());  // each used image once
+}
+
+TEST_F(EvaluateTest, DecoderOnCachedDescriptorsEqualsTheFullForwardPass) {
+  expect_cached_codes_match_the_forward_pass(scene->checkpoint, options());
+}
+
+TEST_F(EvaluateTest, CorrelationDecoderOnCachedCodesEqualsTheFullForwardPass) {
+  expect_cached_codes_match_the_forward_pass(scene->correlation_checkpoint, options());
+}
+
+// Relocalization with the correlation decoder retrieves on the descriptor columns of the codes:
+// the same neighbours as the descriptors computed alone.
+TEST_F(EvaluateTest, CorrelationCodesStartWithTheRetrievalDescriptor) {
+  Model model = load_model(scene->correlation_checkpoint);
+  const std::vector<Frame> frames(scene->test.frames.begin(), scene->test.frames.begin() + 5);
+  const DescriptorMatrix codes =
+      compute_codes(model, frames, scene->transform, options().inference);
+  const DescriptorMatrix descriptors =
+      compute_descriptors(model, frames, scene->transform, options().inference);
+  ASSERT_EQ(descriptors.cols(), 16);
+  ASSERT_EQ(codes.cols(), 16 + 8 * 12);
+  EXPECT_LT((codes.leftCols(16) - descriptors).cwiseAbs().maxCoeff(), 1e-6f);
+  for (Eigen::Index i = 0; i < descriptors.rows(); ++i) {
+    EXPECT_NEAR(descriptors.row(i).norm(), 1.0f, 1e-5f);
+  }
 }
 
 TEST_F(EvaluateTest, ThresholdsWithoutPairsGiveNaRows) {

@@ -232,6 +232,28 @@ TEST_F(CheckpointTest, OptionsJsonRoundTripAndErrors) {
     EXPECT_THAT(e.what(), HasSubstr("grid.pt: invalid model options"));
     EXPECT_THAT(e.what(), HasSubstr("pool_grid[0] must be in [1, 16]"));
   }
+
+  // The correlation decoder's options round-trip; the descriptor decoder's JSON does not name
+  // them, so it reads as before they existed.
+  EXPECT_EQ(model_options_json(options).find("decoder_input"), std::string::npos);
+  options.siamese.decoder_input = DecoderInput::kCorrelation;
+  options.siamese.correlation_dim = 12;
+  options.siamese.correlation_grid = {4, 5};
+  const ModelOptions correlated = model_options_from_json(model_options_json(options), "x");
+  EXPECT_EQ(correlated.siamese.decoder_input, DecoderInput::kCorrelation);
+  EXPECT_EQ(correlated.siamese.correlation_dim, 12);
+  EXPECT_EQ(correlated.siamese.correlation_grid, (std::array<int, 2>{4, 5}));
+  try {
+    model_options_from_json(
+        R"({"type":"siamese","backbone":{"depth":18,"width":8,"stem":"standard"},)"
+        R"("descriptor_dim":8,"decoder_hidden":[],"decoder_input":"corelation",)"
+        R"("correlation_dim":8,"correlation_grid":[2,2],"correlation_stage":4})",
+        "corr.pt");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("corr.pt: invalid model options"));
+    EXPECT_THAT(e.what(), HasSubstr("decoder_input must be 'descriptors' or 'correlation'"));
+  }
 }
 
 }  // namespace

@@ -215,5 +215,97 @@ TEST_F(RprModelTest, RejectsBadOptionsAndShapes) {
   EXPECT_THROW(model->decode(torch::randn({2, 16}), torch::randn({2, 16})), InputError);
 }
 
+// tiny_model_options() with the correlation decoder: 8 channels per cell on a 2 x 3 grid (the
+// map of a 64 x 96 input at output stride 32).
+RprModelOptions tiny_correlation_options() {
+  RprModelOptions options = tiny_model_options();
+  options.decoder_input = DecoderInput::kCorrelation;
+  options.correlation_dim = 8;
+  options.correlation_grid = {2, 3};
+  return options;
+}
+
+TEST_F(RprModelTest, CorrelationCodesAndForwardMatchTheCachedPath) {
+  RprModel model(tiny_correlation_options());
+  model->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor pairs = torch::randn({3, 2, 3, 64, 96});
+  const torch::Tensor anchors = pairs.select(1, 0).contiguous();
+  const torch::Tensor queries = pairs.select(1, 1).contiguous();
+  ASSERT_EQ(model->code_dim(), 32 + 8 * 6);
+  const torch::Tensor ca = model->encode(anchors);
+  const torch::Tensor cq = model->encode(queries);
+  ASSERT_EQ(ca.sizes().vec(), (std::vector<int64_t>{3, 32 + 8 * 6}));
+  // The first D columns are the retrieval descriptor; each cell's feature has unit norm.
+  EXPECT_LT(max_abs_diff(ca.narrow(1, 0, 32), model->descriptor(anchors)), 1e-6);
+  const torch::Tensor cells = ca.narrow(1, 32, 48).view({3, 8, 6}).norm(2, {1});
+  EXPECT_LT(max_abs_diff(cells, torch::ones({3, 6})), 1e-5);
+  const PosePrediction cached = model->decode(ca, cq);
+  const PosePrediction full = model->forward(pairs);
+  EXPECT_LT(max_abs_diff(cached.translation, full.translation), 1e-5);
+  EXPECT_LT(max_abs_diff(cached.rotation, full.rotation), 1e-5);
+  EXPECT_GT(max_abs_diff(full.translation, model->forward(pairs.flip({1})).translation), 1e-6);
+}
+
+// The decoder reads only the cosines between the two images' cells: one rotation of the feature
+// space applied to every cell of both images leaves the pose unchanged, while moving one cell's
+// feature changes it. (The descriptor decoder's MLP would see the rotation.)
+TEST_F(RprModelTest, CorrelationDecoderSeesOnlyCosinesBetweenCells) {
+  RprModelOptions options = tiny_correlation_options();
+  RprModel model(options);
+  model->eval();
+  torch::NoGradGuard no_grad;
+  CorrelationDecoder decoder = model->correlation();
+  ASSERT_TRUE(decoder);
+  EXPECT_FALSE(model->decoder());
+  const int64_t k = 8, g = 6;
+  const auto unit_cells = [&](const torch::Tensor& x) {
+    return torch::nn::functional::normalize(x, torch::nn::functional::NormalizeFuncOptions().dim(1))
+        .flatten(1);
+  };
+  const torch::Tensor a = unit_cells(torch::randn({4, k, g}));
+  const torch::Tensor q = unit_cells(torch::randn({4, k, g}));
+  const torch::Tensor rotation = std::get<0>(torch::linalg_qr(torch::randn({k, k})));
+  const auto rotate = [&](const torch::Tensor& c) {
+    return torch::matmul(rotation, c.view({4, k, g})).flatten(1);
+  };
+  const PosePrediction p = decoder->forward(a, q);
+  const PosePrediction rotated = decoder->forward(rotate(a), rotate(q));
+  EXPECT_LT(max_abs_diff(p.translation, rotated.translation), 1e-5);
+  EXPECT_LT(max_abs_diff(p.rotation, rotated.rotation), 1e-5);
+  torch::Tensor moved = a.clone().view({4, k, g});
+  moved.select(2, 0).copy_(q.view({4, k, g}).select(2, 4));
+  EXPECT_GT(max_abs_diff(p.translation, decoder->forward(moved.flatten(1), q).translation), 1e-6);
+
+  // The parameters: no descriptor decoder; the heads' biases are settable as before.
+  size_t project = 0;
+  for (const auto& named : model->named_parameters()) {
+    if (named.key().rfind("decoder.project.", 0) == 0) ++project;
+    if (named.key() == "decoder.mlp.0.weight") EXPECT_EQ(named.value().size(1), 64 * g);
+  }
+  EXPECT_EQ(project, 2u);
+  model->set_decoder_bias(torch::tensor({1.0f, 2.0f, 3.0f}),
+                          torch::tensor({0.0f, 1.0f, 0.0f, 0.0f}));
+  for (auto& named : decoder->named_parameters()) {
+    if (named.key().find("weight") != std::string::npos) named.value().zero_();
+  }
+  const PosePrediction biased = decoder->forward(a, q);
+  EXPECT_LT(max_abs_diff(biased.translation, torch::tensor({1.0f, 2.0f, 3.0f}).expand({4, 3})),
+            1e-7);
+
+  options.correlation_grid = {2, 33};
+  try {
+    options.check();
+    FAIL() << "correlation grid 2 x 33 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("correlation_grid[1]"));
+  }
+  options = tiny_correlation_options();
+  options.correlation_dim = 0;
+  EXPECT_THROW(options.check(), ConfigError);
+  EXPECT_THROW(parse_decoder_input("corr"), ConfigError);
+  EXPECT_THROW(model->decode(torch::randn({2, 32}), torch::randn({2, 32})), InputError);
+}
+
 }  // namespace
 }  // namespace rpr
