@@ -14,7 +14,10 @@
 // CPU seconds (all threads, spinning included) of that run. The two outputs are compared (max
 // translation and rotation difference).
 //
-// Prints a Markdown table. usage: bench_eval [PAIRS] [THREADS] (default 200000 pairs, all cores;
+// Then the correlation decoder (model.decoder_input correlation), which has no factorisation:
+// its pairs/s on random codes, best of 3 runs.
+//
+// Prints Markdown tables. usage: bench_eval [PAIRS] [THREADS] (default 200000 pairs, all cores;
 // 1000000 for the million-pair row). torch's Linear layers run on the system BLAS: Debian's
 // reference libblas3 is about 15x slower than OpenBLAS (libopenblas0-pthread) here.
 #include <torch/torch.h>
@@ -167,5 +170,45 @@ int main(int argc, char** argv) {
   }
   std::printf("\nfactorised vs plain, max difference: translation %.2e, rotation %.2e deg\n", max_t,
               max_r);
+
+  // The correlation decoder of configs/multiroom.yaml (stage 3, 9 x 12 cells, 64 + 16 channels,
+  // MLP 256-256) runs whole per pair (no factorisation): its pairs/s on codes of the same shape.
+  ModelOptions correlation = options;
+  RprModelOptions& c = correlation.siamese;
+  c.decoder_input = DecoderInput::kCorrelation;
+  c.correlation_stage = 3;
+  c.correlation_grid = {9, 12};
+  c.correlation_dim = 64;
+  c.correlation_context = 16;
+  c.decoder_hidden = {256, 256};
+  c.pool_grid = {3, 4};
+  Model correlated = build_model(correlation);
+  correlated.siamese->eval();
+  const int64_t code_dim = correlated.siamese->code_dim();
+  const DescriptorMatrix anchor_codes = DescriptorMatrix::Random(kAnchors, code_dim);
+  const DescriptorMatrix query_codes = DescriptorMatrix::Random(kQueries, code_dim);
+  const int n = std::min(total, 50000);
+  const std::vector<uint32_t> ca(a.begin(), a.begin() + n), cq(q.begin(), q.begin() + n);
+  InferenceOptions inference;
+  inference.decode_batch = 4096;
+  inference.threads = threads;
+  double best = 1e30, cpu = 0.0;
+  for (int repeat = 0; repeat < 3; ++repeat) {
+    const std::clock_t cpu_start = std::clock();
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<Rigid3> poses =
+        decode_pairs(correlated, anchor_codes, query_codes, ca, cq, inference);
+    const double seconds = seconds_since(start);
+    if (poses.size() != ca.size()) return 1;
+    if (seconds < best) {
+      best = seconds;
+      cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    }
+  }
+  std::printf(
+      "\n| decoder | pairs | decode batch | threads | seconds | CPU s | pairs/s |\n"
+      "|---|---:|---:|---:|---:|---:|---:|\n"
+      "| correlation (configs/multiroom.yaml) | %d | 4096 | %d | %.3f | %.3f | %.0f |\n",
+      n, threads, best, cpu, n / best);
   return 0;
 }

@@ -9,6 +9,16 @@ datasets:
       grid_depth: 16
       max_rotation_deg: 60
       symmetric: none
+  - corpus: runs/corpus2
+    overlap:
+      method: frustum
+      near: 0.10000000000000001
+      far: 3
+      grid_u: 16
+      grid_v: 12
+      grid_depth: 16
+      max_rotation_deg: 60
+      symmetric: none
 overlap:
   method: frustum
   near: 0.10000000000000001
@@ -28,8 +38,9 @@ train:
   max_overlap: 1
   max_pairs: 0
   scene_weighting: balanced
-  epochs: 10
-  steps_per_epoch: 550
+  blas_threads: 1
+  epochs: 8
+  steps_per_epoch: 1100
   lr: 0.001
   weight_decay: 0.0001
   adam_beta1: 0.90000000000000002
@@ -53,7 +64,7 @@ validation:
     []
   holdout: 1
   fraction: 0.10000000000000001
-  max_pairs: 300
+  max_pairs: 150
   every_epochs: 1
 images:
   train:
@@ -123,11 +134,18 @@ model:
     stem: light
   descriptor_dim: 256
   decoder_hidden:
-    - 512
+    - 256
     - 256
   pool_grid:
     - 3
     - 4
+  decoder_input: correlation
+  correlation_dim: 64
+  correlation_stage: 3
+  correlation_context: 16
+  correlation_grid:
+    - 9
+    - 12
   pretrained: ""
 loss:
   form: squared

@@ -21,6 +21,8 @@ const std::vector<Command>& commands() {
        "render a synthetic indoor scene in the 7-Scenes (or Cambridge) layout"},
 #ifdef RPR_WITH_TRAIN
       {"train", rpr::train_main, "train the Siamese relative pose regressor from a YAML config"},
+      {"export", rpr::export_main,
+       "write the model alone of a checkpoint (no optimizer state: a third of the size)"},
 #endif
 #ifdef RPR_WITH_EVAL
       {"eval", rpr::eval_main,

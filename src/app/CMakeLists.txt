@@ -6,7 +6,7 @@ rpr_add_library(NAME rpr_app
   PRIVATE_LINK yaml-cpp spdlog::spdlog CLI11::CLI11 nlohmann_json::nlohmann_json)
 # rpr train (and its torch-side option readers) when the training layer is built.
 if(TARGET rpr_train)
-  target_sources(rpr_app PRIVATE train_command.cpp train_options_io.cpp)
+  target_sources(rpr_app PRIVATE train_command.cpp train_options_io.cpp export_command.cpp)
   target_link_libraries(rpr_app PUBLIC rpr_train)
   target_compile_definitions(rpr_app PUBLIC RPR_WITH_TRAIN)
 endif()

@@ -7,6 +7,7 @@ namespace rpr {
 int pairs_main(int argc, char** argv);       // rpr pairs [mine | stats | compare | filter | csv]
 int synth_main(int argc, char** argv);       // rpr synth: render a synthetic scene
 int train_main(int argc, char** argv);       // rpr train: train the Siamese model (RPR_WITH_TRAIN)
+int export_main(int argc, char** argv);      // rpr export: the model alone (RPR_WITH_TRAIN)
 int eval_main(int argc, char** argv);        // rpr eval: threshold sweep (RPR_WITH_EVAL)
 int reloc_main(int argc, char** argv);       // rpr reloc: relocalization (RPR_WITH_EVAL)
 int generalize_main(int argc, char** argv);  // rpr generalize: cross-scene (RPR_WITH_EVAL)

@@ -156,6 +156,9 @@ const std::vector<ConfigKey> kKeys = {
      "correlation decoder: [rows, cols] of cells the feature map is pooled to"},
     {"model.correlation_stage", kInt,
      "correlation decoder: the backbone stage whose map is correlated (3 or 4)"},
+    {"model.correlation_context", kInt,
+     "correlation decoder: channels of each image's own cell features beside the cosines (0: "
+     "none)"},
     {"model.pretrained", kStr, "a torchvision backbone export to start from (empty: random)"},
 
     // loss

@@ -5,6 +5,7 @@
 
 #include "data/pair_loader.h"
 #include "eval/predictions.h"
+#include "util/blas_threads.h"
 #include "util/error.h"
 #include "util/files.h"
 #include "util/parallel.h"
@@ -34,6 +35,9 @@ Rigid3 pose_of(const float* translation, const float* rotation, int64_t i) {
   return canonical_pose(
       Rigid3(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), Eigen::Vector3d(t[0], t[1], t[2])));
 }
+
+// Pairs per correlation-decoder call (decode_pairs).
+constexpr size_t kCorrelationChunk = 512;
 
 torch::Tensor as_tensor(const DescriptorMatrix& matrix) {
   return torch::from_blob(const_cast<float*>(matrix.data()), {matrix.rows(), matrix.cols()},
@@ -134,12 +138,20 @@ std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_de
                  });
   };
   if (model.siamese->correlation()) {
-    // The correlation volume is per pair: gather both codes of each pair and decode them.
+    // The correlation volume is per pair: gather both codes of each pair and decode them, in
+    // chunks of at most kCorrelationChunk pairs (a chunk's volumes and activations, ~40 MB at
+    // configs/multiroom.yaml's sizes, stay in cache-friendly, reused allocations; 4096-pair
+    // chunks spent a third of their time in page faults). The volume is one small GEMM per pair
+    // (torch's bmm loops over the batch): with OpenBLAS's own threads woken for each of them it
+    // ran at ~700 pairs/s, so its pool is narrowed to one thread while torch's threads run the
+    // convolutions (bench/bench_eval.cpp).
+    const ScopedBlasThreads blas(1);
+    const size_t chunk = std::min<size_t>(options.decode_batch, kCorrelationChunk);
     const torch::Tensor a_codes = as_tensor(anchor_descriptors);
     const torch::Tensor q_codes = as_tensor(query_descriptors);
     begin(callbacks, "decoding pairs", n);
-    for (size_t start = 0; start < n; start += options.decode_batch) {
-      const size_t stop = std::min(n, start + static_cast<size_t>(options.decode_batch));
+    for (size_t start = 0; start < n; start += chunk) {
+      const size_t stop = std::min(n, start + chunk);
       store(start,
             model.siamese->decode(a_codes.index_select(0, index_tensor(anchors, start, stop)),
                                   q_codes.index_select(0, index_tensor(queries, start, stop))));

@@ -47,6 +47,7 @@ std::string model_options_json(const ModelOptions& options) {
       json["correlation_dim"] = s.correlation_dim;
       json["correlation_grid"] = s.correlation_grid;
       json["correlation_stage"] = s.correlation_stage;
+      json["correlation_context"] = s.correlation_context;
     }
   }
   return json.dump();
@@ -72,6 +73,10 @@ ModelOptions model_options_from_json(const std::string& text, const std::string&
         s.correlation_dim = json.at("correlation_dim").get<int>();
         s.correlation_grid = json.at("correlation_grid").get<std::array<int, 2>>();
         s.correlation_stage = json.at("correlation_stage").get<int>();
+        // Written by every correlation model since the context channels exist; none before.
+        if (json.contains("correlation_context")) {
+          s.correlation_context = json.at("correlation_context").get<int>();
+        }
       }
     }
     options.check();

@@ -121,6 +121,10 @@ void RprModelOptions::check() const {
   if (correlation_dim < 1 || correlation_dim > 4096) {
     throw ConfigError(str_cat("correlation_dim must be in [1, 4096] (got ", correlation_dim, ")"));
   }
+  if (correlation_context < 0 || correlation_context > 1024) {
+    throw ConfigError(
+        str_cat("correlation_context must be in [0, 1024] (got ", correlation_context, ")"));
+  }
   if (correlation_stage != 3 && correlation_stage != 4) {
     throw ConfigError(str_cat("correlation_stage must be 3 or 4 (got ", correlation_stage, ")"));
   }
@@ -264,17 +268,20 @@ void PoseDecoderImpl::set_bias(const torch::Tensor& translation, const torch::Te
   rotation_->bias.copy_(rotation.reshape({4}));
 }
 
-CorrelationDecoderImpl::CorrelationDecoderImpl(int in_channels, int feature_dim,
+CorrelationDecoderImpl::CorrelationDecoderImpl(int in_channels, int feature_dim, int context_dim,
                                                std::array<int, 2> grid,
                                                const std::vector<int>& hidden)
     : feature_dim_(feature_dim),
+      context_dim_(context_dim),
       grid_(grid),
       project_(
           register_module("project", nn::Conv2d(nn::Conv2dOptions(in_channels, feature_dim, 1)))),
       conv_(register_module(
           "conv",
           nn::Sequential(
-              nn::Conv2d(nn::Conv2dOptions(grid[0] * grid[1], kCorrelationChannels, 3).padding(1)),
+              nn::Conv2d(
+                  nn::Conv2dOptions(grid[0] * grid[1] + 2 * context_dim, kCorrelationChannels, 3)
+                      .padding(1)),
               nn::ReLU(),
               nn::Conv2d(
                   nn::Conv2dOptions(kCorrelationChannels, kCorrelationChannels, 3).padding(1)),
@@ -284,17 +291,25 @@ CorrelationDecoderImpl::CorrelationDecoderImpl(int in_channels, int feature_dim,
           "translation", nn::Linear(mlp_out(kCorrelationChannels * grid[0] * grid[1], hidden), 3))),
       rotation_(register_module(
           "rotation", nn::Linear(mlp_out(kCorrelationChannels * grid[0] * grid[1], hidden), 4))) {
+  if (context_dim > 0) {
+    context_ =
+        register_module("context", nn::Conv2d(nn::Conv2dOptions(in_channels, context_dim, 1)));
+  }
   torch::NoGradGuard no_grad;
   translation_->bias.zero_();
   rotation_->bias.copy_(torch::tensor({1.0f, 0.0f, 0.0f, 0.0f}));
 }
 
 torch::Tensor CorrelationDecoderImpl::encode(const torch::Tensor& feature_map) {
-  // Pooling first: the projection is linear, so it commutes with averaging, on fewer cells.
-  torch::Tensor x = torch::adaptive_avg_pool2d(feature_map, {grid_[0], grid_[1]});
-  x = torch::nn::functional::normalize(project_(x),
-                                       torch::nn::functional::NormalizeFuncOptions().p(2).dim(1));
-  return x.flatten(1);
+  // Pooling first: the projections are linear, so they commute with averaging, on fewer cells.
+  const torch::Tensor pooled = torch::adaptive_avg_pool2d(feature_map, {grid_[0], grid_[1]});
+  const torch::Tensor x = torch::nn::functional::normalize(
+      project_(pooled), torch::nn::functional::NormalizeFuncOptions().p(2).dim(1));
+  // [N, K, rows, cols] -> cell-major [N, G * K] (see forward()).
+  const torch::Tensor cells = x.flatten(2).transpose(1, 2).flatten(1);
+  if (!context_) return cells.contiguous();
+  return torch::cat({cells, torch::relu(context_(pooled)).flatten(2).transpose(1, 2).flatten(1)},
+                    1);
 }
 
 PosePrediction CorrelationDecoderImpl::forward(const torch::Tensor& c_anchor,
@@ -304,12 +319,23 @@ PosePrediction CorrelationDecoderImpl::forward(const torch::Tensor& c_anchor,
     throw InputError(str_cat("correlation decoder: expected two code tensors [B, ", code_dim(),
                              "], got ", c_anchor.sizes(), " and ", c_query.sizes()));
   }
-  const int64_t b = c_anchor.size(0), g = cells();
-  const torch::Tensor a = c_anchor.view({b, feature_dim_, g});
-  const torch::Tensor q = c_query.view({b, feature_dim_, g});
-  // volume[b, i, j] = <anchor cell i, query cell j>: channel i, query cell j on the grid.
-  torch::Tensor x = torch::bmm(a.transpose(1, 2), q).view({b, g, grid_[0], grid_[1]});
-  x = conv_->forward(x).flatten(1);
+  const int64_t b = c_anchor.size(0), g = cells(), k = feature_dim_ * g;
+  const torch::Tensor a = c_anchor.narrow(1, 0, k).view({b, g, feature_dim_});
+  const torch::Tensor q = c_query.narrow(1, 0, k).view({b, g, feature_dim_});
+  // rows[b, j, i] = <query cell j, anchor cell i>, then each query cell's context channels:
+  // [B, G, G + 2X] is the channels-last memory of the volume [B, G + 2X, rows, cols] (channel i
+  // at query cell j), which oneDNN's convolutions on these small maps run several times faster
+  // on than on the channel-major layout; one copy in all (the concatenation).
+  torch::Tensor rows = torch::bmm(q, a.transpose(1, 2));
+  if (context_dim_ > 0) {
+    const int64_t x_dim = context_dim_ * g;
+    rows = torch::cat({rows, c_anchor.narrow(1, k, x_dim).view({b, g, context_dim_}),
+                       c_query.narrow(1, k, x_dim).view({b, g, context_dim_})},
+                      2);
+  }
+  const int64_t channels = rows.size(2);
+  const torch::Tensor volume = rows.view({b, grid_[0], grid_[1], channels}).permute({0, 3, 1, 2});
+  torch::Tensor x = conv_->forward(volume).flatten(1);
   if (!mlp_->is_empty()) x = mlp_->forward(x);
   return {translation_(x), rotation_(x)};
 }
@@ -334,8 +360,8 @@ RprModelImpl::RprModelImpl(const RprModelOptions& options)
   } else {
     correlation_ = register_module(
         "decoder", CorrelationDecoder(backbone_->stage_channels(options.correlation_stage),
-                                      options.correlation_dim, options.correlation_grid,
-                                      options.decoder_hidden));
+                                      options.correlation_dim, options.correlation_context,
+                                      options.correlation_grid, options.decoder_hidden));
   }
 }
 

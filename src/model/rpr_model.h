@@ -75,6 +75,11 @@ struct RprModelOptions {
   // Which backbone stage's map is correlated: 4 (the last, output stride 16 with the light stem)
   // or 3 (twice as fine: [9, 12] cells for a 72 x 96 input).
   int correlation_stage = 4;
+  // Correlation decoder only: channels of each image's own features per cell (a 1 x 1
+  // projection of the same map, ReLU) stacked on the volume beside the cosines; 0: none. The
+  // cosines say where each cell went, not how far away it is; these say what each cell shows,
+  // e.g. how far a wall is, which the translation's length depends on.
+  int correlation_context = 0;
 
   // Throws ConfigError naming the field; checks backbone with the "backbone." prefix.
   void check() const;
@@ -142,33 +147,39 @@ class PoseDecoderImpl : public torch::nn::Module {
 };
 TORCH_MODULE(PoseDecoder);
 
-// The correlation decoder. An image's code is its feature map projected to K = correlation_dim
-// channels by a 1 x 1 convolution, average-pooled to the G = rows x cols cells of
-// correlation_grid and L2-normalised per cell: [N, K * G], channel-major (entry k * G + cell).
-// A pair's correlation volume C [G, rows, cols] holds in channel i, at query cell j, the cosine
-// of anchor cell i and query cell j; two 3 x 3 convolutions (64 channels, ReLU) turn it into
-// 64 x G numbers, the MLP of decoder_hidden and the two heads into the pose. The volume only
-// says which cell went where (a coarse flow field), whatever the room's textures, so what the
-// decoder learns is the geometry of the motion rather than the appearance of the training rooms.
-// Keys: project.*, conv.0.*, conv.2.*, mlp.*, translation.*, rotation.*.
+// The correlation decoder. An image's code is its feature map average-pooled to the
+// G = rows x cols cells of correlation_grid, projected to K = correlation_dim channels by a
+// 1 x 1 convolution and L2-normalised per cell, cell-major ([N, G * K], entry cell * K + k),
+// followed, with correlation_context X > 0, by X context channels per cell (another 1 x 1
+// projection, ReLU; [N, G * X], cell-major). A pair's correlation volume [G + 2X, rows, cols]
+// holds in channel i, at query cell j, the cosine of anchor cell i and query cell j, then the
+// anchor's and the query's X context channels of cell j; two 3 x 3 convolutions (64 channels,
+// ReLU) turn it into 64 x G numbers, the MLP of decoder_hidden and the two heads into the pose.
+// The cosines only say which cell went where (a coarse flow field), whatever the room's
+// textures, so what the decoder learns is the geometry of the motion rather than the
+// appearance of the training rooms.
+// Keys: project.*, context.* (X > 0), conv.0.*, conv.2.*, mlp.*, translation.*, rotation.*.
 class CorrelationDecoderImpl : public torch::nn::Module {
  public:
-  CorrelationDecoderImpl(int in_channels, int feature_dim, std::array<int, 2> grid,
+  CorrelationDecoderImpl(int in_channels, int feature_dim, int context_dim, std::array<int, 2> grid,
                          const std::vector<int>& hidden);
 
-  // Backbone map [N, C, h, w] -> codes [N, K * G].
+  // Backbone map [N, C, h, w] -> codes [N, (K + X) * G]: the unit cell features, then the
+  // X = context_dim context channels (both cell-major).
   torch::Tensor encode(const torch::Tensor& feature_map);
-  // codes [B, K * G] of anchors and queries -> prediction for the B pairs.
+  // codes of anchors and queries -> prediction for the B pairs.
   PosePrediction forward(const torch::Tensor& c_anchor, const torch::Tensor& c_query);
-  int64_t code_dim() const { return static_cast<int64_t>(feature_dim_) * cells(); }
+  int64_t code_dim() const { return static_cast<int64_t>(feature_dim_ + context_dim_) * cells(); }
   void set_bias(const torch::Tensor& translation, const torch::Tensor& rotation);
 
  private:
   int64_t cells() const { return static_cast<int64_t>(grid_[0]) * grid_[1]; }
 
   int feature_dim_;
+  int context_dim_;
   std::array<int, 2> grid_;
   torch::nn::Conv2d project_;
+  torch::nn::Conv2d context_{nullptr};
   torch::nn::Sequential conv_;
   torch::nn::Sequential mlp_;
   torch::nn::Linear translation_;

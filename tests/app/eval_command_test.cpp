@@ -14,6 +14,7 @@
 #include "app/config.h"
 #include "app/eval_common.h"
 #include "app/options_io.h"
+#include "model/checkpoint.h"
 #include "model/model.h"
 #include "run_command.h"
 #include "test_util.h"
@@ -124,6 +125,52 @@ TEST_F(EvalCommandTest, EvalWritesTablesPredictionsAndReport) {
             0);
   const nlohmann::json json2 = nlohmann::json::parse(read(join_path(again, "metrics.json")));
   EXPECT_EQ(json2["rows"][2]["model"]["median_t"], json["rows"][2]["model"]["median_t"]);
+}
+
+// rpr export keeps the model entries of a trainer-style checkpoint (here the model next to a
+// stand-in optimizer state of 2 MB) and drops the rest: the file shrinks and rpr eval on it
+// gives the same metrics. A naive model and a missing file are errors that write nothing.
+TEST_F(EvalCommandTest, ExportWritesTheModelAloneAndEvaluatesTheSame) {
+  const std::string trainer = fixture->dir.file("export/trainer.pt");
+  ensure_directory(fixture->dir.file("export"));
+  {
+    torch::serialize::OutputArchive archive;
+    write_model(archive, load_model(fixture->checkpoint));
+    archive.write("optimizer", torch::ones({512, 1024}));
+    save_archive(archive, trainer);
+  }
+  const std::string model = fixture->dir.file("export/models/model.pt");
+  const test::CommandResult exported =
+      run_full(export_main, {"export", "--checkpoint", trainer, "--out", model});
+  ASSERT_EQ(exported.code, 0) << exported.err;
+  EXPECT_NE(exported.out.find("written to " + model), std::string::npos) << exported.out;
+  EXPECT_LT(std::filesystem::file_size(model) + 2000000, std::filesystem::file_size(trainer));
+  std::string metrics[2];
+  const std::string checkpoints[2] = {trainer, model};
+  for (int i = 0; i < 2; ++i) {
+    const std::string out = fixture->dir.file("export/eval" + std::to_string(i));
+    ASSERT_EQ(run(eval_main, {"eval", "--quiet", "--config", fixture->config, "--checkpoint",
+                              checkpoints[i], "--out", out, "--no-plots"}),
+              0);
+    metrics[i] = read(join_path(out, "metrics.csv"));
+  }
+  EXPECT_FALSE(metrics[0].empty());
+  EXPECT_EQ(metrics[0], metrics[1]);
+
+  const std::string naive = fixture->dir.file("export/naive.pt");
+  ModelOptions naive_options;
+  naive_options.type = ModelType::kNaive;
+  save_model(naive, build_model(naive_options));
+  const std::string refused = fixture->dir.file("export/refused.pt");
+  const test::CommandResult from_naive =
+      run_full(export_main, {"export", "--checkpoint", naive, "--out", refused});
+  EXPECT_EQ(from_naive.code, 1);
+  EXPECT_NE(from_naive.err.find("a naive model"), std::string::npos) << from_naive.err;
+  const test::CommandResult missing = run_full(
+      export_main, {"export", "--checkpoint", fixture->dir.file("none.pt"), "--out", refused});
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("none.pt: no such file"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(refused));
 }
 
 TEST_F(EvalCommandTest, CheckpointThatDoesNotMatchTheConfigFails) {

@@ -87,6 +87,15 @@ TEST_F(BackboneTest, ForwardShapesPerStemAndDepth) {
   EXPECT_EQ(bottleneck->out_channels(), 256);
   EXPECT_EQ(bottleneck->forward(torch::randn({1, 3, 48, 80})).sizes().vec(),
             (std::vector<int64_t>{1, 256, 2, 3}));
+
+  // Stage 3's map is twice as fine with half the channels; stage 4 on it is forward().
+  light->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor stage3 = light->through_stage3(images);
+  EXPECT_EQ(stage3.sizes().vec(), (std::vector<int64_t>{2, 32, 8, 8}));
+  EXPECT_EQ(light->stage_channels(3), 32);
+  EXPECT_EQ(bottleneck->stage_channels(3), 128);
+  EXPECT_LT((light->stage4(stage3) - light->forward(images)).abs().max().item<double>(), 1e-6);
 }
 
 TEST_F(BackboneTest, BackwardReachesEveryParameter) {

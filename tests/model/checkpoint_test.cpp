@@ -239,15 +239,18 @@ TEST_F(CheckpointTest, OptionsJsonRoundTripAndErrors) {
   options.siamese.decoder_input = DecoderInput::kCorrelation;
   options.siamese.correlation_dim = 12;
   options.siamese.correlation_grid = {4, 5};
+  options.siamese.correlation_context = 3;
   const ModelOptions correlated = model_options_from_json(model_options_json(options), "x");
   EXPECT_EQ(correlated.siamese.decoder_input, DecoderInput::kCorrelation);
   EXPECT_EQ(correlated.siamese.correlation_dim, 12);
   EXPECT_EQ(correlated.siamese.correlation_grid, (std::array<int, 2>{4, 5}));
+  EXPECT_EQ(correlated.siamese.correlation_context, 3);
   try {
     model_options_from_json(
         R"({"type":"siamese","backbone":{"depth":18,"width":8,"stem":"standard"},)"
         R"("descriptor_dim":8,"decoder_hidden":[],"decoder_input":"corelation",)"
-        R"("correlation_dim":8,"correlation_grid":[2,2],"correlation_stage":4})",
+        R"("correlation_dim":8,"correlation_grid":[2,2],"correlation_stage":4,)"
+        R"("correlation_context":0})",
         "corr.pt");
     FAIL();
   } catch (const InputError& e) {

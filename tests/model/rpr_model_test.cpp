@@ -225,26 +225,45 @@ RprModelOptions tiny_correlation_options() {
   return options;
 }
 
+// For both correlated stages (the 64 x 96 input's stage 3 map is 4 x 6, its stage 4 map 2 x 3),
+// with and without context channels.
 TEST_F(RprModelTest, CorrelationCodesAndForwardMatchTheCachedPath) {
-  RprModel model(tiny_correlation_options());
-  model->eval();
-  torch::NoGradGuard no_grad;
-  const torch::Tensor pairs = torch::randn({3, 2, 3, 64, 96});
-  const torch::Tensor anchors = pairs.select(1, 0).contiguous();
-  const torch::Tensor queries = pairs.select(1, 1).contiguous();
-  ASSERT_EQ(model->code_dim(), 32 + 8 * 6);
-  const torch::Tensor ca = model->encode(anchors);
-  const torch::Tensor cq = model->encode(queries);
-  ASSERT_EQ(ca.sizes().vec(), (std::vector<int64_t>{3, 32 + 8 * 6}));
-  // The first D columns are the retrieval descriptor; each cell's feature has unit norm.
-  EXPECT_LT(max_abs_diff(ca.narrow(1, 0, 32), model->descriptor(anchors)), 1e-6);
-  const torch::Tensor cells = ca.narrow(1, 32, 48).view({3, 8, 6}).norm(2, {1});
-  EXPECT_LT(max_abs_diff(cells, torch::ones({3, 6})), 1e-5);
-  const PosePrediction cached = model->decode(ca, cq);
-  const PosePrediction full = model->forward(pairs);
-  EXPECT_LT(max_abs_diff(cached.translation, full.translation), 1e-5);
-  EXPECT_LT(max_abs_diff(cached.rotation, full.rotation), 1e-5);
-  EXPECT_GT(max_abs_diff(full.translation, model->forward(pairs.flip({1})).translation), 1e-6);
+  for (const int stage : {4, 3}) {
+    SCOPED_TRACE(stage);
+    RprModelOptions options = tiny_correlation_options();
+    options.correlation_stage = stage;
+    const int64_t x = stage == 3 ? 2 : 0;
+    options.correlation_context = static_cast<int>(x);
+    options.correlation_grid = stage == 4 ? std::array<int, 2>{2, 3} : std::array<int, 2>{4, 6};
+    const int64_t g = options.correlation_grid[0] * options.correlation_grid[1];
+    RprModel model(options);
+    model->eval();
+    torch::NoGradGuard no_grad;
+    const torch::Tensor pairs = torch::randn({3, 2, 3, 64, 96});
+    const torch::Tensor anchors = pairs.select(1, 0).contiguous();
+    const torch::Tensor queries = pairs.select(1, 1).contiguous();
+    ASSERT_EQ(model->code_dim(), 32 + (8 + x) * g);
+    const torch::Tensor ca = model->encode(anchors);
+    const torch::Tensor cq = model->encode(queries);
+    ASSERT_EQ(ca.sizes().vec(), (std::vector<int64_t>{3, 32 + (8 + x) * g}));
+    // The first D columns are the retrieval descriptor; each cell's feature has unit norm.
+    EXPECT_LT(max_abs_diff(ca.narrow(1, 0, 32), model->descriptor(anchors)), 1e-6);
+    const torch::Tensor cells = ca.narrow(1, 32, 8 * g).view({3, g, 8}).norm(2, {2});
+    EXPECT_LT(max_abs_diff(cells, torch::ones({3, g})), 1e-5);
+    const PosePrediction cached = model->decode(ca, cq);
+    const PosePrediction full = model->forward(pairs);
+    EXPECT_LT(max_abs_diff(cached.translation, full.translation), 1e-5);
+    EXPECT_LT(max_abs_diff(cached.rotation, full.rotation), 1e-5);
+    EXPECT_GT(max_abs_diff(full.translation, model->forward(pairs.flip({1})).translation), 1e-6);
+  }
+  RprModelOptions options = tiny_correlation_options();
+  options.correlation_stage = 2;
+  try {
+    options.check();
+    FAIL() << "correlation stage 2 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("correlation_stage must be 3 or 4"));
+  }
 }
 
 // The decoder reads only the cosines between the two images' cells: one rotation of the feature
@@ -259,22 +278,23 @@ TEST_F(RprModelTest, CorrelationDecoderSeesOnlyCosinesBetweenCells) {
   ASSERT_TRUE(decoder);
   EXPECT_FALSE(model->decoder());
   const int64_t k = 8, g = 6;
+  // Codes are cell-major: [4, g cells, k channels], each cell a unit vector.
   const auto unit_cells = [&](const torch::Tensor& x) {
-    return torch::nn::functional::normalize(x, torch::nn::functional::NormalizeFuncOptions().dim(1))
+    return torch::nn::functional::normalize(x, torch::nn::functional::NormalizeFuncOptions().dim(2))
         .flatten(1);
   };
-  const torch::Tensor a = unit_cells(torch::randn({4, k, g}));
-  const torch::Tensor q = unit_cells(torch::randn({4, k, g}));
+  const torch::Tensor a = unit_cells(torch::randn({4, g, k}));
+  const torch::Tensor q = unit_cells(torch::randn({4, g, k}));
   const torch::Tensor rotation = std::get<0>(torch::linalg_qr(torch::randn({k, k})));
   const auto rotate = [&](const torch::Tensor& c) {
-    return torch::matmul(rotation, c.view({4, k, g})).flatten(1);
+    return torch::matmul(c.view({4, g, k}), rotation.t()).flatten(1);
   };
   const PosePrediction p = decoder->forward(a, q);
   const PosePrediction rotated = decoder->forward(rotate(a), rotate(q));
   EXPECT_LT(max_abs_diff(p.translation, rotated.translation), 1e-5);
   EXPECT_LT(max_abs_diff(p.rotation, rotated.rotation), 1e-5);
-  torch::Tensor moved = a.clone().view({4, k, g});
-  moved.select(2, 0).copy_(q.view({4, k, g}).select(2, 4));
+  torch::Tensor moved = a.clone().view({4, g, k});
+  moved.select(1, 0).copy_(q.view({4, g, k}).select(1, 4));
   EXPECT_GT(max_abs_diff(p.translation, decoder->forward(moved.flatten(1), q).translation), 1e-6);
 
   // The parameters: no descriptor decoder; the heads' biases are settable as before.
@@ -302,6 +322,9 @@ TEST_F(RprModelTest, CorrelationDecoderSeesOnlyCosinesBetweenCells) {
   }
   options = tiny_correlation_options();
   options.correlation_dim = 0;
+  EXPECT_THROW(options.check(), ConfigError);
+  options = tiny_correlation_options();
+  options.correlation_context = -1;
   EXPECT_THROW(options.check(), ConfigError);
   EXPECT_THROW(parse_decoder_input("corr"), ConfigError);
   EXPECT_THROW(model->decode(torch::randn({2, 32}), torch::randn({2, 32})), InputError);
