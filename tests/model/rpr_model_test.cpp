@@ -301,7 +301,9 @@ TEST_F(RprModelTest, CorrelationDecoderSeesOnlyCosinesBetweenCells) {
   size_t project = 0;
   for (const auto& named : model->named_parameters()) {
     if (named.key().rfind("decoder.project.", 0) == 0) ++project;
-    if (named.key() == "decoder.mlp.0.weight") EXPECT_EQ(named.value().size(1), 64 * g);
+    if (named.key() == "decoder.mlp.0.weight") {
+      EXPECT_EQ(named.value().size(1), 64 * g);
+    }
   }
   EXPECT_EQ(project, 2u);
   model->set_decoder_bias(torch::tensor({1.0f, 2.0f, 3.0f}),
