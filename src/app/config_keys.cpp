@@ -136,6 +136,8 @@ const std::vector<ConfigKey> kKeys = {
     {"loader.prefetch", kInt, "batches decoded ahead"},
     {"loader.even_shards", kBool, "distributed: every rank gets as many pairs"},
     {"loader.swap_probability", kNum, "probability of swapping a pair (with the inverted label)"},
+    {"loader.rotate_deg", kNum,
+     "degrees: random camera turns (image warped, label turned), 0: off"},
     {"loader.cache", kBool, "keep decoded images in memory"},
     {"loader.cache_max_mb", kNum, "MiB: the image cache's limit"},
 

@@ -9,10 +9,13 @@
 // Data layer: no torch. Outputs are plain float buffers that the model layer wraps with
 // torch::from_blob.
 
+#include <Eigen/Core>
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "geometry/camera.h"
 
 namespace rpr {
 
@@ -51,6 +54,15 @@ ImageSize read_image_size(const std::string& path);
 std::vector<uint16_t> read_depth_png(const std::string& path, int* width, int* height);
 
 // A 64-bit key for a random stream from the seed and up to three indices (SplitMix64 mixing):
+// The image the same camera would see turned about its centre by `cam_from_turned` (the turned
+// camera's axes in the original's frame: world_from_turned = world_from_cam * cam_from_turned):
+// pixel p' of the result samples the input at K cam_from_turned K^-1 p' (bilinear), and where
+// that falls outside the input the nearest edge pixel is repeated. `camera` holds the intrinsics
+// at the input's size (scale them with the image). A pure rotation moves every pixel exactly so,
+// whatever the scene's depth: the rotation augmentation of PairDatasetOptions::rotate_deg.
+ImageU8 turn_camera(const ImageU8& image, const Camera& camera,
+                    const Eigen::Matrix3d& cam_from_turned);
+
 // mix_seed(seed, epoch, sample, slot) differs for every argument tuple in practice.
 uint64_t mix_seed(uint64_t seed, uint64_t a, uint64_t b = 0, uint64_t c = 0);
 

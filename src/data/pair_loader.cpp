@@ -41,6 +41,9 @@ void PairDatasetOptions::check() const {
   if (!(swap_probability >= 0 && swap_probability <= 1)) {
     throw ConfigError(str_cat("swap_probability must be in [0, 1] (got ", swap_probability, ")"));
   }
+  if (!(rotate_deg >= 0 && rotate_deg <= 45)) {
+    throw ConfigError(str_cat("rotate_deg must be in [0, 45] (got ", rotate_deg, ")"));
+  }
   if (!(cache_max_mb > 0)) {
     throw ConfigError(str_cat("cache_max_mb must be > 0 (got ", cache_max_mb, ")"));
   }
@@ -92,6 +95,31 @@ struct CacheSlot {
   std::once_flag once;
   std::shared_ptr<const ImageU8> image;
 };
+
+// A rotation about a uniformly random axis by an angle uniform in [0, max_deg] degrees.
+Rigid3 random_turn(uint64_t key, double max_deg) {
+  Rng rng(key);
+  const double z = rng.uniform(-1.0, 1.0);
+  const double phi = rng.uniform(0.0, 2.0 * M_PI);
+  const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+  const Eigen::Vector3d axis(r * std::cos(phi), r * std::sin(phi), z);
+  const double angle = rng.uniform(0.0, max_deg) * M_PI / 180.0;
+  return Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)), Eigen::Vector3d::Zero());
+}
+
+// The frame's intrinsics scaled to its base image (the resized decode).
+Camera base_camera(const Camera& camera, const ImageU8& base) {
+  Camera out = camera;
+  const double sx = static_cast<double>(base.width) / camera.width;
+  const double sy = static_cast<double>(base.height) / camera.height;
+  out.fx *= sx;
+  out.cx *= sx;
+  out.fy *= sy;
+  out.cy *= sy;
+  out.width = base.width;
+  out.height = base.height;
+  return out;
+}
 
 }  // namespace
 
@@ -202,9 +230,25 @@ bool PairDataset::get(size_t index, uint64_t epoch, float* images, float* label)
   const bool swap = impl.options.swap_probability > 0 &&
                     Rng(mix_seed(seed, epoch, index, 2)).bernoulli(impl.options.swap_probability);
   const size_t floats = impl.transform.output_floats();
-  impl.transform.apply(*anchor_image, mix_seed(seed, epoch, index, 0),
-                       images + (swap ? floats : 0));
-  impl.transform.apply(*query_image, mix_seed(seed, epoch, index, 1), images + (swap ? 0 : floats));
+  float* anchor_out = images + (swap ? floats : 0);
+  float* query_out = images + (swap ? 0 : floats);
+  if (impl.options.rotate_deg > 0) {
+    // Both cameras turned: world_from_anchor' = world_from_anchor * turn_a (and so for the
+    // query), so anchor_from_query' = turn_a^-1 * anchor_from_query * turn_q.
+    const Rigid3 turn_a = random_turn(mix_seed(seed, epoch, index, 3), impl.options.rotate_deg);
+    const Rigid3 turn_q = random_turn(mix_seed(seed, epoch, index, 4), impl.options.rotate_deg);
+    impl.transform.apply(turn_camera(*anchor_image, base_camera(anchor.camera, *anchor_image),
+                                     turn_a.rotation_matrix()),
+                         mix_seed(seed, epoch, index, 0), anchor_out);
+    impl.transform.apply(turn_camera(*query_image, base_camera(query.camera, *query_image),
+                                     turn_q.rotation_matrix()),
+                         mix_seed(seed, epoch, index, 1), query_out);
+    const Rigid3 turned = turn_a.inverse() * pair.anchor_from_query() * turn_q;
+    encode_pose(swap ? turned.inverse() : turned, label);
+    return swap;
+  }
+  impl.transform.apply(*anchor_image, mix_seed(seed, epoch, index, 0), anchor_out);
+  impl.transform.apply(*query_image, mix_seed(seed, epoch, index, 1), query_out);
   if (swap) {
     encode_pose(pair.anchor_from_query().inverse(), label);
   } else {

@@ -34,6 +34,10 @@ void check_pairs_match_frames(const PairSet& pairs, const std::vector<Frame>& an
 struct PairDatasetOptions {
   double swap_probability = 0.0;  // chance that a sample is (query, anchor) with the inverse
                                   // label query_from_anchor; [0, 1]
+  double rotate_deg = 0.0;        // each image's camera turned about its centre by a random
+                                  // rotation (uniform axis, angle uniform in [0, rotate_deg]),
+                                  // the image warped as that camera sees it (turn_camera) and
+                                  // the label turned exactly with it; [0, 45], 0: off
   bool cache = false;             // keep each frame's decoded, resized (base) image in memory
   double cache_max_mb = 4096.0;   // refuse a cache whose estimated size exceeds this, > 0
   uint64_t seed = 0;              // augmentation and swap randomness

@@ -447,6 +447,48 @@ TEST(ImageTransform, CheckNamesTheField) {
   EXPECT_THROW(parse_crop_mode("corner"), ConfigError);
 }
 
+TEST(TurnCamera, EachPixelSamplesTheProjectionOfItsTurnedRay) {
+  // A linear ramp in SPEC pixel coordinates (centres at + 0.5): bilinear sampling of it is
+  // exact, so every output pixel must equal the ramp at the pixel where its ray, turned into
+  // the original camera, projects (Camera::project / backproject: a second route to the map).
+  Camera camera;
+  camera.width = 64;
+  camera.height = 48;
+  camera.fx = 55;
+  camera.fy = 50;
+  camera.cx = 30;
+  camera.cy = 25;
+  const auto ramp = [](double u, double v) { return 20.0 + 2.5 * u + 1.5 * v; };
+  ImageU8 image(camera.width, camera.height);
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const uint8_t value = static_cast<uint8_t>(std::lround(ramp(x + 0.5, y + 0.5)));
+      for (int c = 0; c < 3; ++c) image.row(y)[3 * x + c] = value;
+    }
+  }
+  const Eigen::Matrix3d cam_from_turned =
+      Eigen::AngleAxisd(0.12, Eigen::Vector3d(0.3, -1.0, 0.4).normalized()).toRotationMatrix();
+  const ImageU8 turned = turn_camera(image, camera, cam_from_turned);
+  ASSERT_EQ(turned.width, image.width);
+  ASSERT_EQ(turned.height, image.height);
+  int checked = 0;
+  for (int y = 0; y < turned.height; ++y) {
+    for (int x = 0; x < turned.width; ++x) {
+      const Eigen::Vector3d ray = cam_from_turned * camera.backproject(x + 0.5, y + 0.5, 1.0);
+      const Eigen::Vector2d source = camera.project(ray);
+      if (source.x() < 1 || source.y() < 1 || source.x() > camera.width - 1 ||
+          source.y() > camera.height - 1) {
+        continue;  // the repeated edge
+      }
+      EXPECT_NEAR(turned.row(y)[3 * x], ramp(source.x(), source.y()), 1.01) << x << ", " << y;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, turned.width * turned.height / 2);
+  // A turn of nothing is the image itself.
+  EXPECT_EQ(turn_camera(image, camera, Eigen::Matrix3d::Identity()).pixels, image.pixels);
+}
+
 TEST(Rng, BelowIsInRangeAndCoversIt) {
   Rng rng(mix_seed(1, 2, 3));
   std::set<uint64_t> seen;

@@ -394,6 +394,109 @@ TEST(PairLoader, PairFileFromAnotherSplitIsRejected) {
   EXPECT_NO_THROW(check_pairs_match_frames(fx.set, fx.frames, fx.frames, "p.npy"));
 }
 
+TEST(PairLoader, RotationAugmentationTurnsImagesAndLabelTogether) {
+  // Two frames at one pose with one smooth image: the pair's label is the identity. With
+  // rotate_deg each image is the view of its own turned camera and the label their relative
+  // pose, so turning the second image by the label's inverse rotation must give the first one
+  // (image content and label agree), and the centres still coincide (t = 0).
+  TempDir dir;
+  Camera camera;
+  camera.width = 64;
+  camera.height = 48;
+  camera.fx = camera.fy = 50;
+  camera.cx = 32;
+  camera.cy = 24;
+  cv::Mat bgr(camera.height, camera.width, CV_8UC3);
+  for (int y = 0; y < camera.height; ++y) {
+    for (int x = 0; x < camera.width; ++x) {
+      const double v = 128 + 70 * std::sin(x / 9.0) * std::cos(y / 7.0);
+      bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(40, static_cast<uint8_t>(v), static_cast<uint8_t>(v));
+    }
+  }
+  std::vector<Frame> frames(2);
+  PairSet set;
+  set.info.scene = "turns";
+  set.info.anchor_split = set.info.query_split = "train";
+  const Rigid3 pose = test::random_pose();
+  for (int i = 0; i < 2; ++i) {
+    frames[i].name = "seq-01/frame-00000" + std::to_string(i);
+    frames[i].sequence = "seq-01";
+    frames[i].world_from_cam = pose;
+    frames[i].camera = camera;
+    frames[i].image_path = dir.file("frame" + std::to_string(i) + ".png");
+    ASSERT_TRUE(cv::imwrite(frames[i].image_path, bgr));
+    set.info.anchor_names.push_back(frames[i].name);
+  }
+  set.info.query_names = set.info.anchor_names;
+  PairRecord r;
+  r.anchor = 0;
+  r.query = 1;
+  r.score = 1.0f;
+  set_label(&r, Rigid3());
+  set.pairs.push_back(r);
+  ImageTransformOptions t;
+  t.resize_mode = ResizeMode::kNone;
+  t.width = camera.width;
+  t.height = camera.height;
+  t.normalize = false;
+  PairDatasetOptions d;
+  d.rotate_deg = 6;
+  d.swap_probability = 0.5;
+  d.seed = 11;
+  const PairDataset dataset(set, frames, frames, t, d, "turns.npy");
+  const size_t plane = static_cast<size_t>(camera.width) * camera.height;
+  std::vector<float> images(dataset.sample_floats());
+  float label[7];
+  const auto image_u8 = [&](int k) {
+    ImageU8 out(camera.width, camera.height);
+    for (size_t i = 0; i < plane; ++i) {
+      for (int c = 0; c < 3; ++c) {
+        out.pixels[3 * i + c] =
+            static_cast<uint8_t>(std::lround(images[(3 * k + c) * plane + i] * 255.0f));
+      }
+    }
+    return out;
+  };
+  double largest_turn = 0;
+  for (uint64_t epoch = 0; epoch < 12; ++epoch) {
+    dataset.get(0, epoch, images.data(), label);
+    const Rigid3 l = Rigid3::from_wxyz(label[3], label[4], label[5], label[6],
+                                       Eigen::Vector3d(label[0], label[1], label[2]));
+    EXPECT_LT(l.translation.norm(), 1e-6);
+    EXPECT_LE(rotation_angle_deg(l.rotation), 12.0 + 1e-6);  // two turns of at most 6 degrees
+    largest_turn = std::max(largest_turn, rotation_angle_deg(l.rotation));
+    const ImageU8 first = image_u8(0);
+    const ImageU8 back = turn_camera(image_u8(1), camera, l.rotation_matrix().transpose());
+    double error = 0;
+    int n = 0;
+    for (int y = 14; y < camera.height - 14; ++y) {
+      for (int x = 18; x < camera.width - 18; ++x) {
+        error += std::abs(first.row(y)[3 * x + 1] - back.row(y)[3 * x + 1]);
+        ++n;
+      }
+    }
+    EXPECT_LT(error / n, 3.0) << "epoch " << epoch;  // of a 0..255 pattern of amplitude 70
+    // The images are the turned views, not the originals: turning back with the identity fails.
+    if (rotation_angle_deg(l.rotation) > 4) {
+      const ImageU8 second = image_u8(1);
+      double unturned = 0;
+      for (int y = 14; y < camera.height - 14; ++y) {
+        for (int x = 18; x < camera.width - 18; ++x)
+          unturned += std::abs(first.row(y)[3 * x + 1] - second.row(y)[3 * x + 1]);
+      }
+      EXPECT_GT(unturned / n, 3 * error / n + 3.0) << "epoch " << epoch;
+    }
+  }
+  EXPECT_GT(largest_turn, 4.0);
+  // The sample is a function of (seed, epoch, index).
+  std::vector<float> again(dataset.sample_floats());
+  float label_again[7];
+  dataset.get(0, 5, images.data(), label);
+  dataset.get(0, 5, again.data(), label_again);
+  EXPECT_EQ(images, again);
+  EXPECT_TRUE(std::equal(label, label + 7, label_again));
+}
+
 TEST(LoaderOptions, CheckNamesTheField) {
   LoaderOptions o;
   o.rank = 2;
@@ -410,6 +513,14 @@ TEST(LoaderOptions, CheckNamesTheField) {
   PairDatasetOptions d;
   d.swap_probability = 1.5;
   EXPECT_THROW(d.check(), ConfigError);
+  d = PairDatasetOptions();
+  d.rotate_deg = 50;
+  try {
+    d.check();
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("rotate_deg must be in [0, 45] (got 50)"));
+  }
 }
 
 TEST(ImageLoader, BatchesFramesInOrder) {
