@@ -138,6 +138,7 @@ const std::vector<ConfigKey> kKeys = {
     {"loader.swap_probability", kNum, "probability of swapping a pair (with the inverted label)"},
     {"loader.rotate_deg", kNum,
      "degrees: random camera turns (image warped, label turned), 0: off"},
+    {"loader.mirror_probability", kNum, "probability of mirroring a pair (both images, the label)"},
     {"loader.cache", kBool, "keep decoded images in memory"},
     {"loader.cache_max_mb", kNum, "MiB: the image cache's limit"},
 

@@ -276,6 +276,7 @@ TrainJob make_train_job(const TrainConfig& setup, const TrainValidationPairs& sp
     PairDatasetOptions samples = setup.samples;
     samples.swap_probability = 0.0;
     samples.rotate_deg = 0.0;
+    samples.mirror_probability = 0.0;
     job.validation_pairs =
         std::make_shared<PairDataset>(split.validation, frames, frames, setup.validation_images,
                                       samples, pair_source + " (validation)");

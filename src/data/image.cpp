@@ -420,15 +420,15 @@ void ImageTransform::base_size(int width, int height, int* base_width, int* base
   }
 }
 
-ImageU8 turn_camera(const ImageU8& image, const Camera& camera,
-                    const Eigen::Matrix3d& cam_from_turned) {
+ImageU8 remap_camera(const ImageU8& image, const Camera& camera,
+                     const Eigen::Matrix3d& cam_from_new) {
   // OpenCV's pixel (0, 0) is the centre of the first pixel; SPEC's pixel centres are at + 0.5.
   Eigen::Matrix3d k;
   k << camera.fx, 0, camera.cx - 0.5, 0, camera.fy, camera.cy - 0.5, 0, 0, 1;
-  const Eigen::Matrix3d turned_to_input = k * cam_from_turned * k.inverse();
+  const Eigen::Matrix3d new_to_input = k * cam_from_new * k.inverse();
   cv::Mat map(3, 3, CV_64F);
   for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) map.at<double>(r, c) = turned_to_input(r, c);
+    for (int c = 0; c < 3; ++c) map.at<double>(r, c) = new_to_input(r, c);
   }
   ImageU8 out(image.width, image.height);
   cv::Mat dst = as_mat(out);

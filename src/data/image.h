@@ -54,14 +54,15 @@ ImageSize read_image_size(const std::string& path);
 std::vector<uint16_t> read_depth_png(const std::string& path, int* width, int* height);
 
 // A 64-bit key for a random stream from the seed and up to three indices (SplitMix64 mixing):
-// The image the same camera would see turned about its centre by `cam_from_turned` (the turned
-// camera's axes in the original's frame: world_from_turned = world_from_cam * cam_from_turned):
-// pixel p' of the result samples the input at K cam_from_turned K^-1 p' (bilinear), and where
-// that falls outside the input the nearest edge pixel is repeated. `camera` holds the intrinsics
-// at the input's size (scale them with the image). A pure rotation moves every pixel exactly so,
-// whatever the scene's depth: the rotation augmentation of PairDatasetOptions::rotate_deg.
-ImageU8 turn_camera(const ImageU8& image, const Camera& camera,
-                    const Eigen::Matrix3d& cam_from_turned);
+// The image the same camera would see with its axes mapped by `cam_from_new` (x_cam =
+// cam_from_new x_new): a rotation turns the camera about its centre (world_from_new =
+// world_from_cam * cam_from_new), diag(-1, 1, 1) mirrors it left-right. Pixel p' of the result
+// samples the input at K cam_from_new K^-1 p' (bilinear), and where that falls outside the
+// input the nearest edge pixel is repeated. `camera` holds the intrinsics at the input's size
+// (scale them with the image). Exact whatever the scene's depth, since the centre does not
+// move: the rotation and mirror augmentations of PairDatasetOptions.
+ImageU8 remap_camera(const ImageU8& image, const Camera& camera,
+                     const Eigen::Matrix3d& cam_from_new);
 
 // mix_seed(seed, epoch, sample, slot) differs for every argument tuple in practice.
 uint64_t mix_seed(uint64_t seed, uint64_t a, uint64_t b = 0, uint64_t c = 0);

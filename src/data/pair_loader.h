@@ -36,8 +36,11 @@ struct PairDatasetOptions {
                                   // label query_from_anchor; [0, 1]
   double rotate_deg = 0.0;        // each image's camera turned about its centre by a random
                                   // rotation (uniform axis, angle uniform in [0, rotate_deg]),
-                                  // the image warped as that camera sees it (turn_camera) and
+                                  // the image warped as that camera sees it (remap_camera) and
                                   // the label turned exactly with it; [0, 45], 0: off
+  double mirror_probability = 0;  // chance that both images are mirrored left-right (the pair
+                                  // in a mirrored world, exact for any principal point) with
+                                  // the label (S R S, S t), S = diag(-1, 1, 1); [0, 1]
   bool cache = false;             // keep each frame's decoded, resized (base) image in memory
   double cache_max_mb = 4096.0;   // refuse a cache whose estimated size exceeds this, > 0
   uint64_t seed = 0;              // augmentation and swap randomness

@@ -447,7 +447,7 @@ TEST(ImageTransform, CheckNamesTheField) {
   EXPECT_THROW(parse_crop_mode("corner"), ConfigError);
 }
 
-TEST(TurnCamera, EachPixelSamplesTheProjectionOfItsTurnedRay) {
+TEST(RemapCamera, EachPixelSamplesTheProjectionOfItsTurnedRay) {
   // A linear ramp in SPEC pixel coordinates (centres at + 0.5): bilinear sampling of it is
   // exact, so every output pixel must equal the ramp at the pixel where its ray, turned into
   // the original camera, projects (Camera::project / backproject: a second route to the map).
@@ -468,7 +468,7 @@ TEST(TurnCamera, EachPixelSamplesTheProjectionOfItsTurnedRay) {
   }
   const Eigen::Matrix3d cam_from_turned =
       Eigen::AngleAxisd(0.12, Eigen::Vector3d(0.3, -1.0, 0.4).normalized()).toRotationMatrix();
-  const ImageU8 turned = turn_camera(image, camera, cam_from_turned);
+  const ImageU8 turned = remap_camera(image, camera, cam_from_turned);
   ASSERT_EQ(turned.width, image.width);
   ASSERT_EQ(turned.height, image.height);
   int checked = 0;
@@ -486,7 +486,7 @@ TEST(TurnCamera, EachPixelSamplesTheProjectionOfItsTurnedRay) {
   }
   EXPECT_GT(checked, turned.width * turned.height / 2);
   // A turn of nothing is the image itself.
-  EXPECT_EQ(turn_camera(image, camera, Eigen::Matrix3d::Identity()).pixels, image.pixels);
+  EXPECT_EQ(remap_camera(image, camera, Eigen::Matrix3d::Identity()).pixels, image.pixels);
 }
 
 TEST(Rng, BelowIsInRangeAndCoversIt) {

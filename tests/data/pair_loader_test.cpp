@@ -466,7 +466,7 @@ TEST(PairLoader, RotationAugmentationTurnsImagesAndLabelTogether) {
     EXPECT_LE(rotation_angle_deg(l.rotation), 12.0 + 1e-6);  // two turns of at most 6 degrees
     largest_turn = std::max(largest_turn, rotation_angle_deg(l.rotation));
     const ImageU8 first = image_u8(0);
-    const ImageU8 back = turn_camera(image_u8(1), camera, l.rotation_matrix().transpose());
+    const ImageU8 back = remap_camera(image_u8(1), camera, l.rotation_matrix().transpose());
     double error = 0;
     int n = 0;
     for (int y = 14; y < camera.height - 14; ++y) {
@@ -497,6 +497,83 @@ TEST(PairLoader, RotationAugmentationTurnsImagesAndLabelTogether) {
   EXPECT_TRUE(std::equal(label, label + 7, label_again));
 }
 
+TEST(PairLoader, MirrorFlipsBothImagesAndMirrorsTheLabel) {
+  // Frames with random poses and one left-right asymmetric image; every pair mirrored.
+  TempDir dir;
+  Camera camera;
+  camera.width = 40;
+  camera.height = 30;
+  camera.fx = camera.fy = 35;
+  camera.cx = 20;  // the image centre: the mirror is an exact left-right flip
+  camera.cy = 15;
+  cv::Mat bgr(camera.height, camera.width, CV_8UC3);
+  for (int y = 0; y < camera.height; ++y) {
+    for (int x = 0; x < camera.width; ++x) bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(7 * y, 6 * x, 100);
+  }
+  std::vector<Frame> frames(3);
+  PairSet set;
+  set.info.scene = "mirror";
+  set.info.anchor_split = set.info.query_split = "train";
+  for (int i = 0; i < 3; ++i) {
+    frames[i].name = "seq-01/frame-00000" + std::to_string(i);
+    frames[i].sequence = "seq-01";
+    frames[i].world_from_cam = test::random_pose();
+    frames[i].camera = camera;
+    frames[i].image_path = dir.file("frame" + std::to_string(i) + ".png");
+    ASSERT_TRUE(cv::imwrite(frames[i].image_path, bgr));
+    set.info.anchor_names.push_back(frames[i].name);
+  }
+  set.info.query_names = set.info.anchor_names;
+  for (uint32_t a = 0; a < 3; ++a) {
+    for (uint32_t q = 0; q < 3; ++q) {
+      if (a == q) continue;
+      PairRecord r;
+      r.anchor = a;
+      r.query = q;
+      r.score = 0.5f;
+      set_label(&r, relative_pose(frames[a].world_from_cam, frames[q].world_from_cam));
+      set.pairs.push_back(r);
+    }
+  }
+  ImageTransformOptions t;
+  t.resize_mode = ResizeMode::kNone;
+  t.width = camera.width;
+  t.height = camera.height;
+  t.normalize = false;
+  PairDatasetOptions d;
+  d.mirror_probability = 1.0;
+  const PairDataset dataset(set, frames, frames, t, d, "mirror.npy");
+  cv::Mat flipped;
+  cv::flip(bgr, flipped, 1);
+  const size_t plane = static_cast<size_t>(camera.width) * camera.height;
+  std::vector<float> images(dataset.sample_floats());
+  float label[7];
+  const Eigen::Matrix3d s = Eigen::Vector3d(-1, 1, 1).asDiagonal();
+  for (size_t i = 0; i < set.pairs.size(); ++i) {
+    dataset.get(i, 0, images.data(), label);
+    // The label in the mirrored world, from matrices: S R S and S t.
+    const Rigid3 original = set.pairs[i].anchor_from_query();
+    const Rigid3 l = Rigid3::from_wxyz(label[3], label[4], label[5], label[6],
+                                       Eigen::Vector3d(label[0], label[1], label[2]));
+    EXPECT_LT((l.rotation_matrix() - s * original.rotation_matrix() * s).cwiseAbs().maxCoeff(),
+              1e-5);
+    EXPECT_LT((l.translation - s * original.translation).norm(), 1e-5);
+    // Both images are the left-right flip (R channel = the BGR image's third channel).
+    for (int k = 0; k < 2; ++k) {
+      int wrong = 0;
+      for (int y = 0; y < camera.height; ++y) {
+        for (int x = 0; x < camera.width; ++x) {
+          const cv::Vec3b expected = flipped.at<cv::Vec3b>(y, x);
+          const float* img = images.data() + 3 * k * plane + y * camera.width + x;
+          wrong += std::abs(std::lround(img[0] * 255) - expected[2]) > 1;
+          wrong += std::abs(std::lround(img[plane] * 255) - expected[1]) > 1;
+        }
+      }
+      EXPECT_EQ(wrong, 0) << "pair " << i << " image " << k;
+    }
+  }
+}
+
 TEST(LoaderOptions, CheckNamesTheField) {
   LoaderOptions o;
   o.rank = 2;
@@ -521,6 +598,9 @@ TEST(LoaderOptions, CheckNamesTheField) {
   } catch (const ConfigError& e) {
     EXPECT_THAT(e.what(), testing::HasSubstr("rotate_deg must be in [0, 45] (got 50)"));
   }
+  d = PairDatasetOptions();
+  d.mirror_probability = -0.1;
+  EXPECT_THROW(d.check(), ConfigError);
 }
 
 TEST(ImageLoader, BatchesFramesInOrder) {
