@@ -145,14 +145,7 @@ void fit_camera_to_images(const DatasetOptions& options, const std::string& list
                        str_cat("give the intrinsics at this size (dataset.camera or ",
                                kIntrinsicsFileName, ")"));
       }
-      const double sx = static_cast<double>(size.width) / camera.width;
-      const double sy = static_cast<double>(size.height) / camera.height;
-      camera.fx *= sx;
-      camera.cx *= sx;
-      camera.fy *= sy;
-      camera.cy *= sy;
-      camera.width = size.width;
-      camera.height = size.height;
+      camera = camera.scaled_to(size.width, size.height);
     }
   }
   if (!frame->depth_path.empty() && !options.scale_intrinsics) {

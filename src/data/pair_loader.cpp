@@ -118,20 +118,6 @@ Rigid3 mirrored(const Rigid3& pose) {
                 s * pose.translation);
 }
 
-// The frame's intrinsics scaled to its base image (the resized decode).
-Camera base_camera(const Camera& camera, const ImageU8& base) {
-  Camera out = camera;
-  const double sx = static_cast<double>(base.width) / camera.width;
-  const double sy = static_cast<double>(base.height) / camera.height;
-  out.fx *= sx;
-  out.cx *= sx;
-  out.fy *= sy;
-  out.cy *= sy;
-  out.width = base.width;
-  out.height = base.height;
-  return out;
-}
-
 }  // namespace
 
 struct PairDataset::Impl {
@@ -266,10 +252,13 @@ bool PairDataset::get(size_t index, uint64_t epoch, float* images, float* label)
       map_q = map_q * turn_q.rotation_matrix();
     }
     impl.transform.apply(
-        remap_camera(*anchor_image, base_camera(anchor.camera, *anchor_image), map_a),
+        remap_camera(*anchor_image,
+                     anchor.camera.scaled_to(anchor_image->width, anchor_image->height), map_a),
         mix_seed(seed, epoch, index, 0), anchor_out);
-    impl.transform.apply(remap_camera(*query_image, base_camera(query.camera, *query_image), map_q),
-                         mix_seed(seed, epoch, index, 1), query_out);
+    impl.transform.apply(
+        remap_camera(*query_image, query.camera.scaled_to(query_image->width, query_image->height),
+                     map_q),
+        mix_seed(seed, epoch, index, 1), query_out);
     encode_pose(swap ? changed.inverse() : changed, label);
     return swap;
   }

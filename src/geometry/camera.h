@@ -22,6 +22,10 @@ struct Camera {
   // datasets ship no ground-truth intrinsics; this is the community default.
   static Camera cambridge_default();
 
+  // The same camera for the image resized to width x height: fx, cx scaled by width /
+  // this->width, fy, cy by height / this->height.
+  Camera scaled_to(int width, int height) const;
+
   // Throws ConfigError naming the violated constraint and the value (e.g. "fx must be > 0
   // (got -1)"), like every options check().
   void check() const;

@@ -23,6 +23,27 @@ constexpr int kImageHeight = 30;
 // Frame i's image is uniform with R = 10 + 40 i, G = 5 i, B = 0.
 int red_of(int frame) { return 10 + 40 * frame; }
 
+// Every ordered pair (a != q) of the frames, score 0.5, with its label: a within-split set.
+PairSet all_ordered_pairs(const std::vector<Frame>& frames, const std::string& scene) {
+  PairSet set;
+  set.info.scene = scene;
+  set.info.anchor_split = set.info.query_split = "train";
+  for (const Frame& f : frames) set.info.anchor_names.push_back(f.name);
+  set.info.query_names = set.info.anchor_names;
+  for (uint32_t a = 0; a < frames.size(); ++a) {
+    for (uint32_t q = 0; q < frames.size(); ++q) {
+      if (a == q) continue;
+      PairRecord r;
+      r.anchor = a;
+      r.query = q;
+      r.score = 0.5f;
+      set_label(&r, relative_pose(frames[a].world_from_cam, frames[q].world_from_cam));
+      set.pairs.push_back(r);
+    }
+  }
+  return set;
+}
+
 struct Fixture {
   TempDir dir;
   std::vector<Frame> frames;
@@ -43,21 +64,7 @@ struct Fixture {
       EXPECT_TRUE(cv::imwrite(f.image_path, bgr));
       frames.push_back(f);
     }
-    set.info.scene = "fixture";
-    set.info.anchor_split = set.info.query_split = "train";
-    for (const Frame& f : frames) set.info.anchor_names.push_back(f.name);
-    set.info.query_names = set.info.anchor_names;
-    for (int a = 0; a < n; ++a) {
-      for (int q = 0; q < n; ++q) {
-        if (a == q) continue;
-        PairRecord r;
-        r.anchor = a;
-        r.query = q;
-        r.score = 0.5f;
-        set_label(&r, relative_pose(frames[a].world_from_cam, frames[q].world_from_cam));
-        set.pairs.push_back(r);
-      }
-    }
+    set = all_ordered_pairs(frames, "fixture");
   }
 
   std::shared_ptr<PairDataset> dataset(const ImageTransformOptions& t,
@@ -394,12 +401,43 @@ TEST(PairLoader, PairFileFromAnotherSplitIsRejected) {
   EXPECT_NO_THROW(check_pairs_match_frames(fx.set, fx.frames, fx.frames, "p.npy"));
 }
 
+// Frames of one camera that all show the same image (`bgr`, written once per frame) at the
+// given poses, and every ordered pair of them with its label.
+struct OneImageScene {
+  TempDir dir;
+  std::vector<Frame> frames;
+  PairSet set;
+
+  OneImageScene(const Camera& camera, const cv::Mat& bgr, const std::vector<Rigid3>& poses) {
+    for (size_t i = 0; i < poses.size(); ++i) {
+      Frame f;
+      f.name = "seq-01/frame-00000" + std::to_string(i);
+      f.sequence = "seq-01";
+      f.world_from_cam = poses[i];
+      f.camera = camera;
+      f.image_path = dir.file("frame" + std::to_string(i) + ".png");
+      EXPECT_TRUE(cv::imwrite(f.image_path, bgr));
+      frames.push_back(f);
+    }
+    set = all_ordered_pairs(frames, "one_image");
+  }
+
+  // The images at the camera's own size, not normalised (x / 255).
+  PairDataset dataset(const PairDatasetOptions& options) const {
+    ImageTransformOptions t;
+    t.resize_mode = ResizeMode::kNone;
+    t.width = frames.front().camera.width;
+    t.height = frames.front().camera.height;
+    t.normalize = false;
+    return PairDataset(set, frames, frames, t, options, "one_image.npy");
+  }
+};
+
 TEST(PairLoader, RotationAugmentationTurnsImagesAndLabelTogether) {
   // Two frames at one pose with one smooth image: the pair's label is the identity. With
   // rotate_deg each image is the view of its own turned camera and the label their relative
   // pose, so turning the second image by the label's inverse rotation must give the first one
   // (image content and label agree), and the centres still coincide (t = 0).
-  TempDir dir;
   Camera camera;
   camera.width = 64;
   camera.height = 48;
@@ -413,37 +451,13 @@ TEST(PairLoader, RotationAugmentationTurnsImagesAndLabelTogether) {
       bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(40, static_cast<uint8_t>(v), static_cast<uint8_t>(v));
     }
   }
-  std::vector<Frame> frames(2);
-  PairSet set;
-  set.info.scene = "turns";
-  set.info.anchor_split = set.info.query_split = "train";
   const Rigid3 pose = test::random_pose();
-  for (int i = 0; i < 2; ++i) {
-    frames[i].name = "seq-01/frame-00000" + std::to_string(i);
-    frames[i].sequence = "seq-01";
-    frames[i].world_from_cam = pose;
-    frames[i].camera = camera;
-    frames[i].image_path = dir.file("frame" + std::to_string(i) + ".png");
-    ASSERT_TRUE(cv::imwrite(frames[i].image_path, bgr));
-    set.info.anchor_names.push_back(frames[i].name);
-  }
-  set.info.query_names = set.info.anchor_names;
-  PairRecord r;
-  r.anchor = 0;
-  r.query = 1;
-  r.score = 1.0f;
-  set_label(&r, Rigid3());
-  set.pairs.push_back(r);
-  ImageTransformOptions t;
-  t.resize_mode = ResizeMode::kNone;
-  t.width = camera.width;
-  t.height = camera.height;
-  t.normalize = false;
+  const OneImageScene scene(camera, bgr, {pose, pose});
   PairDatasetOptions d;
   d.rotate_deg = 6;
   d.swap_probability = 0.5;
   d.seed = 11;
-  const PairDataset dataset(set, frames, frames, t, d, "turns.npy");
+  const PairDataset dataset = scene.dataset(d);
   const size_t plane = static_cast<size_t>(camera.width) * camera.height;
   std::vector<float> images(dataset.sample_floats());
   float label[7];
@@ -499,7 +513,6 @@ TEST(PairLoader, RotationAugmentationTurnsImagesAndLabelTogether) {
 
 TEST(PairLoader, MirrorFlipsBothImagesAndMirrorsTheLabel) {
   // Frames with random poses and one left-right asymmetric image; every pair mirrored.
-  TempDir dir;
   Camera camera;
   camera.width = 40;
   camera.height = 30;
@@ -510,39 +523,12 @@ TEST(PairLoader, MirrorFlipsBothImagesAndMirrorsTheLabel) {
   for (int y = 0; y < camera.height; ++y) {
     for (int x = 0; x < camera.width; ++x) bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(7 * y, 6 * x, 100);
   }
-  std::vector<Frame> frames(3);
-  PairSet set;
-  set.info.scene = "mirror";
-  set.info.anchor_split = set.info.query_split = "train";
-  for (int i = 0; i < 3; ++i) {
-    frames[i].name = "seq-01/frame-00000" + std::to_string(i);
-    frames[i].sequence = "seq-01";
-    frames[i].world_from_cam = test::random_pose();
-    frames[i].camera = camera;
-    frames[i].image_path = dir.file("frame" + std::to_string(i) + ".png");
-    ASSERT_TRUE(cv::imwrite(frames[i].image_path, bgr));
-    set.info.anchor_names.push_back(frames[i].name);
-  }
-  set.info.query_names = set.info.anchor_names;
-  for (uint32_t a = 0; a < 3; ++a) {
-    for (uint32_t q = 0; q < 3; ++q) {
-      if (a == q) continue;
-      PairRecord r;
-      r.anchor = a;
-      r.query = q;
-      r.score = 0.5f;
-      set_label(&r, relative_pose(frames[a].world_from_cam, frames[q].world_from_cam));
-      set.pairs.push_back(r);
-    }
-  }
-  ImageTransformOptions t;
-  t.resize_mode = ResizeMode::kNone;
-  t.width = camera.width;
-  t.height = camera.height;
-  t.normalize = false;
+  const OneImageScene scene(camera, bgr,
+                            {test::random_pose(), test::random_pose(), test::random_pose()});
+  const PairSet& set = scene.set;
   PairDatasetOptions d;
   d.mirror_probability = 1.0;
-  const PairDataset dataset(set, frames, frames, t, d, "mirror.npy");
+  const PairDataset dataset = scene.dataset(d);
   cv::Mat flipped;
   cv::flip(bgr, flipped, 1);
   const size_t plane = static_cast<size_t>(camera.width) * camera.height;
@@ -592,12 +578,8 @@ TEST(LoaderOptions, CheckNamesTheField) {
   EXPECT_THROW(d.check(), ConfigError);
   d = PairDatasetOptions();
   d.rotate_deg = 50;
-  try {
-    d.check();
-    FAIL();
-  } catch (const ConfigError& e) {
-    EXPECT_THAT(e.what(), testing::HasSubstr("rotate_deg must be in [0, 45] (got 50)"));
-  }
+  EXPECT_THAT([&] { d.check(); }, testing::ThrowsMessage<ConfigError>(testing::HasSubstr(
+                                      "rotate_deg must be in [0, 45] (got 50)")));
   d = PairDatasetOptions();
   d.mirror_probability = -0.1;
   EXPECT_THROW(d.check(), ConfigError);

@@ -37,6 +37,29 @@ TEST(Camera, CheckThrowsNamingTheFieldAndValue) {
   EXPECT_NE(problem(c).find("height must be > 0 (got 0)"), std::string::npos) << problem(c);
 }
 
+TEST(Camera, ScaledToMovesEveryIntrinsicWithTheImage) {
+  const Camera full = Camera::seven_scenes_color();  // 525, 525, 320, 240 at 640 x 480
+  const Camera small = full.scaled_to(96, 72);       // 0.15 in both directions
+  EXPECT_DOUBLE_EQ(small.fx, 78.75);
+  EXPECT_DOUBLE_EQ(small.fy, 78.75);
+  EXPECT_DOUBLE_EQ(small.cx, 48.0);
+  EXPECT_DOUBLE_EQ(small.cy, 36.0);
+  EXPECT_EQ(small.width, 96);
+  EXPECT_EQ(small.height, 72);
+  // A point projects to the same relative image position at both sizes.
+  const Eigen::Vector3d point(0.3, -0.2, 2.0);
+  const Eigen::Vector2d a = full.project(point);
+  const Eigen::Vector2d b = small.project(point);
+  EXPECT_NEAR(a.x() / 640, b.x() / 96, 1e-12);
+  EXPECT_NEAR(a.y() / 480, b.y() / 72, 1e-12);
+  // Anisotropic: only u-quantities follow the width.
+  const Camera wide = full.scaled_to(1280, 480);
+  EXPECT_DOUBLE_EQ(wide.fx, 1050.0);
+  EXPECT_DOUBLE_EQ(wide.fy, 525.0);
+  EXPECT_DOUBLE_EQ(wide.cx, 640.0);
+  EXPECT_DOUBLE_EQ(wide.cy, 240.0);
+}
+
 TEST(Camera, ProjectInvertsBackproject) {
   const Camera c = Camera::seven_scenes_color();
   const Eigen::Vector3d p = c.backproject(100.5, 400.25, 2.5);
