@@ -110,7 +110,7 @@ void adjust_contrast(std::vector<float>& img, float factor) {
   for (size_t p = 0; p < img.size(); p += 3) {
     sum += kGrayR * img[p] + kGrayG * img[p + 1] + kGrayB * img[p + 2];
   }
-  const float mean = static_cast<float>(sum / (img.size() / 3));
+  const float mean = static_cast<float>(sum / (static_cast<double>(img.size()) / 3.0));
   const float offset = (1.0f - factor) * mean;
   for (float& x : img) x = std::clamp(factor * x + offset, 0.0f, 1.0f);
 }

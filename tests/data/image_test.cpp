@@ -19,7 +19,7 @@ using test::TempDir;
 
 // Writes a BGR image with OpenCV and returns the path.
 std::string write_png(const TempDir& dir, const std::string& name, const cv::Mat& bgr) {
-  const std::string path = dir.file(name);
+  std::string path = dir.file(name);
   EXPECT_TRUE(cv::imwrite(path, bgr));
   return path;
 }

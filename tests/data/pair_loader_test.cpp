@@ -389,8 +389,9 @@ TEST(PairLoader, PairFileFromAnotherSplitIsRejected) {
   std::vector<Frame> other = fx.frames;
   other[2].name = "seq-02/frame-000002";
   try {
-    PairDataset(fx.set, other, other, exact_small(), {}, "runs/pairs/pairs_train_train.npy");
-    FAIL();
+    const PairDataset dataset(fx.set, other, other, exact_small(), {},
+                              "runs/pairs/pairs_train_train.npy");
+    FAIL() << dataset.size() << " pairs accepted";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), testing::HasSubstr("runs/pairs/pairs_train_train.npy"));
     EXPECT_THAT(e.what(), testing::HasSubstr("another dataset or split"));
