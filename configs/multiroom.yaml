@@ -44,6 +44,7 @@ loader:
   workers: 1
   cache: true
   swap_probability: 0.5
+  rotate_deg: 20            # random camera turns (image and label), README: augmentation
 model:
   backbone: {depth: 18, width: 16, stem: light}
   descriptor_dim: 256

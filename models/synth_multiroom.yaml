@@ -124,6 +124,8 @@ loader:
   prefetch: 4
   even_shards: true
   swap_probability: 0.5
+  rotate_deg: 20
+  mirror_probability: 0
   cache: true
   cache_max_mb: 4096
 model:

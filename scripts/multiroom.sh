@@ -15,7 +15,7 @@
 #   configs/multiroom.yaml).
 #   RPR_EVAL_OUT: where the evaluations go (default runs/heldout_eval).
 #   RPR_BUILD_DIR: an rpr already built there (default: build/, built first).
-# Steps 1 and 2 take about an hour on 2 cores (17 and 37 minutes); steps 3 and 4 about 5.
+# Steps 1 and 2 take about 50 minutes on 2 cores (17 and 33); steps 3 and 4 about 5.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${RPR_BUILD_DIR:-build}
