@@ -1,4 +1,4 @@
-# A scene-agnostic model (issue 10): the quick config's backbone trained on a corpus of 48
+# A scene-agnostic model (issue 10): the quick config's backbone trained on a corpus of 72
 # synthetic rooms, each room one scene (pairs mined within it), with the correlation decoder
 # (model.decoder_input: correlation, README): it reads where each cell of one view went in the
 # other, not what the rooms look like. models/synth_multiroom.pt was trained with this file:
@@ -6,24 +6,27 @@
 #     --out runs/corpus
 #   rpr synth --config configs/synth.yaml --rooms 24 --set seed=1025 --set synth.sequences=6 \
 #     --out runs/corpus2
+#   rpr synth --config configs/synth.yaml --rooms 24 --set seed=1049 --set synth.sequences=6 \
+#     --out runs/corpus3
 #   tools/launch_local.sh 2 build/tools/rpr train --config configs/multiroom.yaml --out runs/multiroom
 #   rpr export --checkpoint runs/multiroom/checkpoints/best.pt --out models/synth_multiroom.pt
 # Two data-parallel processes of one thread each (a batch of 2 x 32 pairs per step), each with
 # its own loader thread, on 2 cores (one process of two threads is slower here: its one loader
 # thread decodes every image of the corpus in the first epoch). One process works too:
 # rpr train --config configs/multiroom.yaml --set threads=0.
-# The corpus's seeds (1001 .. 1048) leave the default room (seed 1), the main job's extra rooms
+# The corpus's seeds (1001 .. 1072) leave the default room (seed 1), the main job's extra rooms
 # (2, 3) and any other seed free for held-out evaluation. The README gives the held-out numbers.
 seed: 1
 threads: 1                  # per process: trained as 2 data-parallel processes (see top)
 datasets:
   - corpus: runs/corpus     # every room of the corpus (rpr synth --rooms): 24 rooms, 12 paths
   - corpus: runs/corpus2    # 24 more rooms of 6 paths each (seeds 1025 .. 1048)
+  - corpus: runs/corpus3    # 24 more rooms of 6 paths each (seeds 1049 .. 1072)
 train:
   min_overlap: 0.2
   max_pairs: 0
   scene_weighting: balanced
-  epochs: 8
+  epochs: 12                # 13200 steps: 47.6 min on 2 cores (8 epochs on 48 rooms: 32.5)
   steps_per_epoch: 1100     # per process (64 pairs a step with two)
   lr: 1.0e-3
   weight_decay: 1.0e-4

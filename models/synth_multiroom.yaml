@@ -19,6 +19,16 @@ datasets:
       grid_depth: 16
       max_rotation_deg: 60
       symmetric: none
+  - corpus: runs/corpus3
+    overlap:
+      method: frustum
+      near: 0.10000000000000001
+      far: 3
+      grid_u: 16
+      grid_v: 12
+      grid_depth: 16
+      max_rotation_deg: 60
+      symmetric: none
 overlap:
   method: frustum
   near: 0.10000000000000001
@@ -39,7 +49,7 @@ train:
   max_pairs: 0
   scene_weighting: balanced
   blas_threads: 1
-  epochs: 8
+  epochs: 12
   steps_per_epoch: 1100
   lr: 0.001
   weight_decay: 0.0001

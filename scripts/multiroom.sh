@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The shipped multi-room model (issue 10), reproduced and measured on rooms it never saw:
 #   1. render the training corpus: 24 rooms, seeds 1001 .. 1024, 12 camera paths each
-#      (runs/corpus), and 24 more, seeds 1025 .. 1048, 6 paths each (runs/corpus2); resumable;
+#      (runs/corpus), and 48 more, seeds 1025 .. 1072, 6 paths each (runs/corpus2 and
+#      runs/corpus3); resumable;
 #   2. train configs/multiroom.yaml on them (runs/multiroom; two data-parallel processes) and
 #      export the model alone (runs/multiroom/model.pt, as models/synth_multiroom.pt);
 #   3. render the held-out rooms: three corpus-style rooms with seeds no training room used
@@ -15,7 +16,7 @@
 #   configs/multiroom.yaml).
 #   RPR_EVAL_OUT: where the evaluations go (default runs/heldout_eval).
 #   RPR_BUILD_DIR: an rpr already built there (default: build/, built first).
-# Steps 1 and 2 take about 50 minutes on 2 cores (17 and 33); steps 3 and 4 about 5.
+# Steps 1 and 2 take about 70 minutes on 2 cores (22 and 48); steps 3 and 4 about 5.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${RPR_BUILD_DIR:-build}
@@ -36,6 +37,8 @@ if [ -z "$checkpoint" ]; then
     --out runs/corpus
   "$rpr" synth --config configs/synth.yaml --rooms 24 --set seed=1025 --set synth.sequences=6 \
     --out runs/corpus2
+  "$rpr" synth --config configs/synth.yaml --rooms 24 --set seed=1049 --set synth.sequences=6 \
+    --out runs/corpus3
   # Two data-parallel processes of one thread each (configs/multiroom.yaml says why).
   tools/launch_local.sh 2 "$rpr" train --config "$config" --out runs/multiroom
   "$rpr" export --checkpoint runs/multiroom/checkpoints/best.pt --out runs/multiroom/model.pt
