@@ -46,7 +46,11 @@ loader:
   batch_size: 32
   workers: 1
   cache: true
-  swap_probability: 0.5
+  # 0: every pair as mined, anchor first. The overlap score is directional (it prefers queries
+  # in front of their anchor: the pairs of a test query with its map images move forward by
+  # 0.8-1.2 m on average), and swapping half the pairs taught the model a symmetric prior that
+  # shrank its translations (it was 0.5; README, A scene-agnostic model: "Why no pair swap").
+  swap_probability: 0
   rotate_deg: 20            # random camera turns (image and label), README: augmentation
 model:
   backbone: {depth: 18, width: 16, stem: light}

@@ -133,7 +133,7 @@ loader:
   workers: 1
   prefetch: 4
   even_shards: true
-  swap_probability: 0.5
+  swap_probability: 0
   rotate_deg: 20
   mirror_probability: 0
   cache: true

@@ -16,6 +16,8 @@
 #   configs/multiroom.yaml).
 #   RPR_EVAL_OUT: where the evaluations go (default runs/heldout_eval).
 #   RPR_BUILD_DIR: an rpr already built there (default: build/, built first).
+#   RPR_EVAL_SET: extra key=value settings of every rpr eval, space-separated
+#     (e.g. "eval.both_orders=false").
 # Steps 1 and 2 take about 70 minutes on 2 cores (22 and 48); steps 3 and 4 about 5.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,6 +34,8 @@ if [ -z "$config" ]; then
   fi
 fi
 eval_out=${RPR_EVAL_OUT:-runs/heldout_eval}
+extra=()
+for setting in ${RPR_EVAL_SET:-}; do extra+=(--set "$setting"); done
 if [ -z "$checkpoint" ]; then
   "$rpr" synth --config configs/synth.yaml --rooms 24 --set seed=1001 --set synth.sequences=12 \
     --out runs/corpus
@@ -62,7 +66,8 @@ for room in "${rooms[@]}"; do
   name=$(basename "$room")
   out=$eval_out/$name
   "$rpr" eval --config "$config" --checkpoint "$checkpoint" --set dataset.format=7scenes \
-    --set dataset.root="$room" --set threads=0 --out "$out" --no-plots --quiet >/dev/null
+    --set dataset.root="$room" --set threads=0 "${extra[@]}" --out "$out" --no-plots --quiet \
+    >/dev/null
   /usr/bin/python3 - "$out/metrics.json" "$name" >>"$table" <<'EOF'
 import json, sys
 rows = json.load(open(sys.argv[1]))["rows"]

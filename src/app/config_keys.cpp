@@ -217,6 +217,7 @@ const std::vector<ConfigKey> kKeys = {
     {"eval.image_batch", kInt, "images per backbone call"},
     {"eval.workers", kInt, "image decoding threads"},
     {"eval.decode_batch", kInt, "pairs per decoder call"},
+    {"eval.both_orders", kBool, "decode each pair both ways (query first too) and average"},
     {"eval.skip_missing_images", kBool, "skip frames without an image instead of failing"},
     {"eval.pairs", kStr, "a test x train pair file instead of mining"},
     {"eval.naive", kStr, "a naive-model checkpoint (default: the run's naive.pt, else fitted)"},

@@ -250,6 +250,7 @@ InferenceOptions read_inference_options(Config& config) {
   config.read("eval.image_batch", &options.image_batch);
   config.read("eval.workers", &options.workers);
   config.read("eval.decode_batch", &options.decode_batch);
+  config.read("eval.both_orders", &options.both_orders);
   options.threads = read_threads(config, options.threads);
   check_section("eval", [&] { options.check(); });
   return options;

@@ -17,6 +17,7 @@ struct InferenceOptions {
   int workers = 2;           // image decoding threads, >= 1
   int decode_batch = 65536;  // pairs per decoder batch, >= 1
   int threads = 0;           // torch intra-op threads; 0: all cores
+  bool both_orders = false;  // decode every pair both ways and average (decode_pairs)
 
   void check() const;  // throws ConfigError naming the field
 };

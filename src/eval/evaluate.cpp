@@ -5,6 +5,7 @@
 
 #include "data/pair_loader.h"
 #include "eval/predictions.h"
+#include "geometry/rotation.h"
 #include "util/blas_threads.h"
 #include "util/error.h"
 #include "util/files.h"
@@ -92,12 +93,15 @@ DescriptorMatrix compute_descriptors(Model& model, const std::vector<Frame>& fra
   return codes.leftCols(d);
 }
 
-std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_descriptors,
-                                 const DescriptorMatrix& query_descriptors,
-                                 const std::vector<uint32_t>& anchors,
-                                 const std::vector<uint32_t>& queries,
-                                 const InferenceOptions& options, const EvalCallbacks& callbacks) {
-  options.check();
+namespace {
+
+// decode_pairs in the pairs' own order (anchor first).
+std::vector<Rigid3> decode_one_way(Model& model, const DescriptorMatrix& anchor_descriptors,
+                                   const DescriptorMatrix& query_descriptors,
+                                   const std::vector<uint32_t>& anchors,
+                                   const std::vector<uint32_t>& queries,
+                                   const InferenceOptions& options,
+                                   const EvalCallbacks& callbacks) {
   if (anchors.size() != queries.size()) {
     throw InputError(
         str_cat("decode_pairs: ", anchors.size(), " anchors but ", queries.size(), " queries"));
@@ -173,6 +177,31 @@ std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_de
     advance(callbacks, stop - start);
   }
   end(callbacks);
+  return out;
+}
+
+}  // namespace
+
+Rigid3 mean_of_both_orders(const Rigid3& forward, const Rigid3& backward) {
+  const Rigid3 inverted = backward.inverse();
+  return canonical_pose(Rigid3(chordal_mean({forward.rotation, inverted.rotation}),
+                               0.5 * (forward.translation + inverted.translation)));
+}
+
+std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_descriptors,
+                                 const DescriptorMatrix& query_descriptors,
+                                 const std::vector<uint32_t>& anchors,
+                                 const std::vector<uint32_t>& queries,
+                                 const InferenceOptions& options, const EvalCallbacks& callbacks) {
+  options.check();
+  std::vector<Rigid3> out = decode_one_way(model, anchor_descriptors, query_descriptors, anchors,
+                                           queries, options, callbacks);
+  if (!options.both_orders || !model.siamese) return out;
+  const std::vector<Rigid3> backward = decode_one_way(model, query_descriptors, anchor_descriptors,
+                                                      queries, anchors, options, callbacks);
+  parallel_for(out.size(), options.threads, 4096, [&](size_t b, size_t e, int) {
+    for (size_t i = b; i < e; ++i) out[i] = mean_of_both_orders(out[i], backward[i]);
+  });
   return out;
 }
 

@@ -51,13 +51,21 @@ DescriptorMatrix compute_descriptors(Model& model, const std::vector<Frame>& fra
 // options.decode_batch. A naive model needs no codes (the matrices may be empty). Quaternions
 // are normalised (w >= 0). The descriptor decoder's first layer runs once per row
 // (PoseDecoderImpl::project_anchor / project_query), then per pair only the rest of the decoder
-// (decode_projected); the correlation decoder runs whole per pair.
+// (decode_projected); the correlation decoder runs whole per pair. With options.both_orders
+// the Siamese model also decodes every pair the other way round (query first) and the result
+// is mean_of_both_orders of the two estimates (twice the decoding work).
 std::vector<Rigid3> decode_pairs(Model& model, const DescriptorMatrix& anchor_descriptors,
                                  const DescriptorMatrix& query_descriptors,
                                  const std::vector<uint32_t>& anchors,
                                  const std::vector<uint32_t>& queries,
                                  const InferenceOptions& options,
                                  const EvalCallbacks& callbacks = {});
+
+// One anchor_from_query estimate from a pair decoded both ways: `forward` estimates
+// anchor_from_query, `backward` query_from_anchor (the pair swapped). The translations of forward
+// and inverse(backward) are averaged, and their rotations by chordal_mean (geometry/rotation.h;
+// for two rotations, the normalised sum of the sign-aligned unit quaternions), in canonical form.
+Rigid3 mean_of_both_orders(const Rigid3& forward, const Rigid3& backward);
 
 // The naive model's prediction (its buffers), in the canonical form the per-pair files use.
 // Throws InputError when `naive` is not a naive model.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <torch/torch.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 #include <set>
@@ -14,6 +15,7 @@
 #include "eval/eval_report.h"
 #include "eval/predictions.h"
 #include "eval/sweep_report.h"
+#include "geometry/rotation.h"
 #include "test_util.h"
 #include "util/error.h"
 
@@ -101,6 +103,25 @@ class EvaluateTest : public ::testing::Test {
   }
 };
 
+// The whole Siamese network on the pair (first, second) of image files, with the eval transform:
+// its estimate of first_from_second.
+Rigid3 network_pose(Model& model, const std::string& first, const std::string& second) {
+  ImageTransform transform(scene->transform);
+  std::vector<float> images(2 * transform.output_floats());
+  transform(read_image_rgb(first), 0, images.data());
+  transform(read_image_rgb(second), 0, images.data() + transform.output_floats());
+  torch::NoGradGuard no_grad;
+  model.siamese->eval();
+  const PosePrediction p =
+      model.forward(torch::from_blob(images.data(), {1, 2, 3, 48, 64}, torch::kFloat32));
+  const torch::Tensor q = normalize_quaternion(p.rotation);
+  return Rigid3(
+      Eigen::Quaterniond(q[0][0].item<double>(), q[0][1].item<double>(), q[0][2].item<double>(),
+                         q[0][3].item<double>()),
+      Eigen::Vector3d(p.translation[0][0].item<double>(), p.translation[0][1].item<double>(),
+                      p.translation[0][2].item<double>()));
+}
+
 // Evaluation (codes cached per image, decoded per pair) against the whole Siamese network on
 // the images of pair 5, for the checkpoint's model.
 void expect_cached_codes_match_the_forward_pass(const std::string& checkpoint,
@@ -115,21 +136,8 @@ void expect_cached_codes_match_the_forward_pass(const std::string& checkpoint,
             static_cast<size_t>(std::count_if(scene->pairs.pairs.begin(), scene->pairs.pairs.end(),
                                               [](const PairRecord& p) { return p.score >= 0.1; })));
   const PairPrediction& p = r.predictions[5];
-  ImageTransform transform(scene->transform);
-  std::vector<float> images(2 * transform.output_floats());
-  transform(read_image_rgb(scene->train.frames[p.anchor].image_path), 0, images.data());
-  transform(read_image_rgb(scene->test.frames[p.query].image_path), 0,
-            images.data() + transform.output_floats());
-  torch::NoGradGuard no_grad;
-  model.siamese->eval();
-  const PosePrediction full =
-      model.forward(torch::from_blob(images.data(), {1, 2, 3, 48, 64}, torch::kFloat32));
-  const torch::Tensor q = normalize_quaternion(full.rotation);
-  const Rigid3 expected(
-      Eigen::Quaterniond(q[0][0].item<double>(), q[0][1].item<double>(), q[0][2].item<double>(),
-                         q[0][3].item<double>()),
-      Eigen::Vector3d(full.translation[0][0].item<double>(), full.translation[0][1].item<double>(),
-                      full.translation[0][2].item<double>()));
+  const Rigid3 expected = network_pose(model, scene->train.frames[p.anchor].image_path,
+                                       scene->test.frames[p.query].image_path);
   EXPECT_THAT(p.model, test::PoseNear(expected, 1e-3, 1e-5));
   std::set<uint32_t> anchors, queries;
   for (const PairRecord& pair : scene->pairs.pairs) {
@@ -145,6 +153,57 @@ TEST_F(EvaluateTest, DecoderOnCachedDescriptorsEqualsTheFullForwardPass) {
 
 TEST_F(EvaluateTest, CorrelationDecoderOnCachedCodesEqualsTheFullForwardPass) {
   expect_cached_codes_match_the_forward_pass(scene->correlation_checkpoint, options());
+}
+
+// A hand-worked case: a 10 degree turn about z estimated forward and a 30 degree one estimated
+// backward (its inverse decoded) meet at 20 degrees; the translations at their midpoint.
+TEST(BothOrders, MeanOfTwoTurnsAboutOneAxisIsTheMiddleTurn) {
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  const Rigid3 forward(Eigen::Quaterniond(Eigen::AngleAxisd(10.0 * M_PI / 180.0, z)),
+                       Eigen::Vector3d(1.0, 0.0, 2.0));
+  const Rigid3 other(Eigen::Quaterniond(Eigen::AngleAxisd(30.0 * M_PI / 180.0, z)),
+                     Eigen::Vector3d(3.0, -2.0, 0.0));
+  const Rigid3 expected(Eigen::Quaterniond(Eigen::AngleAxisd(20.0 * M_PI / 180.0, z)),
+                        Eigen::Vector3d(2.0, -1.0, 1.0));
+  EXPECT_THAT(mean_of_both_orders(forward, other.inverse()), test::PoseNear(expected, 1e-9, 1e-12));
+  // The sign of a quaternion does not matter.
+  Rigid3 negated = forward;
+  negated.rotation.coeffs() = -negated.rotation.coeffs();
+  EXPECT_THAT(mean_of_both_orders(negated, other.inverse()), test::PoseNear(expected, 1e-9, 1e-12));
+}
+
+TEST(BothOrders, ConsistentEstimatesAreKept) {
+  for (int i = 0; i < 20; ++i) {
+    const Rigid3 pose = test::random_pose();
+    const Rigid3 mean = mean_of_both_orders(pose, pose.inverse());
+    EXPECT_THAT(mean, test::PoseNear(pose, 1e-9, 1e-12));
+    EXPECT_GE(mean.rotation.w(), 0.0);  // canonical
+  }
+}
+
+// eval.both_orders: each pair's estimate is the mean of the network on (anchor, query) and on
+// (query, anchor), the whole network run on the two images in both orders.
+TEST_F(EvaluateTest, BothOrdersAverageThePairAndItsSwap) {
+  Model model = load_model(scene->correlation_checkpoint);
+  Model naive = fit_naive_model(EvaluateTest::labels(scene->pairs));
+  EvalOptions o = options();
+  o.inference.both_orders = true;
+  const RelativeEvaluation both = evaluate_relative(model, naive, scene->pairs, scene->train.frames,
+                                                    scene->test.frames, scene->transform, o);
+  const RelativeEvaluation one = evaluate_relative(model, naive, scene->pairs, scene->train.frames,
+                                                   scene->test.frames, scene->transform, options());
+  size_t differing = 0;
+  for (const size_t i : {size_t{0}, size_t{5}, both.predictions.size() - 1}) {
+    const PairPrediction& p = both.predictions[i];
+    const std::string& anchor = scene->train.frames[p.anchor].image_path;
+    const std::string& query = scene->test.frames[p.query].image_path;
+    const Rigid3 expected =
+        mean_of_both_orders(network_pose(model, anchor, query), network_pose(model, query, anchor));
+    EXPECT_THAT(p.model, test::PoseNear(expected, 1e-3, 1e-5)) << "pair " << i;
+    differing += angular_distance_deg(p.model, one.predictions[i].model) > 1e-3;
+    EXPECT_THAT(p.naive, test::PoseNear(one.predictions[i].naive, 1e-9, 0.0));
+  }
+  EXPECT_GT(differing, 0u);  // the swapped order is not the same estimate
 }
 
 // Relocalization with the correlation decoder retrieves on the descriptor columns of the codes:
