@@ -176,6 +176,8 @@ const std::vector<ConfigKey> kKeys = {
     {"train.max_pairs", kInt, "training pairs: random subset cap (0: all)"},
     {"train.scene_weighting", kStr,
      "several scenes: proportional (every pair once) | balanced (each scene equally often)"},
+    {"train.cross_sequence_weight", kInt,
+     "times per pass a training pair joining two sequences is drawn (1: once, like the rest)"},
     {"train.blas_threads", kInt, "BLAS library threads while training (0: its default)"},
     {"train.epochs", kInt, "epochs"},
     {"train.steps_per_epoch", kInt, "steps per epoch (0: one pass over the pairs)"},

@@ -108,26 +108,20 @@ std::string train_row_model(const TrainConfig& s, const std::vector<const Scene*
                  run_dir);
     return is_file(best) ? best : last;
   }
-  TrainJob job;
-  if (trained.size() == 1) {
-    const Scene& scene = *trained.front();
-    job = make_train_job(s, scene.training, scene.train.frames, run_dir,
-                         config_yaml + "# generalize: trained on " + scene.dataset.root + "\n",
-                         scene.name + " train x train pairs");
-  } else {
-    std::vector<ScenePairs> pairs;
-    pairs.reserve(trained.size());
-    for (const Scene* scene : trained) {
-      pairs.push_back({scene->name, scene->train.frames, scene->training});
-    }
-    const CombinedScenes combined =
-        combine_scenes(pairs, s.selection.scene_weighting, s.train.seed);
-    job = make_train_job(s, combined.split, combined.frames, run_dir,
-                         config_yaml + "# generalize: trained on " + names + "\n",
-                         "train x train pairs of " + names);
-    job.scenes = combined.scenes;
-    job.own_train_pairs = combined.own_train_pairs;
+  std::vector<ScenePairs> pairs;
+  pairs.reserve(trained.size());
+  for (const Scene* scene : trained) {
+    pairs.push_back({scene->name, scene->train.frames, scene->training});
   }
+  const CombinedScenes combined = combine_scenes(pairs, s.selection, s.train.seed);
+  const bool one = trained.size() == 1;
+  TrainJob job = make_train_job(
+      s, combined.split, combined.frames, run_dir,
+      config_yaml + "# generalize: trained on " + (one ? trained.front()->dataset.root : names) +
+          "\n",
+      one ? trained.front()->name + " train x train pairs" : "train x train pairs of " + names);
+  if (!one) job.scenes = combined.scenes;
+  job.own_train_pairs = combined.own_train_pairs;
   spdlog::info("training on {}: {} training pairs, {} validation pairs, {} epochs", names,
                job.train_pairs->size(), job.validation_pairs ? job.validation_pairs->size() : 0,
                s.train.epochs);

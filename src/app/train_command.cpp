@@ -174,8 +174,7 @@ int run_train(const TrainFlags& flags) {
     pair_source += (pair_source.empty() ? "" : ", ") + source;
     scenes.push_back({scene.dataset.scene_name(), frames.frames, std::move(split)});
   }
-  const CombinedScenes combined =
-      combine_scenes(scenes, setup.selection.scene_weighting, setup.train.seed);
+  const CombinedScenes combined = combine_scenes(scenes, setup.selection, setup.train.seed);
   const TrainValidationPairs& split = combined.split;
   std::string held;
   for (const std::string& s : split.held_out) held += (held.empty() ? "" : ", ") + s;
@@ -198,13 +197,16 @@ int run_train(const TrainFlags& flags) {
                    split.train.pairs.size() / combined.scenes.size());
     }
   }
+  if (setup.selection.cross_sequence_weight > 1 && !several) {
+    spdlog::info("  train.cross_sequence_weight {}: {} samples per pass from {} pairs",
+                 setup.selection.cross_sequence_weight, split.train.pairs.size(),
+                 combined.own_train_pairs);
+  }
 
   TrainJob job =
       make_train_job(setup, split, combined.frames, run_dir, config.resolved_yaml(), pair_source);
-  if (several) {
-    job.scenes = combined.scenes;
-    job.own_train_pairs = combined.own_train_pairs;
-  }
+  if (several) job.scenes = combined.scenes;
+  job.own_train_pairs = combined.own_train_pairs;
   job.distributed = distributed;
   spdlog::info(
       "training ResNet-{} (width {}, {} stem) at {}x{} on {} thread(s){}, batch {} x {} "

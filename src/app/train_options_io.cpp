@@ -133,6 +133,7 @@ PairSelectionOptions read_pair_selection_options(Config& config) {
   config.read("train.min_overlap", &options.min_overlap);
   config.read("train.max_overlap", &options.max_overlap);
   config.read("train.max_pairs", &options.max_pairs);
+  config.read("train.cross_sequence_weight", &options.cross_sequence_weight);
   std::string weighting = to_string(options.scene_weighting);
   config.read("train.scene_weighting", &weighting);
   check_section("train", [&] {

@@ -33,7 +33,7 @@ TrainOptions read_train_options(Config& config);
 // validation.{mode, sequences, holdout, fraction, max_pairs, every_epochs}.
 ValidationOptions read_validation_options(Config& config);
 
-// train.{min_overlap, max_overlap, max_pairs, scene_weighting}.
+// train.{min_overlap, max_overlap, max_pairs, scene_weighting, cross_sequence_weight}.
 PairSelectionOptions read_pair_selection_options(Config& config);
 
 // One scene of a run: its dataset and how its pairs are mined.

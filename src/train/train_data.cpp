@@ -156,18 +156,16 @@ TrainValidationPairs split_train_validation(const PairSet& pairs, const std::vec
   return out;
 }
 
-CombinedScenes combine_scenes(const std::vector<ScenePairs>& scenes, SceneWeighting weighting,
-                              uint64_t seed) {
+CombinedScenes combine_scenes(const std::vector<ScenePairs>& scenes,
+                              const PairSelectionOptions& selection, uint64_t seed) {
   if (scenes.empty()) throw InputError("combine_scenes: no scene");
   CombinedScenes out;
   std::set<std::string> names;
-  size_t largest = 0;
   for (const ScenePairs& scene : scenes) {
     if (!names.insert(scene.name).second) {
       throw InputError(str_cat("two scenes are named '", scene.name,
                                "' (scene names must differ: set dataset.name)"));
     }
-    largest = std::max(largest, scene.split.train.pairs.size());
   }
   PairSetInfo& info = out.split.train.info;
   info = scenes.front().split.train.info;
@@ -207,16 +205,33 @@ CombinedScenes combine_scenes(const std::vector<ScenePairs>& scenes, SceneWeight
     out.scenes.push_back(range);
   }
   out.own_train_pairs = train.size();
-  if (weighting == SceneWeighting::kBalanced) {
+  // Each scene's samples per pass: its own pairs, then its pairs of two sequences again
+  // (cross_sequence_weight - 1 more times each), appended after every scene's own pairs.
+  std::vector<std::vector<size_t>> samples(out.scenes.size());
+  for (size_t s = 0; s < out.scenes.size(); ++s) {
+    const SceneRange& range = out.scenes[s];
+    std::vector<size_t>& own = samples[s];
+    for (size_t i = range.train_begin; i < range.train_end; ++i) own.push_back(i);
+    for (int repeat = 1; repeat < selection.cross_sequence_weight; ++repeat) {
+      for (size_t i = range.train_begin; i < range.train_end; ++i) {
+        const PairRecord record = train[i];  // (push_back may reallocate)
+        if (out.frames[record.anchor].sequence == out.frames[record.query].sequence) continue;
+        own.push_back(train.size());
+        train.push_back(record);
+      }
+    }
+  }
+  if (selection.scene_weighting == SceneWeighting::kBalanced) {
+    size_t largest = 0;
+    for (const std::vector<size_t>& own : samples) largest = std::max(largest, own.size());
     for (size_t s = 0; s < out.scenes.size(); ++s) {
-      const SceneRange& range = out.scenes[s];
-      const size_t count = range.train_end - range.train_begin;
+      const size_t count = samples[s].size();
       if (count == 0) continue;
-      // Whole seeded permutations of the scene's pairs until it has `largest` samples.
-      std::vector<size_t> order(count);
+      // Whole seeded permutations of the scene's samples until it has `largest`.
+      std::vector<size_t> order;
       Rng rng(mix_seed(seed, kBalanceStream, s, count));
       for (size_t added = count; added < largest;) {
-        std::iota(order.begin(), order.end(), range.train_begin);
+        order = samples[s];
         for (size_t i = count - 1; i > 0; --i) std::swap(order[i], order[rng.below(i + 1)]);
         for (size_t i = 0; i < count && added < largest; ++i, ++added) {
           const PairRecord repeat = train[order[i]];  // (push_back may reallocate)

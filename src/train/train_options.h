@@ -101,6 +101,9 @@ struct PairSelectionOptions {
   int max_pairs = 0;         // keep a fixed random subset of at most this many training
                              // pairs (per scene); 0: all
   SceneWeighting scene_weighting = SceneWeighting::kProportional;  // several scenes
+  int cross_sequence_weight = 1;  // a training pair whose two frames come from two sequences
+                                  // is drawn this many times per pass (>= 1); the naive model
+                                  // is still fit on each pair once (combine_scenes)
 
   void check() const;  // throws ConfigError naming the field
 };

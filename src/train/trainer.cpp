@@ -202,8 +202,8 @@ void Trainer::setup() {
   naive_options.type = ModelType::kNaive;
   Model naive = build_model(naive_options);
   std::vector<Rigid3> labels = pair_labels(job_.train_pairs->pairs());
-  if (!job_.scenes.empty() && job_.own_train_pairs > 0 && job_.own_train_pairs < labels.size()) {
-    labels.resize(job_.own_train_pairs);  // not the balanced repeats
+  if (job_.own_train_pairs > 0 && job_.own_train_pairs < labels.size()) {
+    labels.resize(job_.own_train_pairs);  // not the repeats
   }
   naive.naive->fit(labels);
   naive_ = naive.naive;

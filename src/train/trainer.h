@@ -62,10 +62,11 @@ struct TrainJob {
                                                         // null or empty: no validation
   int validation_every_epochs = 1;  // validate every N epochs and after the last
   // Several scenes (combine_scenes): where each scene's pairs are. Empty: one scene. With
-  // scenes, the pooled naive model is fit on the first own_train_pairs training pairs (not the
-  // balanced repeats), each scene gets its own naive model (naive_<scene>.pt) and validation
-  // is reported per scene too (log_validation_scenes.csv, each against its scene's naive model).
+  // scenes, each scene gets its own naive model (naive_<scene>.pt) and validation is reported
+  // per scene too (log_validation_scenes.csv, each against its scene's naive model).
   std::vector<SceneRange> scenes;
+  // The naive model is fit on the first own_train_pairs training pairs, each pair once (not
+  // the balanced or cross-sequence repeats after them); 0: on every training pair.
   size_t own_train_pairs = 0;
   std::string run_dir;             // the run directory (created)
   std::string config_yaml;         // the resolved configuration, written as config.yaml; its

@@ -309,6 +309,30 @@ TEST_F(TrainCommandRun, SeveralScenesPerSceneNaiveModelsValidationAndExactResume
             read_all(join_path(twin, "log_validation_scenes.csv")));
 }
 
+TEST_F(TrainCommandRun, CrossSequenceWeightLeavesTheNaiveModelAlone) {
+  // Without validation every train sequence trains, so some pairs join two sequences (492
+  // pairs, drawn as 702 samples per pass with weight 3); the naive model sees each pair once.
+  const std::string config = dir_.file("c.yaml");
+  test::write_file(config, tiny_config(test::tiny_scene_dir()));
+  std::string err;
+  const std::string once = dir_.file("once"), thrice = dir_.file("thrice");
+  for (const auto& [out, weight] :
+       {std::pair<std::string, std::string>{once, "1"}, {thrice, "3"}}) {
+    ASSERT_EQ(run_train({"--config", config, "--out", out, "--stop-after", "1", "--set",
+                         "validation.mode=none", "--set", "train.cross_sequence_weight=" + weight},
+                        &err),
+              0)
+        << err;
+  }
+  expect_same_tensors(join_path(once, "naive.pt"), join_path(thrice, "naive.pt"));
+  EXPECT_NE(run_train({"--config", config, "--out", dir_.file("bad"), "--set",
+                       "train.cross_sequence_weight=0"},
+                      &err),
+            0);
+  EXPECT_NE(err.find("train.cross_sequence_weight"), std::string::npos) << err;
+  EXPECT_FALSE(is_file(dir_.file("bad/config.yaml")));
+}
+
 TEST(TrainConfig, SeveralScenesBadInput) {
   // An entry that fails to read names its index and key.
   EXPECT_NE(config_error("datasets:\n  - {root: /x}\n  - {format: 7scenes}\n")
