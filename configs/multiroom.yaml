@@ -26,9 +26,10 @@ train:
   min_overlap: 0.2
   max_pairs: 0
   scene_weighting: balanced
-  # Every evaluated pair joins two paths (a test query, a map image), 44% of the mined training
-  # pairs do: draw those 3 times per pass (70% of the samples; README, Several scenes).
-  cross_sequence_weight: 3
+  # Every evaluated pair joins two paths (a test query, a map image); 36% of the mined training
+  # pairs do. Drawing those 3 times per pass was tried and was worse on held-out rooms (README,
+  # A scene-agnostic model), so every pair is drawn once.
+  cross_sequence_weight: 1
   epochs: 12                # 13200 steps: 47.6 min on 2 cores (8 epochs on 48 rooms: 32.5)
   steps_per_epoch: 1100     # per process (64 pairs a step with two)
   lr: 1.0e-3
