@@ -7,6 +7,8 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <set>
+#include <string>
 
 #include "app/cli.h"
 #include "app/command_keys.h"
@@ -176,9 +178,16 @@ int run_train(const TrainFlags& flags) {
   }
   const CombinedScenes combined = combine_scenes(scenes, setup.selection, setup.train.seed);
   const TrainValidationPairs& split = combined.split;
-  std::string held;
-  for (const std::string& s : split.held_out) held += (held.empty() ? "" : ", ") + s;
-  spdlog::info("{} training pairs, {} validation pairs ({}{}){}", split.train.pairs.size(),
+  std::string held;  // each held-out sequence name once (scenes often share them)
+  std::set<std::string> listed;
+  for (const std::string& name : split.held_out) {
+    if (listed.insert(name).second) held += (held.empty() ? "" : ", ") + name;
+  }
+  const size_t samples = split.train.pairs.size();
+  spdlog::info("{} training pairs{}, {} validation pairs ({}{}){}", combined.own_train_pairs,
+               samples != combined.own_train_pairs
+                   ? str_cat(" (", samples, " samples per pass with the repeats)")
+                   : std::string(),
                split.validation.pairs.size(), to_string(setup.validation.mode),
                held.empty() ? "" : ": queries from " + held,
                split.capped ? str_cat(" (", split.capped,
@@ -192,15 +201,8 @@ int run_train(const TrainFlags& flags) {
                    r.validation_end - r.validation_begin);
     }
     if (setup.selection.scene_weighting == SceneWeighting::kBalanced) {
-      spdlog::info("  balanced: {} repeated pairs make every scene {} samples per pass",
-                   split.train.pairs.size() - combined.own_train_pairs,
-                   split.train.pairs.size() / combined.scenes.size());
+      spdlog::info("  balanced: every scene {} samples per pass", samples / combined.scenes.size());
     }
-  }
-  if (setup.selection.cross_sequence_weight > 1 && !several) {
-    spdlog::info("  train.cross_sequence_weight {}: {} samples per pass from {} pairs",
-                 setup.selection.cross_sequence_weight, split.train.pairs.size(),
-                 combined.own_train_pairs);
   }
 
   TrainJob job =
