@@ -368,9 +368,9 @@ TEST(EvalConfig, KeysReachTheOptions) {
   EXPECT_THROW(read_reloc_run_options(k0, DatasetFormat::kSevenScenes), ConfigError);
 }
 
-TEST_F(EvalCommandTest, GeneralizeLeaveOneOutNeverTrainsOnTheSceneItEvaluates) {
-  const std::string out = fixture->dir.file("loo");
-  const std::string config = fixture->dir.file("loo.yaml");
+// config_text with a training run of two deterministic steps on small images and tiny
+// synthetic rooms for generalize's extra scenes.
+std::string training_config_text() {
   std::string text = config_text(fixture->scene, 8);
   text.replace(text.find("train:\n"), 7,
                "train:\n  epochs: 1\n  steps_per_epoch: 2\n  deterministic: true\n");
@@ -384,6 +384,42 @@ TEST_F(EvalCommandTest, GeneralizeLeaveOneOutNeverTrainsOnTheSceneItEvaluates) {
       "synth: {width: 64, height: 48, sequences: 3, frames_per_sequence: 12, "
       "test_sequences: [2], furniture: 4, small_objects: 3, posters: 3, texture_samples: 1, "
       "shadows: false}\n";
+  return text;
+}
+
+TEST_F(EvalCommandTest, GeneralizeOneSceneRowTrainsAsRprTrainDoes) {
+  // A one-scene row's model is the model rpr train makes of that scene with the same config:
+  // the same naive model and the same weights after the same steps.
+  const std::string config = fixture->dir.file("row.yaml");
+  const std::string text = training_config_text();
+  test::write_file(config, text + "generalize:\n  synthetic_scenes: 0\n  similarity_samples: 4\n");
+  const std::string out = fixture->dir.file("row");
+  const test::CommandResult g = run_full(
+      generalize_main, {"generalize", "--quiet", "--config", config, "--out", out, "--no-plots"});
+  ASSERT_EQ(g.code, 0) << g.err;
+  const std::string trained = fixture->dir.file("row_train");
+  const test::CommandResult t =
+      run_full(train_main, {"train", "--quiet", "--config", config, "--out", trained});
+  ASSERT_EQ(t.code, 0) << t.err;
+  for (const char* file : {"naive.pt", "checkpoints/last.pt"}) {
+    Model a = load_model(join_path(out, std::string("train_scene/") + file));
+    Model b = load_model(join_path(trained, file));
+    for (const bool buffers : {false, true}) {
+      const auto a_tensors = buffers ? a.module()->named_buffers() : a.module()->named_parameters();
+      const auto b_tensors = buffers ? b.module()->named_buffers() : b.module()->named_parameters();
+      ASSERT_EQ(a_tensors.size(), b_tensors.size()) << file;
+      for (const auto& item : a_tensors) {
+        ASSERT_NE(b_tensors.find(item.key()), nullptr) << file << " " << item.key();
+        EXPECT_TRUE(torch::equal(item.value(), b_tensors[item.key()])) << file << " " << item.key();
+      }
+    }
+  }
+}
+
+TEST_F(EvalCommandTest, GeneralizeLeaveOneOutNeverTrainsOnTheSceneItEvaluates) {
+  const std::string out = fixture->dir.file("loo");
+  const std::string config = fixture->dir.file("loo.yaml");
+  const std::string text = training_config_text();
   const std::string scene_dir = fixture->dir.file("loo_scenes");
   test::write_file(config, text +
                                "generalize:\n  mode: leave_one_out\n  synth_seeds: [7, 8]\n"
