@@ -30,7 +30,7 @@ train:
   # pairs do. Drawing those 3 times per pass was tried and was worse on held-out rooms (README,
   # A scene-agnostic model), so every pair is drawn once.
   cross_sequence_weight: 1
-  epochs: 12                # 13200 steps: 47.6 min on 2 cores (8 epochs on 48 rooms: 32.5)
+  epochs: 13                # 14300 steps: 55.4 min on 2 cores (12 epochs: 47.4; 14 would pass 60)
   steps_per_epoch: 1100     # per process (64 pairs a step with two)
   lr: 1.0e-3
   weight_decay: 1.0e-4
@@ -42,6 +42,7 @@ validation:
   mode: sequences
   holdout: 1                # queries from each room's last train sequence
   max_pairs: 150            # per room
+  every_epochs: 2           # 22 s each; the last epoch always validates (it is best.pt)
 images:
   train: {width: 96, height: 72, resize_mode: shorter_side, resize: 72, crop: center,
           brightness: 0.2, contrast: 0.2, saturation: 0.2, hue: 0.02}

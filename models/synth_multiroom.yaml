@@ -47,9 +47,10 @@ train:
   min_overlap: 0.20000000000000001
   max_overlap: 1
   max_pairs: 0
+  cross_sequence_weight: 1
   scene_weighting: balanced
   blas_threads: 1
-  epochs: 12
+  epochs: 13
   steps_per_epoch: 1100
   lr: 0.001
   weight_decay: 0.0001
@@ -75,7 +76,7 @@ validation:
   holdout: 1
   fraction: 0.10000000000000001
   max_pairs: 150
-  every_epochs: 1
+  every_epochs: 2
 images:
   train:
     width: 96

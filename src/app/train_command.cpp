@@ -184,9 +184,18 @@ int run_train(const TrainFlags& flags) {
     if (listed.insert(name).second) held += (held.empty() ? "" : ", ") + name;
   }
   const size_t samples = split.train.pairs.size();
+  // Why a pass draws more samples than there are pairs: the keys that repeat pairs.
+  std::string repeated_by;
+  if (several && setup.selection.scene_weighting == SceneWeighting::kBalanced) {
+    repeated_by = "train.scene_weighting: balanced";
+  }
+  if (setup.selection.cross_sequence_weight > 1) {
+    repeated_by += str_cat(repeated_by.empty() ? "" : " and ",
+                           "train.cross_sequence_weight: ", setup.selection.cross_sequence_weight);
+  }
   spdlog::info("{} training pairs{}, {} validation pairs ({}{}){}", combined.own_train_pairs,
                samples != combined.own_train_pairs
-                   ? str_cat(" (", samples, " samples per pass with the repeats)")
+                   ? str_cat(" (", samples, " samples per pass, repeated by ", repeated_by, ")")
                    : std::string(),
                split.validation.pairs.size(), to_string(setup.validation.mode),
                held.empty() ? "" : ": queries from " + held,

@@ -633,6 +633,11 @@ void Trainer::end_epoch(TrainSummary* summary) {
         ",", fmt(record.seconds)));
     if (record.validated && scene_log_) {
       for (const ValidationResult::Scene& row : v.scenes) {
+        if (row.pairs == 0) {  // every sequence of the scene trains: no numbers, not zeros
+          scene_log_->append(str_cat(record.epoch, ",", record.step, ",", row.name, ",0,,,,"));
+          spdlog::info("  scene {}: no validation pairs", row.name);
+          continue;
+        }
         scene_log_->append(str_cat(record.epoch, ",", record.step, ",", row.name, ",", row.pairs,
                                    ",", fmt(row.median_t), ",", fmt(row.median_r), ",",
                                    fmt(row.mase_t), ",", fmt(row.mase_r)));
