@@ -227,6 +227,34 @@ TEST_F(TrainerTest, UnwritableRunDirectoryIsAClearError) {
   }
 }
 
+TEST_F(TrainerTest, ASceneWithoutValidationPairsIsLoggedWithoutNumbers) {
+  // The tiny scene's pairs split into two scenes: a holds every validation pair, b none (as a
+  // room whose held-out path is never a query of a mined pair).
+  TempDir dir;
+  TrainJob job = test::tiny_job(*data_, dir.file("run"), 1, 2, 2);
+  const size_t frames = data_->frames.frames.size();
+  const size_t train_pairs = data_->pairs.train.pairs.size();
+  const size_t validation_pairs = data_->pairs.validation.pairs.size();
+  ASSERT_GT(validation_pairs, 0u);
+  SceneRange a{"a", 0, frames, 0, train_pairs / 2, 0, validation_pairs};
+  SceneRange b{"b", 0, frames, train_pairs / 2, train_pairs, validation_pairs, validation_pairs};
+  job.scenes = {a, b};
+  ASSERT_TRUE(train(job).finished);
+  std::stringstream csv(read_all(dir.file("run/log_validation_scenes.csv")));
+  std::string header, row_a, row_b, extra;
+  ASSERT_TRUE(std::getline(csv, header) && std::getline(csv, row_a) && std::getline(csv, row_b));
+  EXPECT_FALSE(std::getline(csv, extra)) << extra;
+  EXPECT_EQ(row_b, "1,2,b,0,,,,");  // no zeros that read as a perfect score
+  // Scene a: its pair count and four numbers, the MASE against its own naive model positive.
+  std::vector<std::string> fields;
+  std::stringstream in(row_a);
+  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+  ASSERT_EQ(fields.size(), 8u) << row_a;
+  EXPECT_EQ(fields[2], "a");
+  EXPECT_EQ(fields[3], std::to_string(validation_pairs));
+  EXPECT_GT(std::stod(fields[6]), 0.0) << row_a;
+}
+
 // Two fake scenes' pair sets (no images): scene a has frames 0..3, scene b frames 0..5.
 std::vector<ScenePairs> fake_scenes(size_t a_pairs, size_t b_pairs) {
   std::vector<ScenePairs> scenes(2);
