@@ -633,7 +633,7 @@ void Trainer::end_epoch(TrainSummary* summary) {
         ",", fmt(record.seconds)));
     if (record.validated && scene_log_) {
       for (const ValidationResult::Scene& row : v.scenes) {
-        if (row.pairs == 0) {  // every sequence of the scene trains: no numbers, not zeros
+        if (row.pairs == 0) {  // no held-out query paired with its training frames: no numbers
           scene_log_->append(str_cat(record.epoch, ",", record.step, ",", row.name, ",0,,,,"));
           spdlog::info("  scene {}: no validation pairs", row.name);
           continue;

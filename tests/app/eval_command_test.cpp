@@ -18,6 +18,7 @@
 #include "model/model.h"
 #include "run_command.h"
 #include "test_util.h"
+#include "train/train_test_util.h"
 #include "util/files.h"
 #include "util/gnuplot.h"
 
@@ -402,17 +403,8 @@ TEST_F(EvalCommandTest, GeneralizeOneSceneRowTrainsAsRprTrainDoes) {
       run_full(train_main, {"train", "--quiet", "--config", config, "--out", trained});
   ASSERT_EQ(t.code, 0) << t.err;
   for (const char* file : {"naive.pt", "checkpoints/last.pt"}) {
-    Model a = load_model(join_path(out, std::string("train_scene/") + file));
-    Model b = load_model(join_path(trained, file));
-    for (const bool buffers : {false, true}) {
-      const auto a_tensors = buffers ? a.module()->named_buffers() : a.module()->named_parameters();
-      const auto b_tensors = buffers ? b.module()->named_buffers() : b.module()->named_parameters();
-      ASSERT_EQ(a_tensors.size(), b_tensors.size()) << file;
-      for (const auto& item : a_tensors) {
-        ASSERT_NE(b_tensors.find(item.key()), nullptr) << file << " " << item.key();
-        EXPECT_TRUE(torch::equal(item.value(), b_tensors[item.key()])) << file << " " << item.key();
-      }
-    }
+    test::expect_same_tensors(join_path(out, std::string("train_scene/") + file),
+                              join_path(trained, file));
   }
 }
 

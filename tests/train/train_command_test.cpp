@@ -243,17 +243,6 @@ std::string read_all(const std::string& path) {
   return text.str();
 }
 
-// Every parameter and buffer equal.
-void expect_same_tensors(const std::string& a_path, const std::string& b_path) {
-  const auto a = test::checkpoint_tensors(a_path);
-  const auto b = test::checkpoint_tensors(b_path);
-  ASSERT_EQ(a.size(), b.size());
-  for (size_t i = 0; i < a.size(); ++i) {
-    ASSERT_EQ(a[i].first, b[i].first);
-    EXPECT_TRUE(torch::equal(a[i].second, b[i].second)) << a[i].first << " differs";
-  }
-}
-
 TEST_F(TrainCommandRun, SeveralScenesPerSceneNaiveModelsValidationAndExactResume) {
   const std::string& a = test::tiny_scene_dir();
   const std::string& b = test::tiny_second_scene_dir();
@@ -292,7 +281,8 @@ TEST_F(TrainCommandRun, SeveralScenesPerSceneNaiveModelsValidationAndExactResume
                   &err),
         0)
         << err;
-    expect_same_tensors(join_path(full, "naive_" + name + ".pt"), join_path(single, "naive.pt"));
+    test::expect_same_tensors(join_path(full, "naive_" + name + ".pt"),
+                              join_path(single, "naive.pt"));
   }
 
   // Interrupted after 4 of 6 steps and resumed: the same weights as the uninterrupted run.
@@ -303,8 +293,8 @@ TEST_F(TrainCommandRun, SeveralScenesPerSceneNaiveModelsValidationAndExactResume
       0)
       << err;
   ASSERT_EQ(run_train({"--resume", twin}, &err), 0) << err;
-  expect_same_tensors(join_path(full, "checkpoints/last.pt"),
-                      join_path(twin, "checkpoints/last.pt"));
+  test::expect_same_tensors(join_path(full, "checkpoints/last.pt"),
+                            join_path(twin, "checkpoints/last.pt"));
   EXPECT_EQ(read_all(join_path(full, "log_validation_scenes.csv")),
             read_all(join_path(twin, "log_validation_scenes.csv")));
 }
@@ -324,7 +314,7 @@ TEST_F(TrainCommandRun, CrossSequenceWeightLeavesTheNaiveModelAlone) {
               0)
         << err;
   }
-  expect_same_tensors(join_path(once, "naive.pt"), join_path(thrice, "naive.pt"));
+  test::expect_same_tensors(join_path(once, "naive.pt"), join_path(thrice, "naive.pt"));
   EXPECT_NE(run_train({"--config", config, "--out", dir_.file("bad"), "--set",
                        "train.cross_sequence_weight=0"},
                       &err),

@@ -3,6 +3,7 @@
 // tiny training job on it (ResNet-18 of width 4 with the light stem at 32x24, a few steps), so
 // every training test runs in seconds.
 
+#include <gtest/gtest.h>
 #include <torch/torch.h>
 
 #include <memory>
@@ -144,6 +145,17 @@ inline std::vector<std::pair<std::string, torch::Tensor>> checkpoint_tensors(
   for (const auto& item : model.module()->named_buffers())
     out.emplace_back(item.key(), item.value());
   return out;
+}
+
+// Every parameter and buffer of two checkpoints' models equal, by name.
+inline void expect_same_tensors(const std::string& a_path, const std::string& b_path) {
+  const auto a = checkpoint_tensors(a_path);
+  const auto b = checkpoint_tensors(b_path);
+  ASSERT_EQ(a.size(), b.size()) << a_path << " vs " << b_path;
+  for (size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].first, b[i].first);
+    EXPECT_TRUE(torch::equal(a[i].second, b[i].second)) << a[i].first << " differs in " << b_path;
+  }
 }
 
 }  // namespace rpr::test
