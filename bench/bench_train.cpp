@@ -30,6 +30,7 @@
 #include "train/trainer.h"
 #include "util/allocator.h"
 #include "util/blas_threads.h"
+#include "util/float_env.h"
 
 namespace {
 
@@ -162,6 +163,7 @@ int main(int argc, char** argv) {
   const std::string wanted = argc > 5 ? argv[5] : "resnet18_224,quick";
   constexpr int kWarmup = 2;
   rpr::retain_freed_memory();  // as the rpr command does
+  rpr::flush_subnormals();
   torch::set_num_threads(threads);
   std::stringstream list(wanted);
   std::string name;

@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "util/allocator.h"
+#include "util/float_env.h"
 
 namespace {
 
@@ -53,6 +54,7 @@ void print_usage() {
 
 int main(int argc, char** argv) {
   rpr::retain_freed_memory();  // before the first tensor: see util/allocator.h
+  rpr::flush_subnormals();     // before the first thread: see util/float_env.h
   if (argc < 2 || std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0) {
     print_usage();
     return argc < 2 ? 2 : 0;

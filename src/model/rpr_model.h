@@ -195,7 +195,8 @@ TORCH_MODULE(CorrelationDecoder);
 // [N, D + K * G], so that evaluation computes one matrix per image set and retrieves on its
 // first D columns. (With correlation the descriptor head gets no gradient from the pose loss:
 // the retrieval descriptor is then a fixed random projection of the trained backbone's pooled
-// features, which preserves their cosine similarities.) Both images of every pair go through the
+// features, which preserves their cosine similarities; the trainer leaves parameters without a
+// gradient as they are, on any number of processes, weight decay included.) Both images of every pair go through the
 // one backbone in one batched call, so BatchNorm sees anchors and queries together and both
 // branches' gradients accumulate on the same parameters.
 class RprModelImpl : public torch::nn::Module {

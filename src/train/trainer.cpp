@@ -17,6 +17,7 @@
 #include "util/blas_threads.h"
 #include "util/error.h"
 #include "util/files.h"
+#include "util/float_env.h"
 #include "util/progress.h"
 
 namespace rpr {
@@ -178,6 +179,8 @@ void Trainer::setup() {
   torch::set_num_threads(job_.train.resolved_threads());
   blas_threads_ = std::make_unique<ScopedBlasThreads>(job_.train.blas_threads);
   spdlog::debug("train.blas_threads: {}", blas_threads_->description());
+  spdlog::debug("subnormal floats: {}", flushes_subnormals() ? "flushed to zero (util/float_env.h)"
+                                                             : "kept (slow on Intel CPUs)");
   hash_ = config_hash(job_.config_yaml);
 
   const std::string last = path(kLastCheckpointFile);
@@ -441,7 +444,11 @@ void Trainer::step_once(const Batch& batch, bool want_stop, bool* stop) {
   }
   last_lr_ = lr;
 
-  adam_->zero_grad();
+  // Gradients start undefined every step (libtorch 1.13's zero_grad() keeps them as zeros), so
+  // a parameter the step's loss does not reach, such as the retrieval descriptor's head and the
+  // stages after correlation_stage with the correlation decoder, has none and Adam leaves it as
+  // it is, weight decay included, on one process as on several.
+  for (torch::Tensor& p : params_) p.mutable_grad().reset();
   const PosePrediction prediction = model_.siamese->forward(pairs);
   LossOutput out = loss_->forward(prediction, t_true, q_true);
   out.total.backward();
@@ -451,29 +458,41 @@ void Trainer::step_once(const Batch& batch, bool want_stop, bool* stop) {
   double loss_q = out.rotation.item<double>();
   *stop = want_stop;
   if (group_) {
-    // One flat buffer: every gradient, then the three losses and the stop votes.
+    // One flat buffer: every gradient (zeros where this rank has none), then the three losses,
+    // the stop votes and, per parameter, the number of ranks that have a gradient for it.
+    const int64_t count = static_cast<int64_t>(params_.size());
     std::vector<torch::Tensor> pieces;
-    pieces.reserve(params_.size() + 1);
-    for (const torch::Tensor& p : params_) {
+    pieces.reserve(params_.size() + 2);
+    std::vector<float> has_gradient(params_.size());
+    for (size_t i = 0; i < params_.size(); ++i) {
+      const torch::Tensor& p = params_[i];
+      has_gradient[i] = p.grad().defined() ? 1.0f : 0.0f;
       pieces.push_back(p.grad().defined() ? p.grad().reshape({-1}) : torch::zeros({p.numel()}));
     }
     pieces.push_back(torch::tensor({static_cast<float>(loss), static_cast<float>(loss_t),
                                     static_cast<float>(loss_q), want_stop ? 1.0f : 0.0f}));
+    pieces.push_back(torch::from_blob(has_gradient.data(), {count}, torch::kFloat32));
     torch::Tensor flat = torch::cat(pieces);
     group_->all_reduce_sum(flat);
     const float inv = 1.0f / static_cast<float>(world_);
     int64_t offset = 0;
-    for (torch::Tensor& p : params_) {
+    const int64_t grads_end = flat.numel() - 4 - count;
+    const float* ranks_with_gradient = flat.narrow(0, grads_end + 4, count).data_ptr<float>();
+    for (size_t i = 0; i < params_.size(); ++i) {
+      torch::Tensor& p = params_[i];
       const int64_t n = p.numel();
-      torch::Tensor averaged = flat.narrow(0, offset, n).view(p.sizes()).mul_(inv);
-      if (p.grad().defined()) {
-        p.mutable_grad().copy_(averaged);
-      } else {
-        p.mutable_grad() = averaged.clone();
+      // No rank reached it: it keeps no gradient, as on one process.
+      if (ranks_with_gradient[i] > 0) {
+        torch::Tensor averaged = flat.narrow(0, offset, n).view(p.sizes()).mul_(inv);
+        if (p.grad().defined()) {
+          p.mutable_grad().copy_(averaged);
+        } else {
+          p.mutable_grad() = averaged.clone();
+        }
       }
       offset += n;
     }
-    const torch::Tensor extras = flat.narrow(0, offset, 4);
+    const torch::Tensor extras = flat.narrow(0, grads_end, 4);
     loss = extras[0].item<double>() * inv;
     loss_t = extras[1].item<double>() * inv;
     loss_q = extras[2].item<double>() * inv;

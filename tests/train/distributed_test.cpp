@@ -48,11 +48,21 @@ int free_port() {
   return ntohs(addr.sin_port);
 }
 
-TrainJob equivalence_job(const test::TinyData& data, const std::string& run_dir, int batch) {
+// correlation: the correlation decoder on stage 3, so that the loss reaches neither stage 4 nor
+// the retrieval descriptor's head, with a weight decay large enough to show if they decayed.
+TrainJob equivalence_job(const test::TinyData& data, const std::string& run_dir, int batch,
+                         bool correlation = false) {
   TrainJob job = test::tiny_job(data, run_dir, 2, kSteps / 2, batch);
   job.train.freeze_batchnorm = true;
   job.train.deterministic = false;
   job.train.threads = 1;
+  if (correlation) {
+    job.model.siamese.decoder_input = DecoderInput::kCorrelation;
+    job.model.siamese.correlation_stage = 3;
+    job.model.siamese.correlation_grid = {3, 4};
+    job.model.siamese.correlation_dim = 8;
+    job.train.weight_decay = 0.1;
+  }
   return job;
 }
 
@@ -61,7 +71,8 @@ TEST(DistributedChild, Rank) {
   const char* run_dir = std::getenv("RPR_TEST_RUN_DIR");
   if (run_dir == nullptr) GTEST_SKIP() << "started by the Distributed tests only";
   const test::TinyData data = test::tiny_data(std::getenv("RPR_TEST_SCENE"));
-  TrainJob job = equivalence_job(data, run_dir, std::atoi(std::getenv("RPR_TEST_BATCH")));
+  TrainJob job = equivalence_job(data, run_dir, std::atoi(std::getenv("RPR_TEST_BATCH")),
+                                 std::getenv("RPR_TEST_CORRELATION") != nullptr);
   job.distributed = distributed_options_from_env(10.0);
   TrainControl control;
   control.progress = false;
@@ -87,7 +98,8 @@ struct Child {
 };
 
 Child spawn_rank(int rank, int world, int port, const std::string& scene,
-                 const std::string& run_dir, int batch, const std::string& log, int die_at_step) {
+                 const std::string& run_dir, int batch, const std::string& log, int die_at_step,
+                 bool correlation = false) {
   std::vector<std::string> env;
   for (char** e = environ; *e != nullptr; ++e) env.emplace_back(*e);
   env.push_back("RANK=" + std::to_string(rank));
@@ -98,6 +110,7 @@ Child spawn_rank(int rank, int world, int port, const std::string& scene,
   env.push_back("RPR_TEST_RUN_DIR=" + run_dir);
   env.push_back("RPR_TEST_BATCH=" + std::to_string(batch));
   if (die_at_step > 0) env.push_back("RPR_TEST_DIE_AT_STEP=" + std::to_string(die_at_step));
+  if (correlation) env.emplace_back("RPR_TEST_CORRELATION=1");
   std::vector<char*> envp;
   envp.reserve(env.size() + 1);
   for (std::string& s : env) envp.push_back(s.data());
@@ -198,6 +211,49 @@ TEST_F(Distributed, TwoProcessesMatchOneProcessWithTheCombinedBatch) {
   EXPECT_EQ(std::count(ddp_log.begin(), ddp_log.end(), '\n'), 3) << ddp_log;
   ASSERT_EQ(single.epochs.size(), 2u);
   ASSERT_TRUE(single.epochs.back().validated);
+}
+
+// Parameters the loss does not reach get no gradient, so Adam (weight decay included) leaves
+// them at their initial values on one process, and on two as well: the ranks' all-reduce must
+// not hand them zero gradients, which Adam's weight decay would drive to subnormal values (what
+// happened to the shipped multi-room model's retrieval descriptor before this was fixed).
+TEST_F(Distributed, ParametersTheLossDoesNotReachStayAsOnOneProcess) {
+  TempDir dir;
+  const std::string& scene = test::tiny_scene_dir();
+  const test::TinyData data = test::tiny_data(scene);
+  TrainControl quiet;
+  quiet.progress = false;
+  train(equivalence_job(data, dir.file("single"), 4, true), quiet);
+  const int port = free_port();
+  const Child rank0 =
+      spawn_rank(0, 2, port, scene, dir.file("ddp"), 2, dir.file("rank0.log"), 0, true);
+  const Child rank1 =
+      spawn_rank(1, 2, port, scene, dir.file("ddp"), 2, dir.file("rank1.log"), 0, true);
+  EXPECT_EQ(wait_for(rank0, 120), 0) << read_all(rank0.log);
+  EXPECT_EQ(wait_for(rank1, 120), 0) << read_all(rank1.log);
+
+  torch::manual_seed(3);
+  const Model initial = build_model(equivalence_job(data, dir.file("x"), 4, true).model);
+  const auto initial_params = initial.module()->named_parameters();
+  for (const char* run : {"single", "ddp"}) {
+    int unreached = 0;
+    int trained = 0;
+    for (const auto& [name, value] :
+         test::checkpoint_tensors(dir.file(run) + "/checkpoints/last.pt")) {
+      const torch::Tensor* p = initial_params.find(name);
+      if (p == nullptr) continue;  // buffers
+      const bool unreachable = name.find("descriptor.") != std::string::npos ||
+                               name.find("backbone.layer4.") != std::string::npos;
+      if (unreachable) {
+        ++unreached;
+        EXPECT_TRUE(torch::equal(*p, value)) << run << ": " << name << " changed";
+      } else {
+        trained += !torch::equal(*p, value);
+      }
+    }
+    EXPECT_GT(unreached, 5) << run;
+    EXPECT_GT(trained, 10) << run << ": training changed too few tensors";
+  }
 }
 
 TEST_F(Distributed, ADeadRankMakesTheOtherStopWithAClearError) {
