@@ -196,9 +196,9 @@ TORCH_MODULE(CorrelationDecoder);
 // first D columns. (With correlation the descriptor head gets no gradient from the pose loss:
 // the retrieval descriptor is then a fixed random projection of the trained backbone's pooled
 // features, which preserves their cosine similarities; the trainer leaves parameters without a
-// gradient as they are, on any number of processes, weight decay included.) Both images of every pair go through the
-// one backbone in one batched call, so BatchNorm sees anchors and queries together and both
-// branches' gradients accumulate on the same parameters.
+// gradient as they are, on any number of processes, weight decay included.) Both images of every
+// pair go through the one backbone in one batched call, so BatchNorm sees anchors and queries
+// together and both branches' gradients accumulate on the same parameters.
 class RprModelImpl : public torch::nn::Module {
  public:
   explicit RprModelImpl(const RprModelOptions& options = {});
