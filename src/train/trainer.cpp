@@ -476,8 +476,7 @@ void Trainer::step_once(const Batch& batch, bool want_stop, bool* stop) {
     group_->all_reduce_sum(flat);
     const float inv = 1.0f / static_cast<float>(world_);
     int64_t offset = 0;
-    const int64_t grads_end = flat.numel() - 4 - count;
-    const float* ranks_with_gradient = flat.narrow(0, grads_end + 4, count).data_ptr<float>();
+    const float* ranks_with_gradient = flat.data_ptr<float>() + (flat.numel() - count);
     for (size_t i = 0; i < params_.size(); ++i) {
       torch::Tensor& p = params_[i];
       const int64_t n = p.numel();
@@ -492,7 +491,7 @@ void Trainer::step_once(const Batch& batch, bool want_stop, bool* stop) {
       }
       offset += n;
     }
-    const torch::Tensor extras = flat.narrow(0, grads_end, 4);
+    const torch::Tensor extras = flat.narrow(0, offset, 4);
     loss = extras[0].item<double>() * inv;
     loss_t = extras[1].item<double>() * inv;
     loss_q = extras[2].item<double>() * inv;

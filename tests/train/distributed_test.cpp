@@ -152,6 +152,18 @@ std::string read_all(const std::string& path) {
   return text.str();
 }
 
+// Trains two ranks into run_dir (logs beside it in log_dir); both must exit cleanly.
+void train_two_ranks(const std::string& scene, const std::string& run_dir,
+                     const std::string& log_dir, int batch, bool correlation) {
+  const int port = free_port();
+  const Child rank0 =
+      spawn_rank(0, 2, port, scene, run_dir, batch, log_dir + "/rank0.log", 0, correlation);
+  const Child rank1 =
+      spawn_rank(1, 2, port, scene, run_dir, batch, log_dir + "/rank1.log", 0, correlation);
+  EXPECT_EQ(wait_for(rank0, 120), 0) << read_all(rank0.log);
+  EXPECT_EQ(wait_for(rank1, 120), 0) << read_all(rank1.log);
+}
+
 class Distributed : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -168,11 +180,7 @@ TEST_F(Distributed, TwoProcessesMatchOneProcessWithTheCombinedBatch) {
   const TrainSummary single = train(equivalence_job(data, dir.file("single"), 4), quiet);
   ASSERT_EQ(single.steps, kSteps);
 
-  const int port = free_port();
-  const Child rank0 = spawn_rank(0, 2, port, scene, dir.file("ddp"), 2, dir.file("rank0.log"), 0);
-  const Child rank1 = spawn_rank(1, 2, port, scene, dir.file("ddp"), 2, dir.file("rank1.log"), 0);
-  EXPECT_EQ(wait_for(rank0, 120), 0) << read_all(rank0.log);
-  EXPECT_EQ(wait_for(rank1, 120), 0) << read_all(rank1.log);
+  train_two_ranks(scene, dir.file("ddp"), dir.path(), 2, false);
 
   const auto a = test::checkpoint_tensors(dir.file("single/checkpoints/last.pt"));
   const auto b = test::checkpoint_tensors(dir.file("ddp/checkpoints/last.pt"));
@@ -224,13 +232,7 @@ TEST_F(Distributed, ParametersTheLossDoesNotReachStayAsOnOneProcess) {
   TrainControl quiet;
   quiet.progress = false;
   train(equivalence_job(data, dir.file("single"), 4, true), quiet);
-  const int port = free_port();
-  const Child rank0 =
-      spawn_rank(0, 2, port, scene, dir.file("ddp"), 2, dir.file("rank0.log"), 0, true);
-  const Child rank1 =
-      spawn_rank(1, 2, port, scene, dir.file("ddp"), 2, dir.file("rank1.log"), 0, true);
-  EXPECT_EQ(wait_for(rank0, 120), 0) << read_all(rank0.log);
-  EXPECT_EQ(wait_for(rank1, 120), 0) << read_all(rank1.log);
+  train_two_ranks(scene, dir.file("ddp"), dir.path(), 2, true);
 
   torch::manual_seed(3);
   const Model initial = build_model(equivalence_job(data, dir.file("x"), 4, true).model);
