@@ -66,6 +66,15 @@ TrainJob equivalence_job(const test::TinyData& data, const std::string& run_dir,
   return job;
 }
 
+// The parameters every run of equivalence_job starts from (the model built under its seed, 3).
+torch::OrderedDict<std::string, torch::Tensor> initial_parameters(const test::TinyData& data,
+                                                                  const TempDir& dir,
+                                                                  bool correlation = false) {
+  torch::manual_seed(3);
+  const Model initial = build_model(equivalence_job(data, dir.file("x"), 4, correlation).model);
+  return initial.module()->named_parameters();
+}
+
 // The child: one rank, configured by the environment the parent set.
 TEST(DistributedChild, Rank) {
   const char* run_dir = std::getenv("RPR_TEST_RUN_DIR");
@@ -185,9 +194,7 @@ TEST_F(Distributed, TwoProcessesMatchOneProcessWithTheCombinedBatch) {
   const auto a = test::checkpoint_tensors(dir.file("single/checkpoints/last.pt"));
   const auto b = test::checkpoint_tensors(dir.file("ddp/checkpoints/last.pt"));
   ASSERT_EQ(a.size(), b.size());
-  torch::manual_seed(3);
-  const Model initial = build_model(equivalence_job(data, dir.file("x"), 4).model);
-  const auto initial_params = initial.module()->named_parameters();
+  const auto initial_params = initial_parameters(data, dir);
   int changed = 0;
   // Parameters: the two runs' updates (final - initial) agree to 1% of their norm, and no entry
   // differs by more than one learning-rate step. Elementwise closeness alone is too strict: the
@@ -234,9 +241,7 @@ TEST_F(Distributed, ParametersTheLossDoesNotReachStayAsOnOneProcess) {
   train(equivalence_job(data, dir.file("single"), 4, true), quiet);
   train_two_ranks(scene, dir.file("ddp"), dir.path(), 2, true);
 
-  torch::manual_seed(3);
-  const Model initial = build_model(equivalence_job(data, dir.file("x"), 4, true).model);
-  const auto initial_params = initial.module()->named_parameters();
+  const auto initial_params = initial_parameters(data, dir, true);
   for (const char* run : {"single", "ddp"}) {
     int unreached = 0;
     int trained = 0;
