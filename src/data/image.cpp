@@ -58,8 +58,42 @@ void check_complete(const std::vector<uint8_t>& bytes, const std::string& path) 
   }
 }
 
+// The name of a format rpr does not read, recognised by its signature, for the error message.
+std::string other_format(const std::vector<uint8_t>& bytes) {
+  const auto at = [&](size_t offset, const char* magic, size_t length) {
+    return bytes.size() >= offset + length &&
+           std::memcmp(bytes.data() + offset, magic, length) == 0;
+  };
+  if (at(0, "II*\0", 4) || at(0, "MM\0*", 4)) return "TIFF";
+  if (at(0, "BM", 2)) return "BMP";
+  if (at(0, "RIFF", 4) && at(8, "WEBP", 4)) return "WebP";
+  if (at(0, "GIF8", 4)) return "GIF";
+  if (at(4, "jP  ", 4) || at(0, "\xff\x4f\xff\x51", 4)) return "JPEG 2000";
+  if (at(0, "\x76\x2f\x31\x01", 4)) return "OpenEXR";
+  if (at(128, "DICM", 4)) return "DICOM";
+  if (at(0, "#?", 2)) return "Radiance HDR";
+  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7') return "PNM";
+  std::string hex = "first bytes";
+  for (size_t i = 0; i < std::min<size_t>(bytes.size(), 8); ++i) {
+    static const char digits[] = "0123456789abcdef";
+    hex += ' ';
+    hex += digits[bytes[i] >> 4];
+    hex += digits[bytes[i] & 15];
+  }
+  return hex;
+}
+
+// Only PNG and JPEG reach OpenCV: its other decoders (DICOM through GDCM, JPEG 2000, TIFF, EXR,
+// ...) would widen the input surface to libraries that abort on malformed files.
+void check_format(const std::vector<uint8_t>& bytes, const std::string& path) {
+  if (starts_with(bytes, "\x89PNG\r\n\x1a\n", 8) || starts_with(bytes, "\xff\xd8\xff", 3)) return;
+  throw InputError(str_cat(path, ": not a PNG or JPEG image (", other_format(bytes),
+                           "); rpr reads PNG and JPEG files only"));
+}
+
 cv::Mat decode(const std::string& path, int flags) {
   const std::vector<uint8_t> bytes = read_file_bytes(path);
+  check_format(bytes, path);
   check_complete(bytes, path);
   cv::Mat image;
   try {
@@ -257,8 +291,7 @@ ImageSize read_image_size(const std::string& path) {
   } else if (starts_with(start, "\xff\xd8\xff", 3)) {
     size = jpeg_size(in, path);
   } else {
-    const cv::Mat image = decode(path, cv::IMREAD_UNCHANGED);
-    size = {image.cols, image.rows};
+    check_format(read_file_bytes(path), path);  // throws: rpr reads PNG and JPEG only
   }
   if (size.width <= 0 || size.height <= 0) {
     throw InputError(

@@ -33,16 +33,17 @@ struct ImageU8 {
   size_t bytes() const { return pixels.size(); }
 };
 
-// Decodes a colour image (PNG, JPEG, or anything OpenCV reads) to RGB. OpenCV decodes BGR and
-// fills a truncated JPEG with grey (a warning on stderr, not an error), so the file is read
-// here first and checked: it must exist and be non-empty, a PNG must end with its IEND chunk
-// and a JPEG with its EOI marker, and the decoder must return an image. Each failure throws
-// InputError naming the file and what is wrong ("truncated PNG: no IEND chunk ...").
+// Decodes a colour image (PNG or JPEG) to RGB. OpenCV decodes BGR and fills a truncated JPEG
+// with grey (a warning on stderr, not an error), so the file is read here first and checked: it
+// must exist and be non-empty, start with a PNG or JPEG signature (other formats are refused by
+// name, "not a PNG or JPEG image (TIFF)", before any decoder sees them), a PNG must end with its
+// IEND chunk and a JPEG with its EOI marker, and the decoder must return an image. Each failure
+// throws InputError naming the file and what is wrong ("truncated PNG: no IEND chunk ...").
 ImageU8 read_image_rgb(const std::string& path);
 
 // The pixel size of an image file (colour or depth), read from its header without decoding
-// the pixels: PNG (IHDR chunk) and JPEG (SOF marker); any other format is decoded. Throws
-// InputError naming the file when it is missing, empty, or its header is corrupt.
+// the pixels: PNG (IHDR chunk) and JPEG (SOF marker). Throws InputError naming the file when it
+// is missing, empty, another format, or its header is corrupt.
 struct ImageSize {
   int width = 0;
   int height = 0;

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <string>
 
+#include "data/image.h"
 #include "data/pair_file.h"
 #include "test_util.h"
 #include "util/error.h"
@@ -55,6 +56,23 @@ TEST(FuzzRegressions, NpyShapeBeyond64Bits) {
 TEST(FuzzRegressions, NpyHeaderLengthImplausible) {
   const std::string error = npy_error(std::string("\x93NUMPY\x02\x00\xf0\xff\xff\xff", 12));
   EXPECT_THAT(error, HasSubstr("pairs.npy: .npy header length 4294967280 bytes is implausible"));
+}
+
+// fuzz image: 128 bytes then "DICM" went to OpenCV's DICOM decoder, where GDCM's reader failed
+// an assert (abort). Only PNG and JPEG reach OpenCV now.
+TEST(FuzzRegressions, ImageWithDicomSignature) {
+  TempDir dir;
+  const std::string path = dir.file("frame.png");
+  write_file(path, std::string("\x89PNG\r\n\x1a", 7) + std::string(121, '\0') + "DICMIEN");
+  for (int reader = 0; reader < 2; ++reader) {
+    try {
+      if (reader == 0) read_image_rgb(path);
+      if (reader == 1) read_image_size(path);
+      FAIL() << "reader " << reader;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(path + ": not a PNG or JPEG image (DICOM)"));
+    }
+  }
 }
 
 // fuzz pair_file: a sidecar and an .npy header agreeing on 10^15 pairs in a file of 6 records

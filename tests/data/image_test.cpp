@@ -8,6 +8,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "test_util.h"
 #include "util/error.h"
@@ -142,6 +145,37 @@ TEST(ReadImage, MissingAndEmptyFilesAreErrors) {
   }
   test::write_file(dir.file("text.png"), "not an image at all");
   EXPECT_THROW(read_image_rgb(dir.file("text.png")), InputError);
+}
+
+TEST(ReadImage, OtherFormatsAreRefusedByNameBeforeAnyDecoder) {
+  // OpenCV would decode these; rpr reads PNG and JPEG only, and says which format it found.
+  TempDir dir;
+  const cv::Mat bgr = textured(16, 12);
+  for (const auto& [name, format] : std::vector<std::pair<std::string, std::string>>{
+           {"a.bmp", "BMP"}, {"a.tiff", "TIFF"}, {"a.ppm", "PNM"}}) {
+    const std::string path = dir.file(name);
+    ASSERT_TRUE(cv::imwrite(path, bgr)) << name;
+    for (int reader = 0; reader < 3; ++reader) {
+      try {
+        int w = 0, h = 0;
+        if (reader == 0) read_image_rgb(path);
+        if (reader == 1) read_image_size(path);
+        if (reader == 2) read_depth_png(path, &w, &h);
+        FAIL() << name << " was accepted by reader " << reader;
+      } catch (const InputError& e) {
+        EXPECT_THAT(e.what(), testing::HasSubstr(path + ": not a PNG or JPEG image (" + format +
+                                                 "); rpr reads PNG and JPEG files only"));
+      }
+    }
+  }
+  // An unknown signature is shown as its first bytes.
+  test::write_file(dir.file("x.png"), std::string("\x00\x01\xabZ", 4));
+  try {
+    read_image_size(dir.file("x.png"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("(first bytes 00 01 ab 5a)"));
+  }
 }
 
 TEST(ReadDepth, Reads16BitAndRejects8Bit) {

@@ -72,9 +72,9 @@ DatasetOptions seven_scenes(const std::string& root, int image_width = 64, int i
 
 // ---- image sizes ----
 
-TEST(ImageSize, ReadFromPngAndJpegHeadersAndOtherFormatsByDecoding) {
+TEST(ImageSize, ReadFromPngAndJpegHeaders) {
   TempDir dir;
-  for (const char* ext : {"png", "jpg", "bmp"}) {
+  for (const char* ext : {"png", "jpg"}) {
     const std::string path = dir.file(std::string("a.") + ext);
     write_colour(path, 37, 21);
     const ImageSize size = read_image_size(path);
@@ -83,11 +83,13 @@ TEST(ImageSize, ReadFromPngAndJpegHeadersAndOtherFormatsByDecoding) {
   }
   write_depth(dir.file("d.png"), 30, 10, 1000);
   EXPECT_EQ(read_image_size(dir.file("d.png")).width, 30);
-  // A PNG cut inside its header, an empty file, a missing file, a file that is no image.
+  // A PNG cut inside its header, an empty file, a missing file, a file that is no image, a BMP
+  // (OpenCV reads it; rpr reads PNG and JPEG only).
   write_file(dir.file("cut.png"), std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIH", 14));
   write_file(dir.file("empty.png"), "");
   write_file(dir.file("text.png"), "not an image");
-  for (const char* name : {"cut.png", "empty.png", "missing.png", "text.png"}) {
+  write_colour(dir.file("a.bmp"), 37, 21);
+  for (const char* name : {"cut.png", "empty.png", "missing.png", "text.png", "a.bmp"}) {
     try {
       read_image_size(dir.file(name));
       ADD_FAILURE() << name << " was accepted";
