@@ -151,6 +151,8 @@ const std::vector<ConfigKey> kKeys = {
     {"model.pool_grid", kNums,
      "[rows, cols]: the descriptor's average-pooling grid ([1, 1]: global pooling)"},
     {"model.decoder_hidden", kNums, "hidden layer widths of the pose decoder MLP"},
+    {"model.decoder_activation", kStr,
+     "relu | leaky_relu: the decoder's nonlinearity (leaky: max(x, 0.01 x), its units cannot die)"},
     {"model.decoder_input", kStr,
      "descriptors | correlation: the decoder reads the two descriptors, or the cosines between "
      "every cell of the two feature maps"},

@@ -40,6 +40,8 @@ ModelOptions read_model_options(Config& config) {
   config.read("model.pool_grid", &grid);
   std::string decoder_input = to_string(s.decoder_input);
   config.read("model.decoder_input", &decoder_input);
+  std::string activation = to_string(s.decoder_activation);
+  config.read("model.decoder_activation", &activation);
   config.read("model.correlation_dim", &s.correlation_dim);
   config.read("model.correlation_stage", &s.correlation_stage);
   config.read("model.correlation_context", &s.correlation_context);
@@ -50,6 +52,7 @@ ModelOptions read_model_options(Config& config) {
     options.type = parse_model_type(type);
     s.backbone.stem = parse_stem_type(stem);
     s.decoder_input = parse_decoder_input(decoder_input);
+    s.decoder_activation = parse_decoder_activation(activation);
     s.pool_grid = grid_of(grid, "pool_grid");
     s.correlation_grid = grid_of(correlation_grid, "correlation_grid");
     s.decoder_hidden.clear();

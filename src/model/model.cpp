@@ -40,6 +40,10 @@ std::string model_options_json(const ModelOptions& options) {
     json["descriptor_dim"] = s.descriptor_dim;
     json["pool_grid"] = s.pool_grid;
     json["decoder_hidden"] = s.decoder_hidden;
+    // Only when not ReLU, so that the options of every model written before read as before.
+    if (s.decoder_activation != DecoderActivation::kRelu) {
+      json["decoder_activation"] = to_string(s.decoder_activation);
+    }
     // Only with the correlation decoder, so that the descriptor decoder's options read as
     // before (and match the checkpoints written before decoder_input existed).
     if (s.decoder_input == DecoderInput::kCorrelation) {
@@ -68,6 +72,10 @@ ModelOptions model_options_from_json(const std::string& text, const std::string&
       // Checkpoints written before the pooling grid existed pooled globally.
       if (json.contains("pool_grid")) s.pool_grid = json.at("pool_grid").get<std::array<int, 2>>();
       s.decoder_hidden = json.at("decoder_hidden").get<std::vector<int>>();
+      if (json.contains("decoder_activation")) {
+        s.decoder_activation =
+            parse_decoder_activation(json.at("decoder_activation").get<std::string>());
+      }
       if (json.contains("decoder_input")) {
         s.decoder_input = parse_decoder_input(json.at("decoder_input").get<std::string>());
         s.correlation_dim = json.at("correlation_dim").get<int>();

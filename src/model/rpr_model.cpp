@@ -11,14 +11,41 @@ namespace {
 
 namespace nn = torch::nn;
 
-nn::Sequential make_mlp(int in, const std::vector<int>& hidden) {
+// Channels of the correlation decoder's two convolutions.
+constexpr int kCorrelationChannels = 64;
+
+void push_activation(nn::Sequential& sequence, DecoderActivation activation) {
+  if (activation == DecoderActivation::kRelu) {
+    sequence->push_back(nn::ReLU());
+  } else {
+    sequence->push_back(nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(kLeakySlope)));
+  }
+}
+
+nn::Sequential make_mlp(int in, const std::vector<int>& hidden, DecoderActivation activation) {
   nn::Sequential mlp;
   for (int width : hidden) {
     mlp->push_back(nn::Linear(in, width));
-    mlp->push_back(nn::ReLU());
+    push_activation(mlp, activation);
     in = width;
   }
   return mlp;
+}
+
+// The correlation decoder's two 3 x 3 convolutions, each followed by the activation.
+nn::Sequential make_convolutions(int in_channels, DecoderActivation activation) {
+  nn::Sequential conv;
+  conv->push_back(nn::Conv2d(nn::Conv2dOptions(in_channels, kCorrelationChannels, 3).padding(1)));
+  push_activation(conv, activation);
+  conv->push_back(
+      nn::Conv2d(nn::Conv2dOptions(kCorrelationChannels, kCorrelationChannels, 3).padding(1)));
+  push_activation(conv, activation);
+  return conv;
+}
+
+torch::Tensor activate(const torch::Tensor& x, DecoderActivation activation) {
+  return activation == DecoderActivation::kRelu ? torch::relu(x)
+                                                : torch::leaky_relu(x, kLeakySlope);
 }
 
 int mlp_out(int in, const std::vector<int>& hidden) { return hidden.empty() ? in : hidden.back(); }
@@ -32,42 +59,76 @@ double input_scale(int descriptor_dim) { return std::sqrt(static_cast<double>(de
 // chunks make the GEMMs slower (bench/bench_eval.cpp).
 constexpr int64_t kChunkRows = 4096;
 
-// Channels of the correlation decoder's two convolutions.
-constexpr int kCorrelationChannels = 64;
+// What the fused passes below apply to each output: nothing, ReLU, or the leaky ReLU.
+enum class Fused { kNone, kRelu, kLeakyRelu };
 
-// Row i - begin of out [end - begin, h] = P_a[anchor_rows[i]] + P_q[query_rows[i]], through a
-// ReLU when kRelu, for i in [begin, end): one pass, each output row written once. Serial, as is
-// linear_into's pass (below).
-template <bool kRelu>
-void gather_add(const float* p_anchor, const float* p_query, const int64_t* anchor_rows,
-                const int64_t* query_rows, int64_t h, int64_t begin, int64_t end, float* out) {
+Fused fused(DecoderActivation activation) {
+  return activation == DecoderActivation::kRelu ? Fused::kRelu : Fused::kLeakyRelu;
+}
+
+template <Fused kMode>
+inline float apply(float v) {
+  if (kMode == Fused::kRelu) return std::max(v, 0.0f);
+  if (kMode == Fused::kLeakyRelu) return std::max(v, kLeakySlope * v);
+  return v;
+}
+
+// Row i - begin of out [end - begin, h] = P_a[anchor_rows[i]] + P_q[query_rows[i]], through
+// kMode's activation, for i in [begin, end): one pass, each output row written once. Serial, as
+// is linear_into's pass (below).
+template <Fused kMode>
+void gather_add_pass(const float* p_anchor, const float* p_query, const int64_t* anchor_rows,
+                     const int64_t* query_rows, int64_t h, int64_t begin, int64_t end, float* out) {
   for (int64_t i = begin; i < end; ++i) {
     const float* __restrict__ a = p_anchor + anchor_rows[i] * h;
     const float* __restrict__ q = p_query + query_rows[i] * h;
     float* __restrict__ o = out + (i - begin) * h;
     for (int64_t j = 0; j < h; ++j) {
-      const float v = a[j] + q[j];
-      o[j] = kRelu ? std::max(v, 0.0f) : v;
+      o[j] = apply<kMode>(a[j] + q[j]);
     }
   }
 }
 
-// y = x W^T + b, through a ReLU when kRelu, into the contiguous y [n, out] (x [n, in] contiguous,
-// W [out, in], b [out]): torch::mm_out (BLAS, writing y directly) then one serial pass for bias
-// and ReLU. Unlike addmm or Linear, no torch elementwise kernel runs: those are parallel regions
-// of torch's OpenMP pool, whose threads then spin while OpenBLAS's own threads run the GEMM.
-template <bool kRelu>
-void linear_into(torch::Tensor& y, const torch::Tensor& x, const torch::Tensor& weight,
+void gather_add(Fused mode, const float* p_anchor, const float* p_query, const int64_t* anchor_rows,
+                const int64_t* query_rows, int64_t h, int64_t begin, int64_t end, float* out) {
+  switch (mode) {
+    case Fused::kNone:
+      return gather_add_pass<Fused::kNone>(p_anchor, p_query, anchor_rows, query_rows, h, begin,
+                                           end, out);
+    case Fused::kRelu:
+      return gather_add_pass<Fused::kRelu>(p_anchor, p_query, anchor_rows, query_rows, h, begin,
+                                           end, out);
+    case Fused::kLeakyRelu:
+      return gather_add_pass<Fused::kLeakyRelu>(p_anchor, p_query, anchor_rows, query_rows, h,
+                                                begin, end, out);
+  }
+}
+
+template <Fused kMode>
+void bias_pass(float* __restrict__ out, const float* __restrict__ b, int64_t n, int64_t m) {
+  for (int64_t i = 0; i < n; ++i, out += m) {
+    for (int64_t j = 0; j < m; ++j) out[j] = apply<kMode>(out[j] + b[j]);
+  }
+}
+
+// y = x W^T + b, through mode's activation, into the contiguous y [n, out] (x [n, in]
+// contiguous, W [out, in], b [out]): torch::mm_out (BLAS, writing y directly) then one serial
+// pass for bias and activation. Unlike addmm or Linear, no torch elementwise kernel runs: those
+// are parallel regions of torch's OpenMP pool, whose threads then spin while OpenBLAS's own
+// threads run the GEMM.
+void linear_into(Fused mode, torch::Tensor& y, const torch::Tensor& x, const torch::Tensor& weight,
                  const torch::Tensor& bias) {
   torch::mm_out(y, x, weight.t());
-  float* __restrict__ out = y.data_ptr<float>();
-  const float* __restrict__ b = bias.data_ptr<float>();
+  float* out = y.data_ptr<float>();
+  const float* b = bias.data_ptr<float>();
   const int64_t n = y.size(0), m = y.size(1);
-  for (int64_t i = 0; i < n; ++i, out += m) {
-    for (int64_t j = 0; j < m; ++j) {
-      const float v = out[j] + b[j];
-      out[j] = kRelu ? std::max(v, 0.0f) : v;
-    }
+  switch (mode) {
+    case Fused::kNone:
+      return bias_pass<Fused::kNone>(out, b, n, m);
+    case Fused::kRelu:
+      return bias_pass<Fused::kRelu>(out, b, n, m);
+    case Fused::kLeakyRelu:
+      return bias_pass<Fused::kLeakyRelu>(out, b, n, m);
   }
 }
 
@@ -102,6 +163,17 @@ DecoderInput parse_decoder_input(const std::string& text) {
   if (text == "correlation") return DecoderInput::kCorrelation;
   throw ConfigError(
       str_cat("decoder_input must be 'descriptors' or 'correlation' (got '", text, "')"));
+}
+
+std::string to_string(DecoderActivation activation) {
+  return activation == DecoderActivation::kRelu ? "relu" : "leaky_relu";
+}
+
+DecoderActivation parse_decoder_activation(const std::string& text) {
+  if (text == "relu") return DecoderActivation::kRelu;
+  if (text == "leaky_relu") return DecoderActivation::kLeakyRelu;
+  throw ConfigError(
+      str_cat("decoder_activation must be 'relu' or 'leaky_relu' (got '", text, "')"));
 }
 
 void RprModelOptions::check() const {
@@ -146,9 +218,11 @@ torch::Tensor normalize_quaternion(const torch::Tensor& rotation) {
   return rotation / rotation.norm(2, {-1}, /*keepdim=*/true).clamp_min(1e-12);
 }
 
-PoseDecoderImpl::PoseDecoderImpl(int descriptor_dim, const std::vector<int>& hidden)
+PoseDecoderImpl::PoseDecoderImpl(int descriptor_dim, const std::vector<int>& hidden,
+                                 DecoderActivation activation)
     : descriptor_dim_(descriptor_dim),
-      mlp_(register_module("mlp", make_mlp(2 * descriptor_dim, hidden))),
+      activation_(activation),
+      mlp_(register_module("mlp", make_mlp(2 * descriptor_dim, hidden, activation))),
       translation_(
           register_module("translation", nn::Linear(mlp_out(2 * descriptor_dim, hidden), 3))),
       rotation_(register_module("rotation", nn::Linear(mlp_out(2 * descriptor_dim, hidden), 4))) {
@@ -244,20 +318,22 @@ PosePrediction PoseDecoderImpl::decode_projected(const torch::Tensor& p_anchor,
     torch::Tensor t = out.translation.narrow(0, start, n);
     torch::Tensor r = out.rotation.narrow(0, start, n);
     if (mlp_->is_empty()) {  // x is the heads' output
-      gather_add<false>(a_data, q_data, a_index, q_index, h, start, start + n, x.data_ptr<float>());
+      gather_add(Fused::kNone, a_data, q_data, a_index, q_index, h, start, start + n,
+                 x.data_ptr<float>());
       t.copy_(x.narrow(1, 0, 3));
       r.copy_(x.narrow(1, 3, 4));
       continue;
     }
-    gather_add<true>(a_data, q_data, a_index, q_index, h, start, start + n, x.data_ptr<float>());
+    gather_add(fused(activation_), a_data, q_data, a_index, q_index, h, start, start + n,
+               x.data_ptr<float>());
     for (size_t k = 1; k < work.size(); ++k) {
       const nn::LinearImpl& layer = mlp_->at<nn::LinearImpl>(2 * k);
       torch::Tensor y = work[k].narrow(0, 0, n);
-      linear_into<true>(y, x, layer.weight, layer.bias);
+      linear_into(fused(activation_), y, x, layer.weight, layer.bias);
       x = y;
     }
-    linear_into<false>(t, x, translation_->weight, translation_->bias);
-    linear_into<false>(r, x, rotation_->weight, rotation_->bias);
+    linear_into(Fused::kNone, t, x, translation_->weight, translation_->bias);
+    linear_into(Fused::kNone, r, x, rotation_->weight, rotation_->bias);
   }
   return out;
 }
@@ -270,23 +346,18 @@ void PoseDecoderImpl::set_bias(const torch::Tensor& translation, const torch::Te
 
 CorrelationDecoderImpl::CorrelationDecoderImpl(int in_channels, int feature_dim, int context_dim,
                                                std::array<int, 2> grid,
-                                               const std::vector<int>& hidden)
+                                               const std::vector<int>& hidden,
+                                               DecoderActivation activation)
     : feature_dim_(feature_dim),
       context_dim_(context_dim),
       grid_(grid),
+      activation_(activation),
       project_(
           register_module("project", nn::Conv2d(nn::Conv2dOptions(in_channels, feature_dim, 1)))),
-      conv_(register_module(
-          "conv",
-          nn::Sequential(
-              nn::Conv2d(
-                  nn::Conv2dOptions(grid[0] * grid[1] + 2 * context_dim, kCorrelationChannels, 3)
-                      .padding(1)),
-              nn::ReLU(),
-              nn::Conv2d(
-                  nn::Conv2dOptions(kCorrelationChannels, kCorrelationChannels, 3).padding(1)),
-              nn::ReLU()))),
-      mlp_(register_module("mlp", make_mlp(kCorrelationChannels * grid[0] * grid[1], hidden))),
+      conv_(register_module("conv",
+                            make_convolutions(grid[0] * grid[1] + 2 * context_dim, activation))),
+      mlp_(register_module("mlp",
+                           make_mlp(kCorrelationChannels * grid[0] * grid[1], hidden, activation))),
       translation_(register_module(
           "translation", nn::Linear(mlp_out(kCorrelationChannels * grid[0] * grid[1], hidden), 3))),
       rotation_(register_module(
@@ -308,8 +379,8 @@ torch::Tensor CorrelationDecoderImpl::encode(const torch::Tensor& feature_map) {
   // [N, K, rows, cols] -> cell-major [N, G * K] (see forward()).
   const torch::Tensor cells = x.flatten(2).transpose(1, 2).flatten(1);
   if (!context_) return cells.contiguous();
-  return torch::cat({cells, torch::relu(context_(pooled)).flatten(2).transpose(1, 2).flatten(1)},
-                    1);
+  return torch::cat(
+      {cells, activate(context_(pooled), activation_).flatten(2).transpose(1, 2).flatten(1)}, 1);
 }
 
 PosePrediction CorrelationDecoderImpl::forward(const torch::Tensor& c_anchor,
@@ -355,13 +426,15 @@ RprModelImpl::RprModelImpl(const RprModelOptions& options)
           nn::Linear(backbone_->out_channels() * options.pool_grid[0] * options.pool_grid[1],
                      options.descriptor_dim))) {
   if (options.decoder_input == DecoderInput::kDescriptors) {
-    decoder_ =
-        register_module("decoder", PoseDecoder(options.descriptor_dim, options.decoder_hidden));
+    decoder_ = register_module(
+        "decoder",
+        PoseDecoder(options.descriptor_dim, options.decoder_hidden, options.decoder_activation));
   } else {
     correlation_ = register_module(
         "decoder", CorrelationDecoder(backbone_->stage_channels(options.correlation_stage),
                                       options.correlation_dim, options.correlation_context,
-                                      options.correlation_grid, options.decoder_hidden));
+                                      options.correlation_grid, options.decoder_hidden,
+                                      options.decoder_activation));
   }
 }
 

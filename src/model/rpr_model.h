@@ -55,6 +55,19 @@ enum class DecoderInput {
 std::string to_string(DecoderInput input);
 DecoderInput parse_decoder_input(const std::string& text);
 
+// The decoder's nonlinearity (every one after a layer of the decoder: the MLP, the correlation
+// decoder's convolutions and context channels; the backbone keeps ReLU). With ReLU a unit whose
+// pre-activation is negative on every training pair gets no gradient, and weight decay then
+// takes its weights to 0 for good ("dead" units, README: A scene-agnostic model); the leaky
+// ReLU, max(x, 0.01 x), passes 1% of the gradient there, so such a unit can come back.
+enum class DecoderActivation {
+  kRelu,       // "relu"
+  kLeakyRelu,  // "leaky_relu": negative slope kLeakySlope (torch's default)
+};
+constexpr float kLeakySlope = 0.01f;
+std::string to_string(DecoderActivation activation);
+DecoderActivation parse_decoder_activation(const std::string& text);
+
 struct RprModelOptions {
   BackboneOptions backbone;  // the shared feature extractor
   int descriptor_dim = 256;  // D: descriptor length (the decoder sees 2D)
@@ -80,6 +93,7 @@ struct RprModelOptions {
   // cosines say where each cell went, not how far away it is; these say what each cell shows,
   // e.g. how far a wall is, which the translation's length depends on.
   int correlation_context = 0;
+  DecoderActivation decoder_activation = DecoderActivation::kRelu;
 
   // Throws ConfigError naming the field; checks backbone with the "backbone." prefix.
   void check() const;
@@ -109,7 +123,8 @@ torch::Tensor normalize_quaternion(const torch::Tensor& rotation);
 // float rounding (tests/model/decoder_test.cpp).
 class PoseDecoderImpl : public torch::nn::Module {
  public:
-  PoseDecoderImpl(int descriptor_dim, const std::vector<int>& hidden);
+  PoseDecoderImpl(int descriptor_dim, const std::vector<int>& hidden,
+                  DecoderActivation activation = DecoderActivation::kRelu);
 
   // d_anchor, d_query [B, D] (unit norm) -> prediction for the B pairs. The training path.
   PosePrediction forward(const torch::Tensor& d_anchor, const torch::Tensor& d_query);
@@ -141,6 +156,7 @@ class PoseDecoderImpl : public torch::nn::Module {
   torch::Tensor first_bias() const;
 
   int descriptor_dim_;
+  DecoderActivation activation_;
   torch::nn::Sequential mlp_;
   torch::nn::Linear translation_;
   torch::nn::Linear rotation_;
@@ -162,7 +178,8 @@ TORCH_MODULE(PoseDecoder);
 class CorrelationDecoderImpl : public torch::nn::Module {
  public:
   CorrelationDecoderImpl(int in_channels, int feature_dim, int context_dim, std::array<int, 2> grid,
-                         const std::vector<int>& hidden);
+                         const std::vector<int>& hidden,
+                         DecoderActivation activation = DecoderActivation::kRelu);
 
   // Backbone map [N, C, h, w] -> codes [N, (K + X) * G]: the unit cell features, then the
   // X = context_dim context channels (both cell-major).
@@ -178,6 +195,7 @@ class CorrelationDecoderImpl : public torch::nn::Module {
   int feature_dim_;
   int context_dim_;
   std::array<int, 2> grid_;
+  DecoderActivation activation_;
   torch::nn::Conv2d project_;
   torch::nn::Conv2d context_{nullptr};
   torch::nn::Sequential conv_;

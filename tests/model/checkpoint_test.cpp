@@ -257,6 +257,26 @@ TEST_F(CheckpointTest, OptionsJsonRoundTripAndErrors) {
     EXPECT_THAT(e.what(), HasSubstr("corr.pt: invalid model options"));
     EXPECT_THAT(e.what(), HasSubstr("decoder_input must be 'descriptors' or 'correlation'"));
   }
+
+  // The activation round-trips; ReLU is not written, so older files read as ReLU.
+  EXPECT_EQ(model_options_json(options).find("decoder_activation"), std::string::npos);
+  EXPECT_EQ(old.siamese.decoder_activation, DecoderActivation::kRelu);
+  options.siamese.decoder_activation = DecoderActivation::kLeakyRelu;
+  EXPECT_NE(model_options_json(options).find("\"decoder_activation\":\"leaky_relu\""),
+            std::string::npos);
+  EXPECT_EQ(model_options_from_json(model_options_json(options), "x").siamese.decoder_activation,
+            DecoderActivation::kLeakyRelu);
+  try {
+    model_options_from_json(
+        R"({"type":"siamese","backbone":{"depth":18,"width":8,"stem":"standard"},)"
+        R"("descriptor_dim":8,"decoder_hidden":[],"decoder_activation":"gelu"})",
+        "act.pt");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("act.pt: invalid model options"));
+    EXPECT_THAT(e.what(), HasSubstr("decoder_activation must be 'relu' or 'leaky_relu' (got "
+                                    "'gelu')"));
+  }
 }
 
 }  // namespace

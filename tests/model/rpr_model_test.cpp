@@ -266,6 +266,40 @@ TEST_F(RprModelTest, CorrelationCodesAndForwardMatchTheCachedPath) {
   }
 }
 
+// decoder_activation leaky_relu changes every nonlinearity of the correlation decoder and none
+// of the backbone: with the same parameters, the context channels take negative values
+// (0.01 x) where ReLU gives 0, and the pose differs, while the retrieval descriptor is the same.
+TEST_F(RprModelTest, LeakyCorrelationDecoderKeepsNegativeActivations) {
+  RprModelOptions options = tiny_correlation_options();
+  options.correlation_stage = 3;
+  options.correlation_context = 2;
+  options.correlation_grid = {4, 6};
+  RprModel relu(options);
+  options.decoder_activation = DecoderActivation::kLeakyRelu;
+  RprModel leaky(options);
+  torch::NoGradGuard no_grad;
+  for (const auto& item : relu->named_parameters()) {
+    leaky->named_parameters()[item.key()].copy_(item.value());
+  }
+  relu->eval();
+  leaky->eval();
+  const torch::Tensor images = torch::randn({3, 3, 64, 96});
+  const int64_t g = 24, context = 32 + 8 * g;
+  const torch::Tensor relu_codes = relu->encode(images);
+  const torch::Tensor leaky_codes = leaky->encode(images);
+  EXPECT_LT(max_abs_diff(relu_codes.narrow(1, 0, context), leaky_codes.narrow(1, 0, context)),
+            1e-6);
+  EXPECT_GE(relu_codes.narrow(1, context, 2 * g).min().item<double>(), 0.0);
+  const torch::Tensor negative = leaky_codes.narrow(1, context, 2 * g).lt(0);
+  ASSERT_GT(negative.sum().item<int64_t>(), 0);
+  // Where the leaky channel is negative it is 0.01 times what ReLU clipped: the pre-activation.
+  const torch::Tensor pre = leaky_codes.narrow(1, context, 2 * g) / kLeakySlope;
+  EXPECT_TRUE(pre.masked_select(negative).lt(0).all().item<bool>());
+  const torch::Tensor pairs = torch::randn({2, 2, 3, 64, 96});
+  EXPECT_GT(max_abs_diff(relu->forward(pairs).translation, leaky->forward(pairs).translation),
+            1e-7);
+}
+
 // The decoder reads only the cosines between the two images' cells: one rotation of the feature
 // space applied to every cell of both images leaves the pose unchanged, while moving one cell's
 // feature changes it. (The descriptor decoder's MLP would see the rotation.)

@@ -92,6 +92,9 @@ TEST(TrainConfig, ErrorsNameTheKey) {
             std::string::npos);
   EXPECT_NE(config_error(base + "model: {backbone: {depth: 20}}\n").find("model.backbone.depth"),
             std::string::npos);
+  EXPECT_EQ(config_error(base + "model: {decoder_activation: tanh}\n"),
+            "model.decoder_activation must be 'relu' or 'leaky_relu' (got 'tanh')");
+  EXPECT_EQ(config_error(base + "model: {decoder_activation: leaky_relu}\n"), "");
   EXPECT_NE(config_error(base + "train: {min_overlap: 1.5}\n").find("train.min_overlap"),
             std::string::npos);
   EXPECT_NE(config_error(base + "validation: {mode: random}\n").find("validation.mode"),
