@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <initializer_list>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -60,18 +61,18 @@ void check_complete(const std::vector<uint8_t>& bytes, const std::string& path) 
 
 // The name of a format rpr does not read, recognised by its signature, for the error message.
 std::string other_format(const std::vector<uint8_t>& bytes) {
-  const auto at = [&](size_t offset, const char* magic, size_t length) {
-    return bytes.size() >= offset + length &&
-           std::memcmp(bytes.data() + offset, magic, length) == 0;
+  const auto at = [&](size_t offset, std::initializer_list<uint8_t> magic) {
+    return bytes.size() >= offset + magic.size() &&
+           std::equal(magic.begin(), magic.end(), bytes.begin() + static_cast<ptrdiff_t>(offset));
   };
-  if (at(0, "II*\0", 4) || at(0, "MM\0*", 4)) return "TIFF";
-  if (at(0, "BM", 2)) return "BMP";
-  if (at(0, "RIFF", 4) && at(8, "WEBP", 4)) return "WebP";
-  if (at(0, "GIF8", 4)) return "GIF";
-  if (at(4, "jP  ", 4) || at(0, "\xff\x4f\xff\x51", 4)) return "JPEG 2000";
-  if (at(0, "\x76\x2f\x31\x01", 4)) return "OpenEXR";
-  if (at(128, "DICM", 4)) return "DICOM";
-  if (at(0, "#?", 2)) return "Radiance HDR";
+  if (at(0, {'I', 'I', '*', 0}) || at(0, {'M', 'M', 0, '*'})) return "TIFF";
+  if (at(0, {'B', 'M'})) return "BMP";
+  if (at(0, {'R', 'I', 'F', 'F'}) && at(8, {'W', 'E', 'B', 'P'})) return "WebP";
+  if (at(0, {'G', 'I', 'F', '8'})) return "GIF";
+  if (at(4, {'j', 'P', ' ', ' '}) || at(0, {0xff, 0x4f, 0xff, 0x51})) return "JPEG 2000";
+  if (at(0, {0x76, 0x2f, 0x31, 0x01})) return "OpenEXR";
+  if (at(128, {'D', 'I', 'C', 'M'})) return "DICOM";
+  if (at(0, {'#', '?'})) return "Radiance HDR";
   if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7') return "PNM";
   std::string hex = "first bytes";
   for (size_t i = 0; i < std::min<size_t>(bytes.size(), 8); ++i) {

@@ -163,8 +163,9 @@ TEST(ReadImage, OtherFormatsAreRefusedByNameBeforeAnyDecoder) {
         if (reader == 2) read_depth_png(path, &w, &h);
         FAIL() << name << " was accepted by reader " << reader;
       } catch (const InputError& e) {
-        EXPECT_THAT(e.what(), testing::HasSubstr(path + ": not a PNG or JPEG image (" + format +
-                                                 "); rpr reads PNG and JPEG files only"));
+        std::string expected = path;
+        expected += ": not a PNG or JPEG image (" + format + "); rpr reads PNG and JPEG files only";
+        EXPECT_THAT(e.what(), testing::HasSubstr(expected));
       }
     }
   }
