@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "util/error.h"
@@ -73,42 +74,34 @@ inline float apply(float v) {
   return v;
 }
 
-// Row i - begin of out [end - begin, h] = P_a[anchor_rows[i]] + P_q[query_rows[i]], through
-// kMode's activation, for i in [begin, end): one pass, each output row written once. Serial, as
-// is linear_into's pass (below).
-template <Fused kMode>
-void gather_add_pass(const float* p_anchor, const float* p_query, const int64_t* anchor_rows,
-                     const int64_t* query_rows, int64_t h, int64_t begin, int64_t end, float* out) {
-  for (int64_t i = begin; i < end; ++i) {
-    const float* __restrict__ a = p_anchor + anchor_rows[i] * h;
-    const float* __restrict__ q = p_query + query_rows[i] * h;
-    float* __restrict__ o = out + (i - begin) * h;
-    for (int64_t j = 0; j < h; ++j) {
-      o[j] = apply<kMode>(a[j] + q[j]);
-    }
-  }
-}
-
-void gather_add(Fused mode, const float* p_anchor, const float* p_query, const int64_t* anchor_rows,
-                const int64_t* query_rows, int64_t h, int64_t begin, int64_t end, float* out) {
+// Calls pass(std::integral_constant<Fused, mode>{}): the passes below are compiled once per mode,
+// so their inner loops carry no branch on it.
+template <typename Pass>
+void with_mode(Fused mode, Pass&& pass) {
   switch (mode) {
     case Fused::kNone:
-      return gather_add_pass<Fused::kNone>(p_anchor, p_query, anchor_rows, query_rows, h, begin,
-                                           end, out);
+      return pass(std::integral_constant<Fused, Fused::kNone>{});
     case Fused::kRelu:
-      return gather_add_pass<Fused::kRelu>(p_anchor, p_query, anchor_rows, query_rows, h, begin,
-                                           end, out);
+      return pass(std::integral_constant<Fused, Fused::kRelu>{});
     case Fused::kLeakyRelu:
-      return gather_add_pass<Fused::kLeakyRelu>(p_anchor, p_query, anchor_rows, query_rows, h,
-                                                begin, end, out);
+      return pass(std::integral_constant<Fused, Fused::kLeakyRelu>{});
   }
 }
 
-template <Fused kMode>
-void bias_pass(float* __restrict__ out, const float* __restrict__ b, int64_t n, int64_t m) {
-  for (int64_t i = 0; i < n; ++i, out += m) {
-    for (int64_t j = 0; j < m; ++j) out[j] = apply<kMode>(out[j] + b[j]);
-  }
+// Row i - begin of out [end - begin, h] = P_a[anchor_rows[i]] + P_q[query_rows[i]], through
+// mode's activation, for i in [begin, end): one pass, each output row written once. Serial, as
+// is linear_into's pass (below).
+void gather_add(Fused mode, const float* p_anchor, const float* p_query, const int64_t* anchor_rows,
+                const int64_t* query_rows, int64_t h, int64_t begin, int64_t end, float* out) {
+  with_mode(mode, [&](auto mode_tag) {
+    constexpr Fused kMode = decltype(mode_tag)::value;
+    for (int64_t i = begin; i < end; ++i) {
+      const float* __restrict__ a = p_anchor + anchor_rows[i] * h;
+      const float* __restrict__ q = p_query + query_rows[i] * h;
+      float* __restrict__ o = out + (i - begin) * h;
+      for (int64_t j = 0; j < h; ++j) o[j] = apply<kMode>(a[j] + q[j]);
+    }
+  });
 }
 
 // y = x W^T + b, through mode's activation, into the contiguous y [n, out] (x [n, in]
@@ -119,17 +112,15 @@ void bias_pass(float* __restrict__ out, const float* __restrict__ b, int64_t n, 
 void linear_into(Fused mode, torch::Tensor& y, const torch::Tensor& x, const torch::Tensor& weight,
                  const torch::Tensor& bias) {
   torch::mm_out(y, x, weight.t());
-  float* out = y.data_ptr<float>();
-  const float* b = bias.data_ptr<float>();
   const int64_t n = y.size(0), m = y.size(1);
-  switch (mode) {
-    case Fused::kNone:
-      return bias_pass<Fused::kNone>(out, b, n, m);
-    case Fused::kRelu:
-      return bias_pass<Fused::kRelu>(out, b, n, m);
-    case Fused::kLeakyRelu:
-      return bias_pass<Fused::kLeakyRelu>(out, b, n, m);
-  }
+  with_mode(mode, [&](auto mode_tag) {
+    constexpr Fused kMode = decltype(mode_tag)::value;
+    float* __restrict__ out = y.data_ptr<float>();
+    const float* __restrict__ b = bias.data_ptr<float>();
+    for (int64_t i = 0; i < n; ++i, out += m) {
+      for (int64_t j = 0; j < m; ++j) out[j] = apply<kMode>(out[j] + b[j]);
+    }
+  });
 }
 
 // Throws InputError unless rows is int64 [size] with entries in [0, limit).
