@@ -57,6 +57,11 @@ loader:
   # shrank its translations (it was 0.5; README, A scene-agnostic model: "Why no pair swap").
   swap_probability: 0
   rotate_deg: 20            # random camera turns (image and label), README: augmentation
+  # false: each image its own zoom (scale 0.9-1), as models/synth_multiroom.pt was trained. One
+  # window for both (true, the default) took the quick config's test MASE t from 0.400-0.509 to
+  # 0.400-0.472, but on 24 rooms it did not move transfer (held-out mean MASE t 0.916 against
+  # 0.875 and 0.933 for two seeds), so the shipped model's setting stays (README).
+  shared_window: false
 model:
   backbone: {depth: 18, width: 16, stem: light}
   descriptor_dim: 256

@@ -137,6 +137,7 @@ loader:
   swap_probability: 0
   rotate_deg: 20
   mirror_probability: 0
+  shared_window: false
   cache: true
   cache_max_mb: 4096
 model:

@@ -139,6 +139,8 @@ const std::vector<ConfigKey> kKeys = {
     {"loader.rotate_deg", kNum,
      "degrees: random camera turns (image warped, label turned), 0: off"},
     {"loader.mirror_probability", kNum, "probability of mirroring a pair (both images, the label)"},
+    {"loader.shared_window", kBool,
+     "one crop window (zoom, place) for both images of a pair; false: one each"},
     {"loader.cache", kBool, "keep decoded images in memory"},
     {"loader.cache_max_mb", kNum, "MiB: the image cache's limit"},
 

@@ -155,6 +155,7 @@ void read_loader_options(Config& config, LoaderOptions* loader, PairDatasetOptio
   config.read("loader.swap_probability", &dataset->swap_probability);
   config.read("loader.rotate_deg", &dataset->rotate_deg);
   config.read("loader.mirror_probability", &dataset->mirror_probability);
+  config.read("loader.shared_window", &dataset->shared_window);
   config.read("loader.cache", &dataset->cache);
   config.read("loader.cache_max_mb", &dataset->cache_max_mb);
   check_section("loader", [&] {

@@ -483,10 +483,24 @@ ImageU8 ImageTransform::base(const ImageU8& decoded) const {
 }
 
 void ImageTransform::apply(const ImageU8& base, uint64_t key, float* out) const {
-  const ImageTransformOptions& o = options_;
   Rng rng(key);
+  apply(base, rng, rng, out);
+}
+
+void ImageTransform::apply(const ImageU8& base, uint64_t window_key, uint64_t colour_key,
+                           float* out) const {
+  Rng window(window_key);
+  Rng colour(colour_key);
+  apply(base, window, colour, out);
+}
+
+void ImageTransform::apply(const ImageU8& base, Rng& window_rng, Rng& colour_rng,
+                           float* out) const {
+  const ImageTransformOptions& o = options_;
+  Rng& rng = colour_rng;  // the photometric draws below (the same generator for one key)
   // Window size: f in [scale_min, scale_max], capped so that the window fits in the base.
-  double f = o.scale_min == o.scale_max ? o.scale_min : rng.uniform(o.scale_min, o.scale_max);
+  double f =
+      o.scale_min == o.scale_max ? o.scale_min : window_rng.uniform(o.scale_min, o.scale_max);
   f = std::min(
       {f, static_cast<double>(base.width) / o.width, static_cast<double>(base.height) / o.height});
   const int ww = std::clamp(static_cast<int>(std::lround(o.width * f)), 1, base.width);
@@ -494,8 +508,8 @@ void ImageTransform::apply(const ImageU8& base, uint64_t key, float* out) const 
   int x0 = (base.width - ww) / 2;
   int y0 = (base.height - wh) / 2;
   if (o.crop == CropMode::kRandom) {
-    x0 = static_cast<int>(rng.below(static_cast<uint64_t>(base.width - ww) + 1));
-    y0 = static_cast<int>(rng.below(static_cast<uint64_t>(base.height - wh) + 1));
+    x0 = static_cast<int>(window_rng.below(static_cast<uint64_t>(base.width - ww) + 1));
+    y0 = static_cast<int>(window_rng.below(static_cast<uint64_t>(base.height - wh) + 1));
   }
   ImageU8 crop(o.width, o.height);
   const cv::Mat window = as_mat(base)(cv::Rect(x0, y0, ww, wh));

@@ -150,12 +150,18 @@ class ImageTransform {
   // Step 2: crop, colour and normalise `base`, drawing every random choice from `key`; writes
   // 3 * height * width floats, channel-major (CHW, RGB), into `out`.
   void apply(const ImageU8& base, uint64_t key, float* out) const;
+  // The same with the window (its size f and, for a random crop, its place) drawn from
+  // `window_key` and the photometric choices from `colour_key`: the two images of a pair given
+  // one window_key are cut as by one camera (the same zoom), each with its own colours.
+  void apply(const ImageU8& base, uint64_t window_key, uint64_t colour_key, float* out) const;
   // base() then apply().
   void operator()(const ImageU8& decoded, uint64_t key, float* out) const;
 
   size_t output_floats() const { return size_t(3) * options_.width * options_.height; }
 
  private:
+  void apply(const ImageU8& base, Rng& window_rng, Rng& colour_rng, float* out) const;
+
   ImageTransformOptions options_;
 };
 

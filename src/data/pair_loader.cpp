@@ -229,6 +229,16 @@ bool PairDataset::get(size_t index, uint64_t epoch, float* images, float* label)
   const size_t floats = impl.transform.output_floats();
   float* anchor_out = images + (swap ? floats : 0);
   float* query_out = images + (swap ? 0 : floats);
+  // Slot 0 / 1: each image's own draws; with shared_window the crop window comes from slot 6,
+  // the same for both images.
+  auto cut = [&](const ImageU8& image, uint64_t slot, float* out) {
+    if (impl.options.shared_window) {
+      impl.transform.apply(image, mix_seed(seed, epoch, index, 6),
+                           mix_seed(seed, epoch, index, slot), out);
+    } else {
+      impl.transform.apply(image, mix_seed(seed, epoch, index, slot), out);
+    }
+  };
   const bool mirror =
       impl.options.mirror_probability > 0 &&
       Rng(mix_seed(seed, epoch, index, 5)).bernoulli(impl.options.mirror_probability);
@@ -251,19 +261,17 @@ bool PairDataset::get(size_t index, uint64_t epoch, float* images, float* label)
       map_a = map_a * turn_a.rotation_matrix();
       map_q = map_q * turn_q.rotation_matrix();
     }
-    impl.transform.apply(
-        remap_camera(*anchor_image,
+    cut(remap_camera(*anchor_image,
                      anchor.camera.scaled_to(anchor_image->width, anchor_image->height), map_a),
-        mix_seed(seed, epoch, index, 0), anchor_out);
-    impl.transform.apply(
-        remap_camera(*query_image, query.camera.scaled_to(query_image->width, query_image->height),
+        0, anchor_out);
+    cut(remap_camera(*query_image, query.camera.scaled_to(query_image->width, query_image->height),
                      map_q),
-        mix_seed(seed, epoch, index, 1), query_out);
+        1, query_out);
     encode_pose(swap ? changed.inverse() : changed, label);
     return swap;
   }
-  impl.transform.apply(*anchor_image, mix_seed(seed, epoch, index, 0), anchor_out);
-  impl.transform.apply(*query_image, mix_seed(seed, epoch, index, 1), query_out);
+  cut(*anchor_image, 0, anchor_out);
+  cut(*query_image, 1, query_out);
   if (swap) {
     encode_pose(pair.anchor_from_query().inverse(), label);
   } else {

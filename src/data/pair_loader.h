@@ -41,6 +41,11 @@ struct PairDatasetOptions {
   double mirror_probability = 0;  // chance that both images are mirrored left-right (the pair
                                   // in a mirrored world, exact for any principal point) with
                                   // the label (S R S, S t), S = diag(-1, 1, 1); [0, 1]
+  bool shared_window = true;      // both images cut with one crop window (its size f drawn
+                                  // once from the transform's scale range, and its place): the
+                                  // pair seen by one camera, as in the data. false: each image
+                                  // its own window, so a zoom between the two, which a forward
+                                  // move also makes, comes with an unchanged label
   bool cache = false;             // keep each frame's decoded, resized (base) image in memory
   double cache_max_mb = 4096.0;   // refuse a cache whose estimated size exceeds this, > 0
   uint64_t seed = 0;              // augmentation and swap randomness

@@ -561,6 +561,80 @@ TEST(PairLoader, MirrorFlipsBothImagesAndMirrorsTheLabel) {
   }
 }
 
+TEST(PairLoader, SharedWindowCutsBothImagesAsOneCamera) {
+  // Two frames showing one textured image. With a scale range, shared_window (the default) cuts
+  // both images of a pair with one window: the same zoom, so identical images without colour
+  // jitter. shared_window false draws a window per image, exactly as the image transform alone
+  // draws it from the image's own key (the loader before the option), so the two differ.
+  Camera camera;
+  camera.width = 64;
+  camera.height = 48;
+  camera.fx = camera.fy = 50;
+  camera.cx = 32;
+  camera.cy = 24;
+  cv::Mat bgr(camera.height, camera.width, CV_8UC3);
+  for (int y = 0; y < camera.height; ++y) {
+    for (int x = 0; x < camera.width; ++x) bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(3 * x, 5 * y, 90);
+  }
+  const OneImageScene scene(camera, bgr, {test::random_pose(), test::random_pose()});
+  ImageTransformOptions t;
+  t.resize_mode = ResizeMode::kNone;
+  t.width = camera.width;
+  t.height = camera.height;
+  t.normalize = false;
+  t.scale_min = 0.6;
+  PairDatasetOptions shared;
+  shared.seed = 3;
+  PairDatasetOptions own = shared;
+  own.shared_window = false;
+  const PairDataset one_window(scene.set, scene.frames, scene.frames, t, shared, "s.npy");
+  const PairDataset two_windows(scene.set, scene.frames, scene.frames, t, own, "o.npy");
+  const ImageTransform transform(t);
+  const ImageU8 base = transform.base(read_image_rgb(scene.frames[0].image_path));
+  std::vector<float> unzoomed(transform.output_floats());
+  ImageTransformOptions plain = t;
+  plain.scale_min = 1;
+  ImageTransform(plain).apply(base, 0, unzoomed.data());
+
+  const size_t half = one_window.sample_floats() / 2;
+  std::vector<float> images(2 * half);
+  std::vector<float> expected(half);
+  float label[7];
+  int zoomed = 0;
+  int differ = 0;
+  for (uint64_t epoch = 0; epoch < 6; ++epoch) {
+    for (size_t i = 0; i < scene.set.pairs.size(); ++i) {
+      one_window.get(i, epoch, images.data(), label);
+      EXPECT_TRUE(std::equal(images.begin(), images.begin() + half, images.begin() + half))
+          << "pair " << i << ", epoch " << epoch;
+      zoomed += !std::equal(images.begin(), images.begin() + half, unzoomed.begin());
+      two_windows.get(i, epoch, images.data(), label);
+      differ += !std::equal(images.begin(), images.begin() + half, images.begin() + half);
+      for (int k = 0; k < 2; ++k) {
+        transform.apply(base, mix_seed(own.seed, epoch, i, k), expected.data());
+        EXPECT_TRUE(std::equal(expected.begin(), expected.end(), images.begin() + k * half))
+            << "pair " << i << ", epoch " << epoch << ", image " << k;
+      }
+    }
+  }
+  EXPECT_GE(zoomed, 10);  // of 12 samples: the window was drawn, not left at f = 1
+  EXPECT_GE(differ, 10);
+
+  // Colour jitter stays per image; without a window to draw, both options give the same
+  // samples byte for byte (the stream of every config without a scale range or random crop).
+  t.scale_min = 1;
+  t.brightness = 0.4;
+  const PairDataset jitter_shared(scene.set, scene.frames, scene.frames, t, shared, "s.npy");
+  const PairDataset jitter_own(scene.set, scene.frames, scene.frames, t, own, "o.npy");
+  std::vector<float> other(2 * half);
+  for (uint64_t epoch = 0; epoch < 3; ++epoch) {
+    jitter_shared.get(0, epoch, images.data(), label);
+    jitter_own.get(0, epoch, other.data(), label);
+    EXPECT_EQ(images, other);
+    EXPECT_FALSE(std::equal(images.begin(), images.begin() + half, images.begin() + half));
+  }
+}
+
 TEST(LoaderOptions, CheckNamesTheField) {
   LoaderOptions o;
   o.rank = 2;
