@@ -402,6 +402,17 @@ TEST(PairLoader, PairFileFromAnotherSplitIsRejected) {
   EXPECT_NO_THROW(check_pairs_match_frames(fx.set, fx.frames, fx.frames, "p.npy"));
 }
 
+// A 64 x 48 pinhole camera, principal point at the centre.
+Camera camera_64x48() {
+  Camera camera;
+  camera.width = 64;
+  camera.height = 48;
+  camera.fx = camera.fy = 50;
+  camera.cx = 32;
+  camera.cy = 24;
+  return camera;
+}
+
 // Frames of one camera that all show the same image (`bgr`, written once per frame) at the
 // given poses, and every ordered pair of them with its label.
 struct OneImageScene {
@@ -424,12 +435,18 @@ struct OneImageScene {
   }
 
   // The images at the camera's own size, not normalised (x / 255).
-  PairDataset dataset(const PairDatasetOptions& options) const {
+  ImageTransformOptions plain_transform() const {
     ImageTransformOptions t;
     t.resize_mode = ResizeMode::kNone;
     t.width = frames.front().camera.width;
     t.height = frames.front().camera.height;
     t.normalize = false;
+    return t;
+  }
+  PairDataset dataset(const PairDatasetOptions& options) const {
+    return dataset(options, plain_transform());
+  }
+  PairDataset dataset(const PairDatasetOptions& options, const ImageTransformOptions& t) const {
     return PairDataset(set, frames, frames, t, options, "one_image.npy");
   }
 };
@@ -439,12 +456,7 @@ TEST(PairLoader, RotationAugmentationTurnsImagesAndLabelTogether) {
   // rotate_deg each image is the view of its own turned camera and the label their relative
   // pose, so turning the second image by the label's inverse rotation must give the first one
   // (image content and label agree), and the centres still coincide (t = 0).
-  Camera camera;
-  camera.width = 64;
-  camera.height = 48;
-  camera.fx = camera.fy = 50;
-  camera.cx = 32;
-  camera.cy = 24;
+  const Camera camera = camera_64x48();
   cv::Mat bgr(camera.height, camera.width, CV_8UC3);
   for (int y = 0; y < camera.height; ++y) {
     for (int x = 0; x < camera.width; ++x) {
@@ -566,29 +578,20 @@ TEST(PairLoader, SharedWindowCutsBothImagesAsOneCamera) {
   // both images of a pair with one window: the same zoom, so identical images without colour
   // jitter. shared_window false draws a window per image, exactly as the image transform alone
   // draws it from the image's own key (the loader before the option), so the two differ.
-  Camera camera;
-  camera.width = 64;
-  camera.height = 48;
-  camera.fx = camera.fy = 50;
-  camera.cx = 32;
-  camera.cy = 24;
+  const Camera camera = camera_64x48();
   cv::Mat bgr(camera.height, camera.width, CV_8UC3);
   for (int y = 0; y < camera.height; ++y) {
     for (int x = 0; x < camera.width; ++x) bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(3 * x, 5 * y, 90);
   }
   const OneImageScene scene(camera, bgr, {test::random_pose(), test::random_pose()});
-  ImageTransformOptions t;
-  t.resize_mode = ResizeMode::kNone;
-  t.width = camera.width;
-  t.height = camera.height;
-  t.normalize = false;
+  ImageTransformOptions t = scene.plain_transform();
   t.scale_min = 0.6;
   PairDatasetOptions shared;
   shared.seed = 3;
   PairDatasetOptions own = shared;
   own.shared_window = false;
-  const PairDataset one_window(scene.set, scene.frames, scene.frames, t, shared, "s.npy");
-  const PairDataset two_windows(scene.set, scene.frames, scene.frames, t, own, "o.npy");
+  const PairDataset one_window = scene.dataset(shared, t);
+  const PairDataset two_windows = scene.dataset(own, t);
   const ImageTransform transform(t);
   const ImageU8 base = transform.base(read_image_rgb(scene.frames[0].image_path));
   std::vector<float> unzoomed(transform.output_floats());
@@ -624,8 +627,8 @@ TEST(PairLoader, SharedWindowCutsBothImagesAsOneCamera) {
   // samples byte for byte (the stream of every config without a scale range or random crop).
   t.scale_min = 1;
   t.brightness = 0.4;
-  const PairDataset jitter_shared(scene.set, scene.frames, scene.frames, t, shared, "s.npy");
-  const PairDataset jitter_own(scene.set, scene.frames, scene.frames, t, own, "o.npy");
+  const PairDataset jitter_shared = scene.dataset(shared, t);
+  const PairDataset jitter_own = scene.dataset(own, t);
   std::vector<float> other(2 * half);
   for (uint64_t epoch = 0; epoch < 3; ++epoch) {
     jitter_shared.get(0, epoch, images.data(), label);
