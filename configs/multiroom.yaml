@@ -59,8 +59,10 @@ loader:
   rotate_deg: 20            # random camera turns (image and label), README: augmentation
   # false: each image its own zoom (scale 0.9-1), as models/synth_multiroom.pt was trained. One
   # window for both (true, the default) took the quick config's test MASE t from 0.400-0.509 to
-  # 0.400-0.472, but on 24 rooms it did not move transfer (held-out mean MASE t 0.916 against
-  # 0.875 and 0.933 for two seeds), so the shipped model's setting stays (README).
+  # 0.400-0.472, but it did not help transfer: on 24 rooms held-out mean MASE t 0.916 against
+  # 0.875 and 0.933 for two seeds; this whole config with true, held-out mean t / R 0.725 / 0.507
+  # against the shipped 0.693 / 0.466 (room_9003 0.98 against 0.91). So the shipped model's
+  # setting stays (README).
   shared_window: false
 model:
   backbone: {depth: 18, width: 16, stem: light}
