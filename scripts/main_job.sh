@@ -6,10 +6,11 @@
 #   test images -> cross-scene generalization on two more synthetic rooms -> report.
 # usage: scripts/main_job.sh [OUT_DIR]   (default runs/main; a rerun replaces what it made there)
 #   RPR_BUILD_DIR=DIR: use the rpr already built in DIR instead of building build/ (developers)
-# At most 15 minutes on 2 free cores after the build (610 s on an AMD EPYC with AVX-512, 427 s of
+# Within 15 minutes on 2 free cores of an AMD EPYC with AVX-512 after the build (610 s, 427 s of
 # it training the quick config's 14 epochs, 123 s the generalize stage with the correlation-decoder
 # multi-room model; 604 s there with 8 epochs before the heap and BLAS settings of util/allocator.h
-# and util/blas_threads.h); the build itself is longer on a clean machine.
+# and util/blas_threads.h); 970 s on a 2.6 GHz Intel Xeon, slower per core, where the 15 minutes do
+# not hold (README); the build itself is longer on a clean machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
