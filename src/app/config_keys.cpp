@@ -197,6 +197,7 @@ const std::vector<ConfigKey> kKeys = {
     {"train.deterministic", kBool, "one thread, fixed order: exact resume"},
     {"train.freeze_batchnorm", kBool, "BatchNorm statistics fixed (small batches)"},
     {"train.channels_last", kBool, "channels-last memory format for the backbone"},
+    {"train.precision", kStr, "fp32 | bf16 | auto: the backbone's convolutions while training"},
     {"train.init_from_naive", kBool, "the decoder starts at the naive prediction"},
     {"train.checkpoint_every_steps", kInt, "steps between checkpoints (0: per epoch only)"},
     {"train.checkpoint_every_epochs", kInt, "epochs between checkpoints"},

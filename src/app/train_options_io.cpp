@@ -103,6 +103,8 @@ TrainOptions read_train_options(Config& config) {
   config.read("train.deterministic", &options.deterministic);
   config.read("train.freeze_batchnorm", &options.freeze_batchnorm);
   config.read("train.channels_last", &options.channels_last);
+  std::string precision = to_string(options.precision);
+  config.read("train.precision", &precision);
   config.read("train.init_from_naive", &options.init_from_naive);
   config.read("train.checkpoint_every_steps", &options.checkpoint_every_steps);
   config.read("train.checkpoint_every_epochs", &options.checkpoint_every_epochs);
@@ -110,6 +112,7 @@ TrainOptions read_train_options(Config& config) {
   config.read("train.log_every", &options.log_every);
   check_section("train", [&] {
     options.schedule = parse_lr_schedule(schedule);
+    options.precision = parse_train_precision(precision);
     options.check();
   });
   return options;

@@ -26,7 +26,7 @@ LossOptions read_loss_options(Config& config);
 
 // train.{epochs, steps_per_epoch, lr, weight_decay, adam_beta1, adam_beta2, schedule,
 // warmup_steps, step_epochs, step_gamma, min_lr_factor, deterministic, freeze_batchnorm,
-// channels_last, init_from_naive, checkpoint_every_steps, checkpoint_every_epochs,
+// channels_last, precision, init_from_naive, checkpoint_every_steps, checkpoint_every_epochs,
 // keep_epoch_checkpoints, log_every} and the top-level seed and threads.
 TrainOptions read_train_options(Config& config);
 

@@ -1,5 +1,7 @@
 #include "model/backbone.h"
 
+#include <ATen/autocast_mode.h>
+
 #include <array>
 
 #include "util/error.h"
@@ -8,6 +10,31 @@ namespace rpr {
 namespace {
 
 namespace nn = torch::nn;
+
+// libtorch's CPU autocast for one scope, as Python's `with torch.autocast("cpu", dtype)`: the
+// state is per thread; on leaving the outermost scope the cache of weights cast for it is
+// cleared, so the next step casts the updated weights again.
+class CpuAutocast {
+ public:
+  explicit CpuAutocast(torch::ScalarType dtype)
+      : was_enabled_(at::autocast::is_cpu_enabled()),
+        previous_dtype_(at::autocast::get_autocast_cpu_dtype()) {
+    at::autocast::set_cpu_enabled(true);
+    at::autocast::set_autocast_cpu_dtype(dtype);
+    at::autocast::increment_nesting();
+  }
+  ~CpuAutocast() {
+    if (at::autocast::decrement_nesting() == 0) at::autocast::clear_cache();
+    at::autocast::set_cpu_enabled(was_enabled_);
+    at::autocast::set_autocast_cpu_dtype(previous_dtype_);
+  }
+  CpuAutocast(const CpuAutocast&) = delete;
+  CpuAutocast& operator=(const CpuAutocast&) = delete;
+
+ private:
+  bool was_enabled_;
+  torch::ScalarType previous_dtype_;
+};
 
 nn::Conv2d conv(int in, int out, int kernel, int stride) {
   return nn::Conv2d(
@@ -126,11 +153,33 @@ BackboneImpl::BackboneImpl(const BackboneOptions& options)
   }
 }
 
+void BackboneImpl::set_compute_dtype(torch::ScalarType dtype) {
+  if (dtype != torch::kFloat && dtype != torch::kBFloat16) {
+    throw ConfigError(
+        str_cat("backbone: compute type must be float or bfloat16 (got ", dtype, ")"));
+  }
+  compute_dtype_ = dtype;
+}
+
 torch::Tensor BackboneImpl::forward(const torch::Tensor& images) {
-  return stage4(through_stage3(images));
+  if (compute_dtype_ == torch::kFloat) return stage4(through_stage3(images));
+  const CpuAutocast autocast(compute_dtype_);
+  return layer4_->forward(stage3_of(images)).to(torch::kFloat);
 }
 
 torch::Tensor BackboneImpl::through_stage3(const torch::Tensor& images) {
+  if (compute_dtype_ == torch::kFloat) return stage3_of(images);
+  const CpuAutocast autocast(compute_dtype_);
+  return stage3_of(images).to(torch::kFloat);
+}
+
+torch::Tensor BackboneImpl::stage4(const torch::Tensor& stage3_map) {
+  if (compute_dtype_ == torch::kFloat) return layer4_->forward(stage3_map);
+  const CpuAutocast autocast(compute_dtype_);
+  return layer4_->forward(stage3_map).to(torch::kFloat);
+}
+
+torch::Tensor BackboneImpl::stage3_of(const torch::Tensor& images) {
   if (images.dim() != 4 || images.size(1) != 3) {
     throw InputError(str_cat("backbone: expected images [N, 3, H, W], got ", images.sizes()));
   }
@@ -139,10 +188,6 @@ torch::Tensor BackboneImpl::through_stage3(const torch::Tensor& images) {
   x = layer1_->forward(x);
   x = layer2_->forward(x);
   return layer3_->forward(x);
-}
-
-torch::Tensor BackboneImpl::stage4(const torch::Tensor& stage3_map) {
-  return layer4_->forward(stage3_map);
 }
 
 int BackboneImpl::stride() const { return options_.stem == StemType::kStandard ? 32 : 16; }

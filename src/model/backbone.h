@@ -90,8 +90,19 @@ class BackboneImpl : public torch::nn::Module {
   int stride() const;
   const BackboneOptions& options() const { return options_; }
 
+  // The precision of the convolutions: torch::kFloat (default) or torch::kBFloat16, where they
+  // run under libtorch's CPU autocast (convolutions in bfloat16 on float weights, whose
+  // gradients stay float; batch norm and ReLU on the bfloat16 maps) and each method above
+  // returns its map as float. For training on CPUs with bfloat16 instructions
+  // (train.precision); not saved with the weights. Throws ConfigError for another type.
+  void set_compute_dtype(torch::ScalarType dtype);
+  torch::ScalarType compute_dtype() const { return compute_dtype_; }
+
  private:
   BackboneOptions options_;
+  torch::ScalarType compute_dtype_ = torch::kFloat;
+  // Stem and stages 1-3 in the current precision (through_stage3 without the cast).
+  torch::Tensor stage3_of(const torch::Tensor& images);
   int out_channels_ = 0;
   torch::nn::Conv2d conv1_;
   torch::nn::BatchNorm2d bn1_;

@@ -26,6 +26,25 @@ std::string to_string(LrSchedule schedule) {
   return "constant";
 }
 
+TrainPrecision parse_train_precision(const std::string& text) {
+  if (text == "fp32") return TrainPrecision::kFloat32;
+  if (text == "bf16") return TrainPrecision::kBFloat16;
+  if (text == "auto") return TrainPrecision::kAuto;
+  throw ConfigError(str_cat("precision must be 'fp32', 'bf16' or 'auto' (got '", text, "')"));
+}
+
+std::string to_string(TrainPrecision precision) {
+  switch (precision) {
+    case TrainPrecision::kFloat32:
+      return "fp32";
+    case TrainPrecision::kBFloat16:
+      return "bf16";
+    case TrainPrecision::kAuto:
+      return "auto";
+  }
+  return "?";
+}
+
 ValidationMode parse_validation_mode(const std::string& text) {
   if (text == "sequences") return ValidationMode::kSequences;
   if (text == "fraction") return ValidationMode::kFraction;

@@ -19,6 +19,18 @@ enum class LrSchedule {
 LrSchedule parse_lr_schedule(const std::string& text);
 std::string to_string(LrSchedule schedule);
 
+// The precision of the backbone's convolutions during training (BackboneImpl::set_compute_dtype);
+// weights, gradients, Adam, the decoder, the loss, validation and evaluation stay float.
+enum class TrainPrecision {
+  kFloat32,   // "fp32": float throughout
+  kBFloat16,  // "bf16": bfloat16 convolutions (CPU autocast); only on CPUs with bfloat16
+              // instructions (util/cpu_features.h), elsewhere an error
+  kAuto,      // "auto": bf16 where the CPU has bfloat16 instructions, else fp32
+};
+// "fp32" / "bf16" / "auto"; throws ConfigError naming the accepted values.
+TrainPrecision parse_train_precision(const std::string& text);
+std::string to_string(TrainPrecision precision);
+
 struct TrainOptions {
   int epochs = 10;            // epochs to train, >= 1
   int steps_per_epoch = 0;    // optimiser steps per epoch; 0: one full pass over this rank's
@@ -53,6 +65,9 @@ struct TrainOptions {
   int checkpoint_every_epochs = 1;  // write last.pt every N epochs (and at the end), >= 1
   bool keep_epoch_checkpoints = false;  // also keep epoch_NNNN.pt of every epoch checkpoint
   int log_every = 10;                   // steps between rows of log_steps.csv and log lines, >= 1
+
+  // The backbone's convolutions while training (see TrainPrecision).
+  TrainPrecision precision = TrainPrecision::kFloat32;
 
   // Throws ConfigError naming the field ("lr must be > 0 (got 0)").
   void check() const;

@@ -15,6 +15,7 @@
 #include "model/checkpoint.h"
 #include "train/train_data.h"
 #include "util/blas_threads.h"
+#include "util/cpu_features.h"
 #include "util/error.h"
 #include "util/files.h"
 #include "util/float_env.h"
@@ -152,9 +153,10 @@ class Trainer {
   std::string hash_;
   std::unique_ptr<CsvLog> step_log_;
   std::unique_ptr<CsvLog> epoch_log_;
-  std::unique_ptr<CsvLog> scene_log_;  // several scenes
-  bool channels_last_ = false;         // train.channels_last where it is safe
-  std::vector<Model> scene_naive_;     // several scenes: each one's naive model
+  std::unique_ptr<CsvLog> scene_log_;                 // several scenes
+  bool channels_last_ = false;                        // train.channels_last where it is safe
+  torch::ScalarType backbone_dtype_ = torch::kFloat;  // train.precision, resolved for this CPU
+  std::vector<Model> scene_naive_;                    // several scenes: each one's naive model
   std::vector<NaivePrediction> scene_prediction_;
   // Log window.
   double window_loss_ = 0, window_loss_t_ = 0, window_loss_q_ = 0;
@@ -223,6 +225,13 @@ void Trainer::setup() {
   // light stem at width 4 on one thread (AMD EPYC, AVX2). Such narrow backbones stay NCHW.
   channels_last_ = job_.train.channels_last && job_.model.siamese.backbone.width % 8 == 0;
   if (channels_last_) to_channels_last(*model_.siamese);
+  backbone_dtype_ = backbone_dtype_for(job_.train.precision);
+  if (is_writer()) {
+    const CpuBf16 cpu = cpu_bf16();
+    spdlog::info("train.precision {}: the backbone's convolutions in {} (CPU: {})",
+                 to_string(job_.train.precision),
+                 backbone_dtype_ == torch::kBFloat16 ? "bfloat16" : "float", cpu.detail);
+  }
   if (job_.train.init_from_naive) {
     torch::NoGradGuard no_grad;
     model_.siamese->set_decoder_bias(naive_->translation(), naive_->rotation());
@@ -408,6 +417,8 @@ void Trainer::resume_from(const std::string& file) {
 
 void Trainer::set_training(bool training) {
   model_.siamese->train(training);
+  // Validation in float, as rpr eval runs the model.
+  model_.siamese->backbone()->set_compute_dtype(training ? backbone_dtype_ : torch::kFloat);
   if (training && job_.train.freeze_batchnorm) {
     for (const auto& module : model_.siamese->modules()) {
       if (module->as<torch::nn::BatchNorm2d>() != nullptr) module->eval();
@@ -767,6 +778,25 @@ std::string config_hash(const std::string& config_yaml) {
   char buffer[17];
   std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(h));
   return buffer;
+}
+
+torch::ScalarType backbone_dtype_for(TrainPrecision precision) {
+  const CpuBf16 cpu = cpu_bf16();
+  switch (precision) {
+    case TrainPrecision::kFloat32:
+      return torch::kFloat;
+    case TrainPrecision::kAuto:
+      return cpu.native ? torch::kBFloat16 : torch::kFloat;
+    case TrainPrecision::kBFloat16:
+      if (!cpu.native) {
+        throw ConfigError(
+            str_cat("train.precision: bf16 needs a CPU with bfloat16 instructions "
+                    "(AVX512_BF16 or AMX-BF16); this one has ",
+                    cpu.detail, ". Use fp32, or auto (bf16 only where it is fast)"));
+      }
+      return torch::kBFloat16;
+  }
+  return torch::kFloat;
 }
 
 void to_channels_last(torch::nn::Module& module) {

@@ -144,6 +144,10 @@ std::string config_hash(const std::string& config_yaml);
 // Puts the 4-D parameters (convolution weights) of `module` into channels-last (NHWC) memory
 // order, in place.
 void to_channels_last(torch::nn::Module& module);
+
+// The backbone's compute type for train.precision on this CPU (util/cpu_features.h): float for
+// fp32, and for auto without bfloat16 instructions; throws ConfigError for bf16 without them.
+torch::ScalarType backbone_dtype_for(TrainPrecision precision);
 // Image pairs [B, 2, 3, H, W] with the channel innermost in memory, so that the model's
 // [2B, 3, H, W] view of them is channels-last.
 torch::Tensor pairs_channels_last(const torch::Tensor& pairs);

@@ -6,7 +6,10 @@
 #include <cmath>
 #include <map>
 
+#include <ATen/autocast_mode.h>
+
 #include "torch_test_util.h"
+#include "util/cpu_features.h"
 #include "util/error.h"
 
 namespace rpr {
@@ -142,6 +145,82 @@ TEST_F(BackboneTest, RejectsBadOptionsAndInputs) {
   options.width = 4;
   Backbone backbone(options);
   EXPECT_THROW(backbone->forward(torch::randn({2, 1, 32, 32})), InputError);
+}
+
+// ||a - b|| / ||b||.
+double relative_error(const torch::Tensor& a, const torch::Tensor& b) {
+  return ((a - b).norm() / b.norm()).item<double>();
+}
+
+// bfloat16 convolutions (train.precision bf16) give the float backbone's maps to bfloat16's
+// precision (8 significant bits: ~0.4% per rounding) and gradients of the same direction, as
+// float tensors, and
+// leave autocast off after each call, so the decoder after it runs in float.
+TEST_F(BackboneTest, Bfloat16ComputeMatchesFloatToItsPrecision) {
+  const CpuBf16 cpu = cpu_bf16();
+  if (!cpu.native) GTEST_SKIP() << "no bfloat16 instructions here (" << cpu.detail << ")";
+  BackboneOptions options;
+  options.width = 16;
+  options.stem = StemType::kLight;
+  Backbone backbone(options);
+  backbone->train();
+  const torch::Tensor images = torch::randn({4, 3, 48, 64});
+  const torch::Tensor direction = torch::randn({4, backbone->out_channels(), 3, 4});
+  auto run = [&](torch::ScalarType dtype) {
+    backbone->set_compute_dtype(dtype);
+    for (auto& p : backbone->parameters()) p.mutable_grad().reset();
+    const torch::Tensor stage3 = backbone->through_stage3(images);
+    const torch::Tensor map = backbone->forward(images);
+    (map * direction).sum().backward();
+    std::vector<torch::Tensor> grads;
+    for (const auto& p : backbone->parameters()) grads.push_back(p.grad().reshape({-1}));
+    return std::make_tuple(stage3, map, torch::cat(grads));
+  };
+  const auto [s3_f, map_f, grad_f] = run(torch::kFloat);
+  const auto [s3_b, map_b, grad_b] = run(torch::kBFloat16);
+  EXPECT_FALSE(at::autocast::is_cpu_enabled());
+  EXPECT_EQ(s3_b.scalar_type(), torch::kFloat);
+  EXPECT_EQ(map_b.scalar_type(), torch::kFloat);
+  EXPECT_EQ(grad_b.scalar_type(), torch::kFloat);
+  for (const auto& p : backbone->parameters()) EXPECT_EQ(p.scalar_type(), torch::kFloat);
+  const double e3 = relative_error(s3_b, s3_f);
+  const double e4 = relative_error(map_b, map_f);
+  const double eg = relative_error(grad_b, grad_f);
+  EXPECT_GT(e4, 0.0) << "bfloat16 gave float's result bit for bit: did it run?";
+  EXPECT_LT(e3, 0.03);  // measured 0.021
+  EXPECT_LT(e4, 0.06);  // 0.035
+  // The gradient of a random direction at initialisation loses more through batch norm's
+  // centring (measured 0.32 here; PyTorch's own CPU autocast gives 0.21-0.25 on a like
+  // network): it must still point the same way.
+  EXPECT_LT(eg, 0.5);
+  const double cosine =
+      (grad_b * grad_f).sum().item<double>() / (grad_b.norm() * grad_f.norm()).item<double>();
+  EXPECT_GT(cosine, 0.9);
+
+  // The weights cast for one call are not reused by the next (autocast's cache is cleared):
+  // after an update the bfloat16 map follows the new weights.
+  {
+    torch::NoGradGuard no_grad;
+    backbone->named_parameters()["layer1.0.conv1.weight"].mul_(-2.0);
+  }
+  backbone->set_compute_dtype(torch::kFloat);
+  const torch::Tensor updated_f = backbone->forward(images);
+  backbone->set_compute_dtype(torch::kBFloat16);
+  const torch::Tensor updated_b = backbone->forward(images);
+  EXPECT_GT(relative_error(updated_f, map_f), 0.05);  // the update moved the map
+  EXPECT_LT(relative_error(updated_b, updated_f), 0.06);
+}
+
+TEST_F(BackboneTest, ComputeTypeIsFloatOrBfloat16) {
+  Backbone backbone(BackboneOptions{});
+  EXPECT_EQ(backbone->compute_dtype(), torch::kFloat);
+  try {
+    backbone->set_compute_dtype(torch::kHalf);
+    FAIL() << "half accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("compute type must be float or bfloat16"));
+  }
+  EXPECT_EQ(backbone->compute_dtype(), torch::kFloat);
 }
 
 }  // namespace

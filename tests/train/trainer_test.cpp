@@ -12,6 +12,7 @@
 
 #include "train_test_util.h"
 #include "util/blas_threads.h"
+#include "util/cpu_features.h"
 #include "util/error.h"
 #include "util/files.h"
 
@@ -487,6 +488,66 @@ TEST(TrainOptionsCheck, NamesTheField) {
   selection.min_overlap = 0.6;
   selection.max_overlap = 0.5;
   EXPECT_THROW(selection.check(), ConfigError);
+}
+
+TEST(TrainPrecision, ParsesTheThreeNamesAndFollowsTheCpu) {
+  for (TrainPrecision p :
+       {TrainPrecision::kFloat32, TrainPrecision::kBFloat16, TrainPrecision::kAuto}) {
+    EXPECT_EQ(parse_train_precision(to_string(p)), p);
+  }
+  try {
+    parse_train_precision("fp16");
+    FAIL() << "fp16 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "precision must be 'fp32', 'bf16' or 'auto' (got 'fp16')");
+  }
+  const CpuBf16 cpu = cpu_bf16();
+  EXPECT_EQ(backbone_dtype_for(TrainPrecision::kFloat32), torch::kFloat);
+  EXPECT_EQ(backbone_dtype_for(TrainPrecision::kAuto),
+            cpu.native ? torch::kBFloat16 : torch::kFloat);
+  if (cpu.native) {
+    EXPECT_EQ(backbone_dtype_for(TrainPrecision::kBFloat16), torch::kBFloat16);
+  } else {
+    try {
+      backbone_dtype_for(TrainPrecision::kBFloat16);
+      FAIL() << "bf16 accepted without bfloat16 instructions";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("bf16 needs a CPU with bfloat16 instructions"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+// A bf16 run trains (finite losses close to the float run's, not equal to them) and keeps
+// float weights in its checkpoint.
+TEST_F(TrainerTest, Bfloat16TrainingKeepsFloatWeightsAndTracksTheFloatRun) {
+  const CpuBf16 cpu = cpu_bf16();
+  if (!cpu.native) GTEST_SKIP() << "no bfloat16 instructions here (" << cpu.detail << ")";
+  TempDir dir;
+  std::vector<double> losses[2];
+  int which = 0;
+  TrainControl control;
+  control.on_step = [&](const TrainControl::StepInfo& info) { losses[which].push_back(info.loss); };
+  TrainJob job = test::tiny_job(*data_, dir.file("fp32"), 1, 3, 4);
+  ASSERT_TRUE(train(job, control).finished);
+  which = 1;
+  job = test::tiny_job(*data_, dir.file("bf16"), 1, 3, 4);
+  job.train.precision = TrainPrecision::kBFloat16;
+  ASSERT_TRUE(train(job, control).finished);
+  ASSERT_EQ(losses[0].size(), 3u);
+  ASSERT_EQ(losses[1].size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(std::isfinite(losses[1][i]));
+    EXPECT_NEAR(losses[1][i], losses[0][i], 0.05 * std::abs(losses[0][i]) + 1e-3) << "step " << i;
+  }
+  EXPECT_NE(losses[1][0], losses[0][0]) << "the bf16 run computed float's loss bit for bit";
+  for (const auto& [name, tensor] :
+       test::checkpoint_tensors(dir.file("bf16/checkpoints/last.pt"))) {
+    if (tensor.is_floating_point()) {
+      EXPECT_EQ(tensor.scalar_type(), torch::kFloat) << name;
+    }
+  }
 }
 
 }  // namespace
