@@ -1,7 +1,8 @@
 # A scene-agnostic model (issue 10): the quick config's backbone trained on a corpus of 72
 # synthetic rooms, each room one scene (pairs mined within it), with the correlation decoder
 # (model.decoder_input: correlation, README): it reads where each cell of one view went in the
-# other, not what the rooms look like. models/synth_multiroom.pt was trained with this file:
+# other, not what the rooms look like. models/synth_multiroom.pt was trained with this file
+# (in float: --set train.precision=fp32 reproduces that; see train.precision below):
 #   rpr synth --config configs/synth.yaml --rooms 24 --set seed=1001 --set synth.sequences=12 \
 #     --out runs/corpus
 #   rpr synth --config configs/synth.yaml --rooms 24 --set seed=1025 --set synth.sequences=6 \
@@ -30,7 +31,8 @@ train:
   # pairs do. Drawing those 3 times per pass was tried and was worse on held-out rooms (README,
   # A scene-agnostic model), so every pair is drawn once.
   cross_sequence_weight: 1
-  epochs: 13                # 14300 steps: 55.4 min on 2 cores (12 epochs: 47.4; 14 would pass 60)
+  epochs: 13                # 14300 steps: 55.4 min on 2 cores of an AMD EPYC in float (12
+                            # epochs: 47.4; 14 would pass 60); 58.7 min on a 2.6 GHz Xeon in bf16
   steps_per_epoch: 1100     # per process (64 pairs a step with two)
   lr: 1.0e-3
   weight_decay: 1.0e-4
@@ -38,6 +40,12 @@ train:
   warmup_steps: 200
   min_lr_factor: 0.05
   log_every: 100
+  # bfloat16 convolutions where the CPU has bfloat16 instructions (README, Training precision).
+  # On the 2.6 GHz Xeon (AMX): 3521 s (58.7 min, 259.9 pairs/s) against 74.6-79.0 min in float,
+  # validation 0.719 / 0.549 (best, epoch 12), held-out mean MASE t / R 0.695 / 0.474 (the
+  # shipped model, trained in float: 0.693 / 0.466; a second float seed 0.747 / 0.509).
+  # models/synth_multiroom.pt was trained in float (fp32, the default, before this key existed).
+  precision: auto
 validation:
   mode: sequences
   holdout: 1                # queries from each room's last train sequence

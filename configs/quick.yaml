@@ -27,7 +27,7 @@ train:
   log_every: 50
   # The backbone's convolutions in bfloat16 where the CPU has bfloat16 instructions (AVX512_BF16,
   # AMX-BF16), float elsewhere (README, Training precision). On a 2.6 GHz Xeon with AMX: 484 s
-  # of training at 278 pairs/s and test MASE t 0.411-0.496, against 699 s at 192 pairs/s and
+  # of training at 278 pairs/s and test MASE t 0.411-0.495, against 699 s at 192 pairs/s and
   # 0.400-0.472 in float (--set train.precision=fp32).
   precision: auto
 validation:
