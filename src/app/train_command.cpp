@@ -92,6 +92,9 @@ int run_train(const TrainFlags& flags) {
   Config config = Config::load(config_path, flags.common.overrides);
   TrainConfig setup = read_train_config(config);
   config.check_keys();
+  // train.precision bf16 on a CPU without bfloat16 instructions: refused before any pair is
+  // mined or written (the trainer resolves it again for callers of train()).
+  backbone_dtype_for(setup.train.precision);
 
   if (flags.dry_run) {
     std::printf(

@@ -176,6 +176,8 @@ void Trainer::setup() {
   if (job_.run_dir.empty()) throw ConfigError("the run directory (--out) must be set");
   job_.train.check();
   job_.distributed.check();
+  // Before the run directory is made: bf16 without bfloat16 instructions is refused here.
+  backbone_dtype_ = backbone_dtype_for(job_.train.precision);
   rank_ = job_.distributed.rank;
   world_ = job_.distributed.world_size;
   torch::set_num_threads(job_.train.resolved_threads());
@@ -225,7 +227,6 @@ void Trainer::setup() {
   // light stem at width 4 on one thread (AMD EPYC, AVX2). Such narrow backbones stay NCHW.
   channels_last_ = job_.train.channels_last && job_.model.siamese.backbone.width % 8 == 0;
   if (channels_last_) to_channels_last(*model_.siamese);
-  backbone_dtype_ = backbone_dtype_for(job_.train.precision);
   if (is_writer()) {
     const CpuBf16 cpu = cpu_bf16();
     spdlog::info("train.precision {}: the backbone's convolutions in {} (CPU: {})",
