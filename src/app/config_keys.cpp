@@ -166,6 +166,9 @@ const std::vector<ConfigKey> kKeys = {
     {"model.correlation_context", kInt,
      "correlation decoder: channels of each image's own cell features beside the cosines (0: "
      "none)"},
+    {"model.correlation_flow", kBool,
+     "correlation decoder: add each query cell's soft-argmax displacement into the anchor and its "
+     "best cosine (finer than the grid)"},
     {"model.pretrained", kStr, "a torchvision backbone export to start from (empty: random)"},
 
     // loss

@@ -45,6 +45,7 @@ ModelOptions read_model_options(Config& config) {
   config.read("model.correlation_dim", &s.correlation_dim);
   config.read("model.correlation_stage", &s.correlation_stage);
   config.read("model.correlation_context", &s.correlation_context);
+  config.read("model.correlation_flow", &s.correlation_flow);
   std::vector<double> correlation_grid(s.correlation_grid.begin(), s.correlation_grid.end());
   config.read("model.correlation_grid", &correlation_grid);
   config.read("model.pretrained", &options.pretrained);

@@ -52,6 +52,8 @@ std::string model_options_json(const ModelOptions& options) {
       json["correlation_grid"] = s.correlation_grid;
       json["correlation_stage"] = s.correlation_stage;
       json["correlation_context"] = s.correlation_context;
+      // Only when on, so that the correlation models written before read as before.
+      if (s.correlation_flow) json["correlation_flow"] = true;
     }
   }
   return json.dump();
@@ -84,6 +86,9 @@ ModelOptions model_options_from_json(const std::string& text, const std::string&
         // Written by every correlation model since the context channels exist; none before.
         if (json.contains("correlation_context")) {
           s.correlation_context = json.at("correlation_context").get<int>();
+        }
+        if (json.contains("correlation_flow")) {
+          s.correlation_flow = json.at("correlation_flow").get<bool>();
         }
       }
     }

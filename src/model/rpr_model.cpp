@@ -197,6 +197,9 @@ void RprModelOptions::check() const {
           str_cat("correlation_grid[", i, "] must be in [1, 32] (got ", correlation_grid[i], ")"));
     }
   }
+  if (correlation_flow && decoder_input != DecoderInput::kCorrelation) {
+    throw ConfigError("correlation_flow needs decoder_input 'correlation'");
+  }
   for (size_t i = 0; i < decoder_hidden.size(); ++i) {
     if (decoder_hidden[i] < 1 || decoder_hidden[i] > 65536) {
       throw ConfigError(
@@ -335,18 +338,38 @@ void PoseDecoderImpl::set_bias(const torch::Tensor& translation, const torch::Te
   rotation_->bias.copy_(rotation.reshape({4}));
 }
 
+torch::Tensor correlation_flow(const torch::Tensor& cosines, std::array<int, 2> grid,
+                               const torch::Tensor& temperature) {
+  const int64_t rows = grid[0], cols = grid[1], g = rows * cols;
+  if (cosines.dim() != 3 || cosines.size(1) != g || cosines.size(2) != g) {
+    throw InputError(
+        str_cat("correlation_flow: expected cosines [B, ", g, ", ", g, "], got ", cosines.sizes()));
+  }
+  const auto options = torch::TensorOptions().dtype(cosines.dtype()).device(cosines.device());
+  // Cell centres in [-1, 1]: u by column, v by row, [G, 2] in the cells' row-major order.
+  const torch::Tensor u = (torch::arange(cols, options) * 2 + 1) / static_cast<double>(cols) - 1;
+  const torch::Tensor v = (torch::arange(rows, options) * 2 + 1) / static_cast<double>(rows) - 1;
+  const torch::Tensor centres =
+      torch::stack({u.repeat({rows}), v.repeat_interleave(cols)}, 1);      // [G, 2]
+  const torch::Tensor p = torch::softmax(cosines / temperature, 2);        // over anchor cells
+  const torch::Tensor displacement = torch::matmul(p, centres) - centres;  // [B, G, 2]
+  return torch::cat({displacement, std::get<0>(cosines.max(2, /*keepdim=*/true))}, 2);
+}
+
 CorrelationDecoderImpl::CorrelationDecoderImpl(int in_channels, int feature_dim, int context_dim,
                                                std::array<int, 2> grid,
                                                const std::vector<int>& hidden,
-                                               DecoderActivation activation)
+                                               DecoderActivation activation, bool flow)
     : feature_dim_(feature_dim),
       context_dim_(context_dim),
       grid_(grid),
       activation_(activation),
+      flow_(flow),
       project_(
           register_module("project", nn::Conv2d(nn::Conv2dOptions(in_channels, feature_dim, 1)))),
-      conv_(register_module("conv",
-                            make_convolutions(grid[0] * grid[1] + 2 * context_dim, activation))),
+      conv_(register_module(
+          "conv",
+          make_convolutions(grid[0] * grid[1] + 2 * context_dim + (flow ? 3 : 0), activation))),
       mlp_(register_module("mlp",
                            make_mlp(kCorrelationChannels * grid[0] * grid[1], hidden, activation))),
       translation_(register_module(
@@ -356,6 +379,10 @@ CorrelationDecoderImpl::CorrelationDecoderImpl(int in_channels, int feature_dim,
   if (context_dim > 0) {
     context_ =
         register_module("context", nn::Conv2d(nn::Conv2dOptions(in_channels, context_dim, 1)));
+  }
+  if (flow) {
+    flow_log_temperature_ =
+        register_parameter("flow_log_temperature", torch::tensor(std::log(0.1f)));
   }
   torch::NoGradGuard no_grad;
   translation_->bias.zero_();
@@ -388,13 +415,15 @@ PosePrediction CorrelationDecoderImpl::forward(const torch::Tensor& c_anchor,
   // [B, G, G + 2X] is the channels-last memory of the volume [B, G + 2X, rows, cols] (channel i
   // at query cell j), which oneDNN's convolutions on these small maps run several times faster
   // on than on the channel-major layout; one copy in all (the concatenation).
-  torch::Tensor rows = torch::bmm(q, a.transpose(1, 2));
+  const torch::Tensor cosines = torch::bmm(q, a.transpose(1, 2));
+  std::vector<torch::Tensor> channels_last = {cosines};
   if (context_dim_ > 0) {
     const int64_t x_dim = context_dim_ * g;
-    rows = torch::cat({rows, c_anchor.narrow(1, k, x_dim).view({b, g, context_dim_}),
-                       c_query.narrow(1, k, x_dim).view({b, g, context_dim_})},
-                      2);
+    channels_last.push_back(c_anchor.narrow(1, k, x_dim).view({b, g, context_dim_}));
+    channels_last.push_back(c_query.narrow(1, k, x_dim).view({b, g, context_dim_}));
   }
+  if (flow_) channels_last.push_back(correlation_flow(cosines, grid_, flow_log_temperature_.exp()));
+  const torch::Tensor rows = channels_last.size() == 1 ? cosines : torch::cat(channels_last, 2);
   const int64_t channels = rows.size(2);
   const torch::Tensor volume = rows.view({b, grid_[0], grid_[1], channels}).permute({0, 3, 1, 2});
   torch::Tensor x = conv_->forward(volume).flatten(1);
@@ -425,7 +454,7 @@ RprModelImpl::RprModelImpl(const RprModelOptions& options)
         "decoder", CorrelationDecoder(backbone_->stage_channels(options.correlation_stage),
                                       options.correlation_dim, options.correlation_context,
                                       options.correlation_grid, options.decoder_hidden,
-                                      options.decoder_activation));
+                                      options.decoder_activation, options.correlation_flow));
   }
 }
 

@@ -245,6 +245,12 @@ TEST_F(CheckpointTest, OptionsJsonRoundTripAndErrors) {
   EXPECT_EQ(correlated.siamese.correlation_dim, 12);
   EXPECT_EQ(correlated.siamese.correlation_grid, (std::array<int, 2>{4, 5}));
   EXPECT_EQ(correlated.siamese.correlation_context, 3);
+  // The flow channels are written only when on: older correlation models read without them.
+  EXPECT_FALSE(correlated.siamese.correlation_flow);
+  EXPECT_EQ(model_options_json(options).find("correlation_flow"), std::string::npos);
+  options.siamese.correlation_flow = true;
+  EXPECT_TRUE(model_options_from_json(model_options_json(options), "x").siamese.correlation_flow);
+  options.siamese.correlation_flow = false;
   try {
     model_options_from_json(
         R"({"type":"siamese","backbone":{"depth":18,"width":8,"stem":"standard"},)"

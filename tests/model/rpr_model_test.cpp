@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "torch_test_util.h"
@@ -298,6 +299,102 @@ TEST_F(RprModelTest, LeakyCorrelationDecoderKeepsNegativeActivations) {
   const torch::Tensor pairs = torch::randn({2, 2, 3, 64, 96});
   EXPECT_GT(max_abs_diff(relu->forward(pairs).translation, leaky->forward(pairs).translation),
             1e-7);
+}
+
+// correlation_flow() against a hand-worked case and a plain loop. Every query cell of a 2 x 3
+// grid matches the anchor cell one column to its right (cosine 1, all others -1; the last
+// column matches the first): at a low temperature the displacement is that cell's centre
+// minus its own, +2/3 in u (-4/3 for the last column) and 0 in v, and the third channel is 1.
+TEST_F(RprModelTest, CorrelationFlowIsTheSoftArgmaxDisplacement) {
+  const std::array<int, 2> grid = {2, 3};
+  const int64_t g = 6;
+  torch::Tensor cosines = torch::full({1, g, g}, -1.0f);
+  for (int64_t j = 0; j < g; ++j) {
+    const int64_t row = j / 3, col = j % 3;
+    cosines[0][j][row * 3 + (col + 1) % 3] = 1.0f;
+  }
+  const torch::Tensor sharp = correlation_flow(cosines, grid, torch::tensor(0.01f));
+  ASSERT_EQ(sharp.sizes().vec(), (std::vector<int64_t>{1, g, 3}));
+  for (int64_t j = 0; j < g; ++j) {
+    const double du = j % 3 == 2 ? -4.0 / 3.0 : 2.0 / 3.0;
+    EXPECT_NEAR(sharp[0][j][0].item<double>(), du, 1e-5) << "cell " << j;
+    EXPECT_NEAR(sharp[0][j][1].item<double>(), 0.0, 1e-5) << "cell " << j;
+    EXPECT_NEAR(sharp[0][j][2].item<double>(), 1.0, 1e-6) << "cell " << j;
+  }
+
+  // Random cosines and a soft temperature: the expectation written out cell by cell.
+  const torch::Tensor random = torch::rand({2, g, g}) * 2 - 1;
+  const double temperature = 0.3;
+  const torch::Tensor soft = correlation_flow(random, grid, torch::tensor(0.3f));
+  for (int64_t b = 0; b < 2; ++b) {
+    for (int64_t j = 0; j < g; ++j) {
+      double sum = 0, u = 0, v = 0, best = -2;
+      for (int64_t i = 0; i < g; ++i) {
+        const double c = random[b][j][i].item<double>();
+        const double w = std::exp(c / temperature);
+        sum += w;
+        u += w * ((2.0 * (i % 3) + 1) / 3 - 1);
+        v += w * ((2.0 * (i / 3) + 1) / 2 - 1);
+        best = std::max(best, c);
+      }
+      EXPECT_NEAR(soft[b][j][0].item<double>(), u / sum - ((2.0 * (j % 3) + 1) / 3 - 1), 1e-5);
+      EXPECT_NEAR(soft[b][j][1].item<double>(), v / sum - ((2.0 * (j / 3) + 1) / 2 - 1), 1e-5);
+      EXPECT_NEAR(soft[b][j][2].item<double>(), best, 1e-6);
+    }
+  }
+  EXPECT_THROW(correlation_flow(torch::zeros({1, 5, 6}), grid, torch::tensor(0.1f)), InputError);
+}
+
+// With correlation_flow the decoder's volume has three more channels, its temperature is a
+// learned parameter that gets a gradient, and the pose still depends only on the cosines.
+TEST_F(RprModelTest, CorrelationFlowChannelsFeedTheDecoder) {
+  RprModelOptions options = tiny_correlation_options();
+  options.correlation_context = 2;
+  options.correlation_flow = true;
+  RprModel model(options);
+  CorrelationDecoder decoder = model->correlation();
+  ASSERT_TRUE(decoder);
+  const int64_t k = 8, g = 6, x = 2;
+  torch::Tensor temperature;
+  for (const auto& named : decoder->named_parameters()) {
+    if (named.key() == "conv.0.weight") EXPECT_EQ(named.value().size(1), g + 2 * x + 3);
+    if (named.key() == "flow_log_temperature") temperature = named.value();
+  }
+  ASSERT_TRUE(temperature.defined());
+  EXPECT_NEAR(temperature.item<double>(), std::log(0.1), 1e-6);
+
+  const auto unit_cells = [&](const torch::Tensor& c) {
+    return torch::nn::functional::normalize(c, torch::nn::functional::NormalizeFuncOptions().dim(2))
+        .flatten(1);
+  };
+  const torch::Tensor context = torch::rand({4, g * x});
+  const torch::Tensor a = torch::cat({unit_cells(torch::randn({4, g, k})), context}, 1);
+  const torch::Tensor q = torch::cat({unit_cells(torch::randn({4, g, k})), context}, 1);
+  const PosePrediction p = decoder->forward(a, q);
+  (p.translation.sum() + p.rotation.sum()).backward();
+  ASSERT_TRUE(temperature.grad().defined());
+  EXPECT_GT(temperature.grad().abs().item<double>(), 0.0);
+
+  // A rotation of the feature space on every cell of both images changes no cosine.
+  torch::NoGradGuard no_grad;
+  const torch::Tensor rotation = std::get<0>(torch::linalg_qr(torch::randn({k, k})));
+  const auto rotate = [&](const torch::Tensor& c) {
+    const torch::Tensor cells = c.narrow(1, 0, g * k).view({4, g, k});
+    return torch::cat({torch::matmul(cells, rotation.t()).flatten(1), c.narrow(1, g * k, g * x)},
+                      1);
+  };
+  const PosePrediction rotated = decoder->forward(rotate(a), rotate(q));
+  EXPECT_LT(max_abs_diff(p.translation, rotated.translation), 1e-5);
+  EXPECT_LT(max_abs_diff(p.rotation, rotated.rotation), 1e-5);
+
+  // Only with the correlation decoder.
+  options.decoder_input = DecoderInput::kDescriptors;
+  try {
+    options.check();
+    FAIL() << "correlation_flow accepted with the descriptor decoder";
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("correlation_flow needs decoder_input"));
+  }
 }
 
 // The decoder reads only the cosines between the two images' cells: one rotation of the feature
