@@ -325,6 +325,12 @@ TEST_F(RprModelTest, CorrelationFlowIsTheSoftArgmaxDisplacement) {
   // Random cosines and a soft temperature: the expectation written out cell by cell.
   const torch::Tensor random = torch::rand({2, g, g}) * 2 - 1;
   const double temperature = 0.3;
+  // Cell k's centre in [-1, 1]: column k % 3 of 3, row k / 3 of 2.
+  const auto centre_u = [](int64_t k) { return (2.0 * static_cast<double>(k % 3) + 1) / 3 - 1; };
+  const auto centre_v = [](int64_t k) {
+    const int64_t row = k / 3;
+    return (2.0 * static_cast<double>(row) + 1) / 2 - 1;
+  };
   const torch::Tensor soft = correlation_flow(random, grid, torch::tensor(0.3f));
   for (int64_t b = 0; b < 2; ++b) {
     for (int64_t j = 0; j < g; ++j) {
@@ -333,12 +339,12 @@ TEST_F(RprModelTest, CorrelationFlowIsTheSoftArgmaxDisplacement) {
         const double c = random[b][j][i].item<double>();
         const double w = std::exp(c / temperature);
         sum += w;
-        u += w * ((2.0 * (i % 3) + 1) / 3 - 1);
-        v += w * ((2.0 * (i / 3) + 1) / 2 - 1);
+        u += w * centre_u(i);
+        v += w * centre_v(i);
         best = std::max(best, c);
       }
-      EXPECT_NEAR(soft[b][j][0].item<double>(), u / sum - ((2.0 * (j % 3) + 1) / 3 - 1), 1e-5);
-      EXPECT_NEAR(soft[b][j][1].item<double>(), v / sum - ((2.0 * (j / 3) + 1) / 2 - 1), 1e-5);
+      EXPECT_NEAR(soft[b][j][0].item<double>(), u / sum - centre_u(j), 1e-5);
+      EXPECT_NEAR(soft[b][j][1].item<double>(), v / sum - centre_v(j), 1e-5);
       EXPECT_NEAR(soft[b][j][2].item<double>(), best, 1e-6);
     }
   }
@@ -357,7 +363,9 @@ TEST_F(RprModelTest, CorrelationFlowChannelsFeedTheDecoder) {
   const int64_t k = 8, g = 6, x = 2;
   torch::Tensor temperature;
   for (const auto& named : decoder->named_parameters()) {
-    if (named.key() == "conv.0.weight") EXPECT_EQ(named.value().size(1), g + 2 * x + 3);
+    if (named.key() == "conv.0.weight") {
+      EXPECT_EQ(named.value().size(1), g + 2 * x + 3);
+    }
     if (named.key() == "flow_log_temperature") temperature = named.value();
   }
   ASSERT_TRUE(temperature.defined());
