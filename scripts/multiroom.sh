@@ -6,8 +6,8 @@
 #   2. train configs/multiroom.yaml on them (runs/multiroom; two data-parallel processes) and
 #      export the model alone (runs/multiroom/model.pt, as models/synth_multiroom.pt);
 #   3. render the held-out rooms: three corpus-style rooms with seeds no training room used
-#      (9001 .. 9003, runs/heldout) and the default-style rooms of seeds 1, 2 and 3 (the main
-#      job's rooms, runs/heldout_default);
+#      (9001 .. 9003, runs/heldout; RPR_HELDOUT_ROOMS=N: 9001 .. 9000+N, runs/heldout_N) and
+#      the default-style rooms of seeds 1, 2 and 3 (the main job's rooms, runs/heldout_default);
 #   4. rpr eval the checkpoint on each held-out room (each against that room's own naive model)
 #      and print MASE t / R at every overlap threshold >= 0.3.
 # usage: scripts/multiroom.sh [CHECKPOINT [CONFIG]]
@@ -15,6 +15,8 @@
 #   CONFIG (default: the .yaml beside it of the same name, else its run's config.yaml, else
 #   configs/multiroom.yaml).
 #   RPR_EVAL_OUT: where the evaluations go (default runs/heldout_eval).
+#   RPR_HELDOUT_ROOMS: how many corpus-style held-out rooms (default 3; each about 25 s to render
+#     and 30 s to evaluate on 2 cores).
 #   RPR_BUILD_DIR: an rpr already built there (default: build/, built first).
 #   RPR_EVAL_SET: extra key=value settings of every rpr eval, space-separated
 #     (e.g. "eval.both_orders=false").
@@ -49,9 +51,17 @@ if [ -z "$checkpoint" ]; then
   checkpoint=runs/multiroom/model.pt
 fi
 
-"$rpr" synth --config configs/synth.yaml --rooms 3 --set seed=9001 --set synth.sequences=12 \
-  --out runs/heldout --quiet
-rooms=(runs/heldout/room_9001 runs/heldout/room_9002 runs/heldout/room_9003)
+heldout_rooms=${RPR_HELDOUT_ROOMS:-3}
+if ! [[ "$heldout_rooms" =~ ^[1-9][0-9]*$ ]]; then
+  echo "multiroom.sh: RPR_HELDOUT_ROOMS must be a positive integer, got '$heldout_rooms'" >&2
+  exit 2
+fi
+heldout=runs/heldout
+if [ "$heldout_rooms" != 3 ]; then heldout=runs/heldout_$heldout_rooms; fi
+"$rpr" synth --config configs/synth.yaml --rooms "$heldout_rooms" --set seed=9001 \
+  --set synth.sequences=12 --out "$heldout" --quiet
+rooms=()
+for seed in $(seq 9001 $((9000 + heldout_rooms))); do rooms+=("$heldout/room_$seed"); done
 for seed in 1 2 3; do
   room=runs/heldout_default/synth_s$seed
   [ -f "$room/synth.yaml" ] ||
