@@ -364,7 +364,6 @@ CorrelationDecoderImpl::CorrelationDecoderImpl(int in_channels, int feature_dim,
       context_dim_(context_dim),
       grid_(grid),
       activation_(activation),
-      flow_(flow),
       project_(
           register_module("project", nn::Conv2d(nn::Conv2dOptions(in_channels, feature_dim, 1)))),
       conv_(register_module(
@@ -422,7 +421,9 @@ PosePrediction CorrelationDecoderImpl::forward(const torch::Tensor& c_anchor,
     channels_last.push_back(c_anchor.narrow(1, k, x_dim).view({b, g, context_dim_}));
     channels_last.push_back(c_query.narrow(1, k, x_dim).view({b, g, context_dim_}));
   }
-  if (flow_) channels_last.push_back(correlation_flow(cosines, grid_, flow_log_temperature_.exp()));
+  if (flow_log_temperature_.defined()) {
+    channels_last.push_back(correlation_flow(cosines, grid_, flow_log_temperature_.exp()));
+  }
   const torch::Tensor rows = channels_last.size() == 1 ? cosines : torch::cat(channels_last, 2);
   const int64_t channels = rows.size(2);
   const torch::Tensor volume = rows.view({b, grid_[0], grid_[1], channels}).permute({0, 3, 1, 2});

@@ -206,8 +206,8 @@ class CorrelationDecoderImpl : public torch::nn::Module {
   int context_dim_;
   std::array<int, 2> grid_;
   DecoderActivation activation_;
-  bool flow_;
-  torch::Tensor flow_log_temperature_;  // flow only: log of correlation_flow's temperature
+  // Log of correlation_flow()'s temperature; defined only with flow, which it stands for.
+  torch::Tensor flow_log_temperature_;
   torch::nn::Conv2d project_;
   torch::nn::Conv2d context_{nullptr};
   torch::nn::Sequential conv_;
