@@ -9,7 +9,9 @@
 // quick preset warms its image cache first (it trains several epochs with loader.cache on).
 //
 // usage: bench_train SCENE PAIRS.npy [threads (2)] [steps (30)] [presets (resnet18_224,quick)]
-// The quick preset times 4 x steps (its steps are about 40 times cheaper).
+//                    [channels_last (auto)]
+// The quick preset times 4 x steps (its steps are about 40 times cheaper). channels_last is
+// train.channels_last (true, false, auto); a line "preset,layout,NHWC|NCHW" says what it chose.
 #include <torch/torch.h>
 #include <unistd.h>
 
@@ -66,7 +68,7 @@ int64_t parameter_count(const rpr::Model& model) {
   return n;
 }
 
-double compute_rate(const Preset& p, int warmup, int steps) {
+double compute_rate(const Preset& p, bool channels_last, int warmup, int steps) {
   torch::manual_seed(0);
   const rpr::ScopedBlasThreads blas(rpr::TrainOptions().blas_threads);  // as the trainer does
   rpr::Model model = rpr::build_model(model_options(p));
@@ -75,9 +77,11 @@ double compute_rate(const Preset& p, int warmup, int steps) {
   for (const auto& q : loss->parameters()) params.push_back(q);
   torch::optim::Adam adam(params, torch::optim::AdamOptions(1e-4));
   model.siamese->train();
-  rpr::to_channels_last(*model.siamese);  // as the trainer does (train.channels_last)
-  const torch::Tensor pairs =
-      rpr::pairs_channels_last(torch::randn({p.batch, 2, 3, p.image_height, p.image_width}));
+  torch::Tensor pairs = torch::randn({p.batch, 2, 3, p.image_height, p.image_width});
+  if (channels_last) {  // as the trainer does (train.channels_last)
+    rpr::to_channels_last(*model.siamese);
+    pairs = rpr::pairs_channels_last(pairs);
+  }
   const torch::Tensor t = torch::randn({p.batch, 3});
   const torch::Tensor q = torch::nn::functional::normalize(
       torch::randn({p.batch, 4}), torch::nn::functional::NormalizeFuncOptions().dim(1));
@@ -93,7 +97,7 @@ double compute_rate(const Preset& p, int warmup, int steps) {
 }
 
 double end_to_end_rate(const Preset& p, const std::string& scene, const std::string& pair_file,
-                       int threads, int warmup, int steps) {
+                       int threads, rpr::ChannelsLast channels_last, int warmup, int steps) {
   rpr::DatasetOptions dataset;
   dataset.root = scene;
   const rpr::SplitFrames frames = rpr::read_split(dataset, "train");
@@ -130,6 +134,7 @@ double end_to_end_rate(const Preset& p, const std::string& scene, const std::str
   job.train.steps_per_epoch = warmup + steps;
   job.train.lr = 1e-4;
   job.train.threads = threads;
+  job.train.channels_last = channels_last;
   job.train.log_every = 1000000;
   job.loader.batch_size = p.batch;
   job.loader.workers = threads;
@@ -153,7 +158,8 @@ double end_to_end_rate(const Preset& p, const std::string& scene, const std::str
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: %s SCENE PAIRS.npy [threads] [steps] [presets]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s SCENE PAIRS.npy [threads] [steps] [presets] [channels_last]\n",
+                 argv[0]);
     return 2;
   }
   const std::string scene = argv[1];
@@ -161,6 +167,13 @@ int main(int argc, char** argv) {
   const int threads = argc > 3 ? std::atoi(argv[3]) : 2;
   const int steps = argc > 4 ? std::atoi(argv[4]) : 30;
   const std::string wanted = argc > 5 ? argv[5] : "resnet18_224,quick";
+  rpr::ChannelsLast channels_last = rpr::ChannelsLast::kAuto;
+  try {
+    if (argc > 6) channels_last = rpr::parse_channels_last(argv[6]);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_train: %s\n", e.what());
+    return 2;
+  }
   constexpr int kWarmup = 2;
   rpr::retain_freed_memory();  // as the rpr command does
   rpr::flush_subnormals();
@@ -172,12 +185,15 @@ int main(int argc, char** argv) {
       if (p.name != name) continue;
       const int64_t parameters = parameter_count(rpr::build_model(model_options(p)));
       try {
+        const bool nhwc = rpr::use_channels_last(channels_last, p.width);
+        std::printf("%s,layout,%s\n", p.name.c_str(), nhwc ? "NHWC" : "NCHW");
         const int timed = steps * p.step_factor;
-        const double e2e = end_to_end_rate(p, scene, pair_file, threads, kWarmup, timed);
+        const double e2e =
+            end_to_end_rate(p, scene, pair_file, threads, channels_last, kWarmup, timed);
         std::printf("%s,cpp_e2e,%.2f,%lld\n", p.name.c_str(), e2e,
                     static_cast<long long>(parameters));
         std::fflush(stdout);
-        const double compute = compute_rate(p, kWarmup, timed);
+        const double compute = compute_rate(p, nhwc, kWarmup, timed);
         std::printf("%s,cpp_compute,%.2f,%lld\n", p.name.c_str(), compute,
                     static_cast<long long>(parameters));
         std::fflush(stdout);

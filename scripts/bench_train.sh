@@ -10,6 +10,8 @@
 #
 # usage: scripts/bench_train.sh [threads (2)] [steps (30)]
 #   The ResNet-18 preset times `steps` steps, the quick preset 4 x steps, after 2 warm-up steps.
+#   RPR_CHANNELS_LAST (default auto) is the C++ side's train.channels_last (true, false, auto:
+#   NHWC on AVX-512 CPUs, NCHW elsewhere); the table's layout column says what it ran.
 #   RPR_BUILD_DIR (default build/; built first unless RPR_NO_BUILD=1) and RPR_BENCH_DATA (default
 #   $RPR_BUILD_DIR/bench_data: the default synthetic scene and its pairs, made on first use).
 set -euo pipefail
@@ -31,7 +33,8 @@ pairs=$data/pairs/pairs_train_train.npy
 
 results=$(mktemp)
 trap 'rm -f "$results"' EXIT
-"$build/bench/bench_train" "$scene" "$pairs" "$threads" "$steps" >>"$results"
+"$build/bench/bench_train" "$scene" "$pairs" "$threads" "$steps" resnet18_224,quick \
+  "${RPR_CHANNELS_LAST:-auto}" >>"$results"
 peer() {  # preset steps label [env...]
   local preset=$1 n=$2 label=$3
   shift 3
@@ -52,16 +55,17 @@ grep -E "^[a-z0-9_]+,(cpp|python|tuned)_" "$results" >&2
 echo "## Training throughput ($threads threads; timed steps: ResNet-18 $steps, quick $((4 * steps)), after 2 warm-up steps; $(nproc) cores)"
 echo
 awk -F, '
+  $2 == "layout" { layout[$1] = $3; next }
   !/^[a-z0-9_]+,(cpp|python|tuned)_[a-z0-9]+,/ { next }
   { rate[$1 "," $2] = $3; params[$1 "," $2] = $4; if (!($1 in seen)) { seen[$1] = 1; order[++n] = $1 } }
   END {
     label["resnet18_224"] = "ResNet-18, 224x224, batch 8"
     label["quick"] = "quick config: ResNet-18 w16 light stem, 96x72, batch 32"
-    print "| model | C++ end to end (pairs/s) | C++ pure compute (pairs/s) | PyTorch peer end to end (pairs/s) | peer compute (pairs/s) | tuned peer end to end (pairs/s) | tuned peer compute (pairs/s) | C++ / peer | C++ / tuned peer | C++ e2e / compute | parameters C++ / peer |"
-    print "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"
+    print "| model | C++ end to end (pairs/s) | C++ pure compute (pairs/s) | PyTorch peer end to end (pairs/s) | peer compute (pairs/s) | tuned peer end to end (pairs/s) | tuned peer compute (pairs/s) | C++ / peer | C++ / tuned peer | C++ e2e / compute | C++ layout | parameters C++ / peer |"
+    print "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|"
     for (i = 1; i <= n; ++i) {
       p = order[i]; e = rate[p ",cpp_e2e"]; c = rate[p ",cpp_compute"]; y = rate[p ",python_e2e"]; yc = rate[p ",python_compute"]
       u = rate[p ",tuned_e2e"]; uc = rate[p ",tuned_compute"]
-      printf "| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2fx | %.2fx | %.0f%% | %s / %s |\n", label[p], e, c, y, yc, u, uc, e / y, e / u, 100 * e / c, params[p ",cpp_e2e"], params[p ",python_e2e"]
+      printf "| %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2fx | %.2fx | %.0f%% | %s | %s / %s |\n", label[p], e, c, y, yc, u, uc, e / y, e / u, 100 * e / c, layout[p], params[p ",cpp_e2e"], params[p ",python_e2e"]
     }
   }' "$results"

@@ -103,7 +103,8 @@ TrainOptions read_train_options(Config& config) {
   config.read("train.min_lr_factor", &options.min_lr_factor);
   config.read("train.deterministic", &options.deterministic);
   config.read("train.freeze_batchnorm", &options.freeze_batchnorm);
-  config.read("train.channels_last", &options.channels_last);
+  std::string channels_last = to_string(options.channels_last);
+  config.read("train.channels_last", &channels_last);
   std::string precision = to_string(options.precision);
   config.read("train.precision", &precision);
   config.read("train.init_from_naive", &options.init_from_naive);
@@ -114,6 +115,7 @@ TrainOptions read_train_options(Config& config) {
   check_section("train", [&] {
     options.schedule = parse_lr_schedule(schedule);
     options.precision = parse_train_precision(precision);
+    options.channels_last = parse_channels_last(channels_last);
     options.check();
   });
   return options;

@@ -45,6 +45,25 @@ std::string to_string(TrainPrecision precision) {
   return "?";
 }
 
+ChannelsLast parse_channels_last(const std::string& text) {
+  if (text == "false") return ChannelsLast::kOff;
+  if (text == "true") return ChannelsLast::kOn;
+  if (text == "auto") return ChannelsLast::kAuto;
+  throw ConfigError(str_cat("channels_last must be 'true', 'false' or 'auto' (got '", text, "')"));
+}
+
+std::string to_string(ChannelsLast setting) {
+  switch (setting) {
+    case ChannelsLast::kOff:
+      return "false";
+    case ChannelsLast::kOn:
+      return "true";
+    case ChannelsLast::kAuto:
+      return "auto";
+  }
+  return "?";
+}
+
 ValidationMode parse_validation_mode(const std::string& text) {
   if (text == "sequences") return ValidationMode::kSequences;
   if (text == "fraction") return ValidationMode::kFraction;

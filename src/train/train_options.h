@@ -31,6 +31,16 @@ enum class TrainPrecision {
 TrainPrecision parse_train_precision(const std::string& text);
 std::string to_string(TrainPrecision precision);
 
+// The memory order of the backbone's convolution weights and image batches during training.
+enum class ChannelsLast {
+  kOff,   // "false": NCHW (torch's default)
+  kOn,    // "true": NHWC
+  kAuto,  // "auto": NHWC where the CPU has AVX-512 (util/cpu_features.h), NCHW elsewhere
+};
+// "false" / "true" / "auto"; throws ConfigError naming the accepted values.
+ChannelsLast parse_channels_last(const std::string& text);
+std::string to_string(ChannelsLast setting);
+
 struct TrainOptions {
   int epochs = 10;            // epochs to train, >= 1
   int steps_per_epoch = 0;    // optimiser steps per epoch; 0: one full pass over this rank's
@@ -43,26 +53,26 @@ struct TrainOptions {
   int warmup_steps = 0;                         // linear warm-up from lr / warmup_steps to lr, >= 0
   int step_epochs = 10;                         // step schedule: epochs between two decays, >= 1
   double step_gamma = 0.1;                      // step schedule: decay factor, in (0, 1]
-  double min_lr_factor = 0.0;       // cosine schedule: final lr as a fraction of lr, in [0, 1]
-  int threads = 0;                  // torch intra-op threads; 0: all cores
-  int blas_threads = 1;             // the BLAS library's own pool while training (OpenBLAS,
-                                    // BLIS); 0: the library's default. 1 keeps its threads
-                                    // from spinning against torch's (util/blas_threads.h)
-  bool deterministic = false;       // one thread and one fixed order of work, so that a run and its
-                                    // interrupted-and-resumed twin end with identical weights
-  uint64_t seed = 0;                // the one seed: torch's generator, pair order, augmentation
-  bool freeze_batchnorm = false;    // BatchNorm layers in eval mode (running statistics fixed,
-                                    // affine parameters still trained): per-sample gradients do
-                                    // not depend on the batch, e.g. for small batches or the
-                                    // distributed-equivalence test
-  bool channels_last = true;        // convolution weights and image batches in NHWC memory order,
-                                    // oneDNN's faster layout on CPU (10-20% here); the same maths;
-                                    // only for backbone widths divisible by 8 (narrower ones hit
-                                    // a oneDNN out-of-bounds write on AVX2: trainer.cpp)
-  bool init_from_naive = true;      // start the decoder's heads at the naive model's prediction
-                                    // (the mean training label), so training starts at MASE ~1
-  int checkpoint_every_steps = 0;   // also write last.pt every N steps; 0: only per epoch
-  int checkpoint_every_epochs = 1;  // write last.pt every N epochs (and at the end), >= 1
+  double min_lr_factor = 0.0;     // cosine schedule: final lr as a fraction of lr, in [0, 1]
+  int threads = 0;                // torch intra-op threads; 0: all cores
+  int blas_threads = 1;           // the BLAS library's own pool while training (OpenBLAS,
+                                  // BLIS); 0: the library's default. 1 keeps its threads
+                                  // from spinning against torch's (util/blas_threads.h)
+  bool deterministic = false;     // one thread and one fixed order of work, so that a run and its
+                                  // interrupted-and-resumed twin end with identical weights
+  uint64_t seed = 0;              // the one seed: torch's generator, pair order, augmentation
+  bool freeze_batchnorm = false;  // BatchNorm layers in eval mode (running statistics fixed,
+                                  // affine parameters still trained): per-sample gradients do
+                                  // not depend on the batch, e.g. for small batches or the
+                                  // distributed-equivalence test
+  // NHWC or NCHW (see ChannelsLast; use_channels_last() in trainer.h resolves it): the same
+  // maths, in oneDNN's faster layout for the CPU. NHWC is 10-20% faster on AVX-512 CPUs and
+  // slower on AVX2 ones (ResNet-18 at 224x224: README, Benchmark).
+  ChannelsLast channels_last = ChannelsLast::kAuto;
+  bool init_from_naive = true;          // start the decoder's heads at the naive model's prediction
+                                        // (the mean training label), so training starts at MASE ~1
+  int checkpoint_every_steps = 0;       // also write last.pt every N steps; 0: only per epoch
+  int checkpoint_every_epochs = 1;      // write last.pt every N epochs (and at the end), >= 1
   bool keep_epoch_checkpoints = false;  // also keep epoch_NNNN.pt of every epoch checkpoint
   int log_every = 10;                   // steps between rows of log_steps.csv and log lines, >= 1
 

@@ -222,16 +222,16 @@ void Trainer::setup() {
     scene_naive_.push_back(own);
     scene_prediction_.push_back(prediction_of(*own.naive));
   }
-  // oneDNN's NHWC convolution kernels in libtorch 1.13 write out of bounds for convolutions with
-  // fewer output channels than one AVX2 vector (8 floats): seen as heap corruption with the
-  // light stem at width 4 on one thread (AMD EPYC, AVX2). Such narrow backbones stay NCHW.
-  channels_last_ = job_.train.channels_last && job_.model.siamese.backbone.width % 8 == 0;
+  channels_last_ = use_channels_last(job_.train.channels_last, job_.model.siamese.backbone.width);
   if (channels_last_) to_channels_last(*model_.siamese);
   if (is_writer()) {
     const CpuBf16 cpu = cpu_bf16();
     spdlog::info("train.precision {}: the backbone's convolutions in {} (CPU: {})",
                  to_string(job_.train.precision),
                  backbone_dtype_ == torch::kBFloat16 ? "bfloat16" : "float", cpu.detail);
+    spdlog::info("train.channels_last {}: the backbone in {} (CPU: {})",
+                 to_string(job_.train.channels_last), channels_last_ ? "NHWC" : "NCHW",
+                 cpu_avx512() ? "AVX-512" : "no AVX-512");
   }
   if (job_.train.init_from_naive) {
     torch::NoGradGuard no_grad;
@@ -798,6 +798,19 @@ torch::ScalarType backbone_dtype_for(TrainPrecision precision) {
       return torch::kBFloat16;
   }
   return torch::kFloat;
+}
+
+bool use_channels_last(ChannelsLast setting, int backbone_width) {
+  if (backbone_width % 8 != 0) return false;
+  switch (setting) {
+    case ChannelsLast::kOff:
+      return false;
+    case ChannelsLast::kOn:
+      return true;
+    case ChannelsLast::kAuto:
+      return cpu_avx512();
+  }
+  return false;
 }
 
 void to_channels_last(torch::nn::Module& module) {

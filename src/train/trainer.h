@@ -141,6 +141,12 @@ TrainSummary train(const TrainJob& job, const TrainControl& control = {});
 // FNV-1a hash of the configuration text, as 16 hex digits (stored in checkpoints).
 std::string config_hash(const std::string& config_yaml);
 
+// Whether train.channels_last puts a backbone of `backbone_width` in NHWC on this CPU: "auto"
+// where it has AVX-512 (util/cpu_features.h). Widths not divisible by 8 stay NCHW whatever the
+// setting: oneDNN's NHWC kernels in libtorch 1.13 write out of bounds for convolutions with fewer
+// output channels than one AVX2 vector (8 floats), seen as heap corruption with the light stem at
+// width 4 on one thread (AMD EPYC, AVX2).
+bool use_channels_last(ChannelsLast setting, int backbone_width);
 // Puts the 4-D parameters (convolution weights) of `module` into channels-last (NHWC) memory
 // order, in place.
 void to_channels_last(torch::nn::Module& module);

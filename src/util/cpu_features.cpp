@@ -7,12 +7,20 @@
 
 namespace rpr {
 
+bool cpu_avx512() {
+#if defined(RPR_HAVE_CPUID)
+  // __builtin_cpu_supports also checks that the OS saves the AVX-512 registers (XGETBV).
+  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
+#else
+  return false;
+#endif
+}
+
 CpuBf16 cpu_bf16() {
   CpuBf16 result;
 #if defined(RPR_HAVE_CPUID)
-  // __builtin_cpu_supports also checks that the OS saves the AVX-512 registers (XGETBV).
-  if (!(__builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") &&
-        __builtin_cpu_supports("avx512dq"))) {
+  if (!cpu_avx512()) {
     result.detail = "no AVX-512 BW/VL/DQ";
     return result;
   }

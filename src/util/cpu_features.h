@@ -17,4 +17,8 @@ struct CpuBf16 {
 // Reads the CPU's feature flags (cpuid); false and "not x86" elsewhere.
 CpuBf16 cpu_bf16();
 
+// Whether the CPU has AVX-512 F/BW/VL/DQ and the OS saves its registers: oneDNN's avx512_core
+// kernels, whose NHWC convolutions are the faster layout there (train.channels_last: auto).
+bool cpu_avx512();
+
 }  // namespace rpr

@@ -95,6 +95,13 @@ TEST(TrainConfig, ErrorsNameTheKey) {
   EXPECT_EQ(config_error(base + "model: {decoder_activation: tanh}\n"),
             "model.decoder_activation must be 'relu' or 'leaky_relu' (got 'tanh')");
   EXPECT_EQ(config_error(base + "model: {decoder_activation: leaky_relu}\n"), "");
+  EXPECT_EQ(config_error(base + "train: {channels_last: yes}\n"),
+            "train.channels_last must be 'true', 'false' or 'auto' (got 'yes')");
+  for (const char* value : {"true", "false", "auto"}) {
+    Config config =
+        Config::from_text(base + "train: {channels_last: " + value + "}\n", "test.yaml");
+    EXPECT_EQ(to_string(read_train_config(config).train.channels_last), value);
+  }
   EXPECT_NE(config_error(base + "train: {min_overlap: 1.5}\n").find("train.min_overlap"),
             std::string::npos);
   EXPECT_NE(config_error(base + "validation: {mode: random}\n").find("validation.mode"),

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
+#include <set>
 #include <sstream>
 
 #include "train_test_util.h"
@@ -517,6 +519,35 @@ TEST(TrainPrecision, ParsesTheThreeNamesAndFollowsTheCpu) {
           << e.what();
     }
   }
+}
+
+// train.channels_last: the three names, and "auto" picks NHWC exactly where /proc/cpuinfo lists
+// AVX-512 F/BW/VL/DQ (read independently of cpuid); narrow backbones stay NCHW whatever is set.
+TEST(ChannelsLast, ParsesTheThreeNamesAndFollowsTheCpu) {
+  for (ChannelsLast c : {ChannelsLast::kOff, ChannelsLast::kOn, ChannelsLast::kAuto}) {
+    EXPECT_EQ(parse_channels_last(to_string(c)), c);
+  }
+  try {
+    parse_channels_last("yes");
+    FAIL() << "yes accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_STREQ(e.what(), "channels_last must be 'true', 'false' or 'auto' (got 'yes')");
+  }
+  EXPECT_TRUE(use_channels_last(ChannelsLast::kOn, 64));
+  EXPECT_FALSE(use_channels_last(ChannelsLast::kOff, 64));
+  EXPECT_FALSE(use_channels_last(ChannelsLast::kOn, 4));
+  EXPECT_FALSE(use_channels_last(ChannelsLast::kAuto, 12));
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line) && line.rfind("flags", 0) != 0) {
+  }
+  if (line.empty()) GTEST_SKIP() << "no flags line in /proc/cpuinfo";
+  std::istringstream words(line);
+  std::set<std::string> flags{std::istream_iterator<std::string>(words), {}};
+  const bool avx512 = flags.count("avx512f") && flags.count("avx512bw") &&
+                      flags.count("avx512vl") && flags.count("avx512dq");
+  EXPECT_EQ(cpu_avx512(), avx512);
+  EXPECT_EQ(use_channels_last(ChannelsLast::kAuto, 16), avx512);
 }
 
 // A bf16 run trains (finite losses close to the float run's, not equal to them) and keeps
