@@ -7,7 +7,7 @@
 //   plain       per batch, gather both descriptors of every pair and run the whole decoder
 //               (PoseDecoderImpl::forward), then convert to canonical poses: the evaluation
 //               before the factorisation, kept here as the reference;
-//   factorised  eval/evaluate.h decode_pairs: the first layer once per image (project_anchor,
+//   factorised  inference/evaluate.h decode_pairs: the first layer once per image (project_anchor,
 //               project_query), per pair a fused gather + add + ReLU and the later layers
 //               (decode_projected), then the same conversion.
 // Each row is the best of kRepeats interleaved runs (the machine is shared), with the process's
@@ -31,9 +31,9 @@
 #include <random>
 #include <vector>
 
-#include "eval/evaluate.h"
 #include "eval/predictions.h"
 #include "geometry/rigid3.h"
+#include "inference/evaluate.h"
 #include "util/parallel.h"
 
 namespace {

@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <string>
 
-#include "data/synth.h"
+#include "synth/synth.h"
 
 int main(int argc, char** argv) {
   const int frames = argc > 1 ? std::max(8, std::atoi(argv[1])) : 200;

@@ -27,10 +27,6 @@ train:
   min_overlap: 0.2
   max_pairs: 0
   scene_weighting: balanced
-  # Every evaluated pair joins two paths (a test query, a map image); 36% of the mined training
-  # pairs do. Drawing those 3 times per pass was tried and was worse on held-out rooms (README,
-  # A scene-agnostic model), so every pair is drawn once.
-  cross_sequence_weight: 1
   epochs: 13                # 14300 steps: 55.4 min on 2 cores of an AMD EPYC in float (12
                             # epochs: 47.4; 14 would pass 60); 58.7 min on a 2.6 GHz Xeon in bf16
   steps_per_epoch: 1100     # per process (64 pairs a step with two)

@@ -27,7 +27,7 @@ rpr_add_fuzzer(NAME pose_list LINK rpr_data)
 rpr_add_fuzzer(NAME npy LINK rpr_util)
 rpr_add_fuzzer(NAME pair_file LINK rpr_data)
 rpr_add_fuzzer(NAME image LINK rpr_data)
-rpr_add_fuzzer(NAME pose_file LINK rpr_eval)
+rpr_add_fuzzer(NAME pose_file LINK rpr_data)
 rpr_add_fuzzer(NAME config LINK rpr_app)
 rpr_add_fuzzer(NAME config_set LINK rpr_app)
 # Checkpoint loading needs the model layer (libtorch; a build with RPR_WITH_TORCH=ON).

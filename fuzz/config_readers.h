@@ -1,10 +1,10 @@
 #pragma once
-// Runs every torch-free option reader of app/options_io.h on a Config, each on its own (a
+// Runs every torch-free option reader of config/options_io.h on a Config, each on its own (a
 // ConfigError in one section does not hide the others), then the key check (check_keys) and both
 // resolved views, as the commands do.
 
-#include "app/config.h"
-#include "app/options_io.h"
+#include "config/config.h"
+#include "config/options_io.h"
 #include "fuzz_util.h"
 
 namespace rpr::fuzz {

@@ -1,10 +1,10 @@
-// rpr score's prediction files (eval/pose_file.h): relative "anchor query qw qx qy qz tx ty tz
+// rpr score's prediction files (data/pose_file.h): relative "anchor query qw qx qy qz tx ty tz
 // [confidence]" and absolute "name qw qx qy qz tx ty tz [confidence]" lines, or a map-free .zip
 // of pose_<scene>.txt members. Each input is read with the format detected and with either
 // format given, strict and with skip_invalid.
 #include <optional>
 
-#include "eval/pose_file.h"
+#include "data/pose_file.h"
 #include "fuzz_util.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -47,7 +47,6 @@ train:
   min_overlap: 0.20000000000000001
   max_overlap: 1
   max_pairs: 0
-  cross_sequence_weight: 1
   scene_weighting: balanced
   blas_threads: 1
   epochs: 13
@@ -136,7 +135,6 @@ loader:
   even_shards: true
   swap_probability: 0
   rotate_deg: 20
-  mirror_probability: 0
   shared_window: false
   cache: true
   cache_max_mb: 4096

@@ -19,7 +19,7 @@
 #     and 30 s to evaluate on 2 cores).
 #   RPR_BUILD_DIR: an rpr already built there (default: build/, built first).
 #   RPR_EVAL_SET: extra key=value settings of every rpr eval, space-separated
-#     (e.g. "eval.both_orders=false").
+#     (e.g. "eval.decode_batch=4096").
 # Steps 1 and 2 take about 70 minutes on 2 cores (render 11-22, train 56); steps 3 and 4 about 5.
 set -euo pipefail
 cd "$(dirname "$0")/.."

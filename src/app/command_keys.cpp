@@ -8,13 +8,13 @@
 #include <stdexcept>
 
 #include "app/cli.h"
-#include "app/config.h"
-#include "app/config_keys.h"
-#include "app/options_io.h"
+#include "config/config.h"
+#include "config/config_keys.h"
+#include "config/options_io.h"
 #include "util/error.h"
 #include "util/text.h"
 #ifdef RPR_WITH_TRAIN
-#include "app/train_options_io.h"
+#include "config/train_options_io.h"
 #endif
 
 namespace rpr {
@@ -167,7 +167,7 @@ std::string describe_keys(const std::vector<std::string>& sections, bool markdow
 
 int keys_main(int argc, char** argv) {
   CLI::App app(
-      "List the configuration keys (declared once in src/app/config_keys.cpp): type, default "
+      "List the configuration keys (declared once in src/config/config_keys.cpp): type, default "
       "and meaning. One YAML file may hold every command's sections.",
       "rpr keys");
   std::vector<std::string> names;

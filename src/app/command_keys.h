@@ -1,6 +1,6 @@
 #pragma once
 // Which config sections each rpr command reads, and `rpr keys`: the declared keys
-// (app/config_keys.h) with their types, defaults and meanings, for a terminal, for a command's
+// (config/config_keys.h) with their types, defaults and meanings, for a terminal, for a command's
 // --help footer, or as the README's Markdown reference. A test checks that each command's
 // readers read only keys of its sections and that the README holds exactly this reference.
 

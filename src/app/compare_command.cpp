@@ -7,7 +7,7 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
-#include "eval/compare.h"
+#include "protocol/compare.h"
 
 namespace rpr {
 

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <memory>
 
-#include "app/options_io.h"
+#include "config/options_io.h"
 #include "data/pair_loader.h"
 #include "data/pair_mining.h"
 #include "train/train_data.h"

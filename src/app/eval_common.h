@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "app/config.h"
-#include "app/train_options_io.h"
+#include "config/config.h"
+#include "config/train_options_io.h"
 #include "data/dataset.h"
-#include "eval/evaluate.h"
+#include "inference/evaluate.h"
 #include "model/model.h"
 
 namespace rpr {

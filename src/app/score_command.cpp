@@ -1,5 +1,5 @@
 // rpr score: the overlap-aware protocol (SPEC section 6) for any method's predictions, relative
-// pose pairs or absolute query poses (eval/pose_file.h, eval/score.h), against the config's
+// pose pairs or absolute query poses (data/pose_file.h, protocol/score.h), against the config's
 // dataset: the sweep of rpr eval for relative pairs, the absolute sweep over each query's
 // overlap with the map for absolute poses, with the naive model and (absolute) the closest map
 // frame as baselines.
@@ -13,15 +13,15 @@
 #include "app/cli.h"
 #include "app/command_keys.h"
 #include "app/commands.h"
-#include "app/config.h"
 #include "app/eval_common.h"
-#include "app/options_io.h"
-#include "app/train_options_io.h"
+#include "config/config.h"
+#include "config/options_io.h"
+#include "config/train_options_io.h"
 #include "data/pair_loader.h"
-#include "eval/evaluate.h"
 #include "eval/predictions.h"
-#include "eval/score.h"
-#include "eval/score_report.h"
+#include "inference/evaluate.h"
+#include "protocol/score.h"
+#include "protocol/score_report.h"
 #include "util/error.h"
 #include "util/files.h"
 

@@ -1,5 +1,5 @@
 // rpr synth: render a synthetic indoor scene in the 7-Scenes (or Cambridge) layout, or with
-// --rooms N a corpus of N rooms with per-room diversity knobs (data/synth_corpus.h).
+// --rooms N a corpus of N rooms with per-room diversity knobs (synth/synth_corpus.h).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -10,10 +10,10 @@
 #include "app/cli.h"
 #include "app/command_keys.h"
 #include "app/commands.h"
-#include "app/config.h"
-#include "app/options_io.h"
-#include "data/synth.h"
-#include "data/synth_corpus.h"
+#include "config/config.h"
+#include "config/options_io.h"
+#include "synth/synth.h"
+#include "synth/synth_corpus.h"
 #include "util/error.h"
 #include "util/progress.h"
 

@@ -13,9 +13,9 @@
 #include "app/cli.h"
 #include "app/command_keys.h"
 #include "app/commands.h"
-#include "app/config.h"
-#include "app/options_io.h"
-#include "app/train_options_io.h"
+#include "config/config.h"
+#include "config/options_io.h"
+#include "config/train_options_io.h"
 #include "data/pair_mining.h"
 #include "train/train_data.h"
 #include "train/trainer.h"
@@ -191,10 +191,6 @@ int run_train(const TrainFlags& flags) {
   std::string repeated_by;
   if (several && setup.selection.scene_weighting == SceneWeighting::kBalanced) {
     repeated_by = "train.scene_weighting: balanced";
-  }
-  if (setup.selection.cross_sequence_weight > 1) {
-    repeated_by += str_cat(repeated_by.empty() ? "" : " and ",
-                           "train.cross_sequence_weight: ", setup.selection.cross_sequence_weight);
   }
   spdlog::info("{} training pairs{}, {} validation pairs ({}{}){}", combined.own_train_pairs,
                samples != combined.own_train_pairs

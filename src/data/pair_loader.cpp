@@ -44,10 +44,6 @@ void PairDatasetOptions::check() const {
   if (!(rotate_deg >= 0 && rotate_deg <= 45)) {
     throw ConfigError(str_cat("rotate_deg must be in [0, 45] (got ", rotate_deg, ")"));
   }
-  if (!(mirror_probability >= 0 && mirror_probability <= 1)) {
-    throw ConfigError(
-        str_cat("mirror_probability must be in [0, 1] (got ", mirror_probability, ")"));
-  }
   if (!(cache_max_mb > 0)) {
     throw ConfigError(str_cat("cache_max_mb must be > 0 (got ", cache_max_mb, ")"));
   }
@@ -109,13 +105,6 @@ Rigid3 random_turn(uint64_t key, double max_deg) {
   const Eigen::Vector3d axis(r * std::cos(phi), r * std::sin(phi), z);
   const double angle = rng.uniform(0.0, max_deg) * M_PI / 180.0;
   return Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)), Eigen::Vector3d::Zero());
-}
-
-// The pose in the world mirrored by S = diag(-1, 1, 1) in both camera frames: (S R S, S t).
-Rigid3 mirrored(const Rigid3& pose) {
-  const Eigen::Matrix3d s = Eigen::Vector3d(-1, 1, 1).asDiagonal();
-  return Rigid3(Eigen::Quaterniond(Eigen::Matrix3d(s * pose.rotation_matrix() * s)),
-                s * pose.translation);
 }
 
 }  // namespace
@@ -239,28 +228,14 @@ bool PairDataset::get(size_t index, uint64_t epoch, float* images, float* label)
       impl.transform.apply(image, mix_seed(seed, epoch, index, slot), out);
     }
   };
-  const bool mirror =
-      impl.options.mirror_probability > 0 &&
-      Rng(mix_seed(seed, epoch, index, 5)).bernoulli(impl.options.mirror_probability);
-  if (mirror || impl.options.rotate_deg > 0) {
-    // Each camera's frame mapped by A (x_original = A x_new): the mirror S = diag(-1, 1, 1) of
-    // both cameras (the pair seen in a mirrored world), then each camera's own turn T. The
-    // label becomes T_a^-1 (S anchor_from_query S) T_q: S R S is again a rotation, S t the
-    // mirrored translation.
-    Eigen::Matrix3d map_a = Eigen::Matrix3d::Identity();
-    Eigen::Matrix3d map_q = Eigen::Matrix3d::Identity();
-    Rigid3 changed = pair.anchor_from_query();
-    if (mirror) {
-      changed = mirrored(changed);
-      map_a = map_q = Eigen::Vector3d(-1, 1, 1).asDiagonal();
-    }
-    if (impl.options.rotate_deg > 0) {
-      const Rigid3 turn_a = random_turn(mix_seed(seed, epoch, index, 3), impl.options.rotate_deg);
-      const Rigid3 turn_q = random_turn(mix_seed(seed, epoch, index, 4), impl.options.rotate_deg);
-      changed = turn_a.inverse() * changed * turn_q;
-      map_a = map_a * turn_a.rotation_matrix();
-      map_q = map_q * turn_q.rotation_matrix();
-    }
+  if (impl.options.rotate_deg > 0) {
+    // Each camera's frame mapped by its own turn T (x_original = T x_new); the label becomes
+    // T_a^-1 anchor_from_query T_q.
+    const Rigid3 turn_a = random_turn(mix_seed(seed, epoch, index, 3), impl.options.rotate_deg);
+    const Rigid3 turn_q = random_turn(mix_seed(seed, epoch, index, 4), impl.options.rotate_deg);
+    const Rigid3 changed = turn_a.inverse() * pair.anchor_from_query() * turn_q;
+    const Eigen::Matrix3d map_a = turn_a.rotation_matrix();
+    const Eigen::Matrix3d map_q = turn_q.rotation_matrix();
     cut(remap_camera(*anchor_image,
                      anchor.camera.scaled_to(anchor_image->width, anchor_image->height), map_a),
         0, anchor_out);

@@ -38,9 +38,6 @@ struct PairDatasetOptions {
                                   // rotation (uniform axis, angle uniform in [0, rotate_deg]),
                                   // the image warped as that camera sees it (remap_camera) and
                                   // the label turned exactly with it; [0, 45], 0: off
-  double mirror_probability = 0;  // chance that both images are mirrored left-right (the pair
-                                  // in a mirrored world, exact for any principal point) with
-                                  // the label (S R S, S t), S = diag(-1, 1, 1); [0, 1]
   bool shared_window = true;      // both images cut with one crop window (its size f drawn
                                   // once from the transform's scale range, and its place): the
                                   // pair seen by one camera, as in the data. false: each image

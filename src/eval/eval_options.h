@@ -1,5 +1,5 @@
 #pragma once
-// Options of the evaluation drivers (eval/evaluate.h), torch-free so that the configuration
+// Options of the evaluation drivers (inference/evaluate.h), torch-free so that the configuration
 // layer reads them without the torch headers.
 
 #include <cstddef>
@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "eval/relocalization.h"
-#include "eval/sweep.h"
+#include "metrics/sweep.h"
 
 namespace rpr {
 
@@ -17,7 +17,6 @@ struct InferenceOptions {
   int workers = 2;           // image decoding threads, >= 1
   int decode_batch = 65536;  // pairs per decoder batch, >= 1
   int threads = 0;           // torch intra-op threads; 0: all cores
-  bool both_orders = false;  // decode every pair both ways and average (decode_pairs)
 
   void check() const;  // throws ConfigError naming the field
 };

@@ -2,15 +2,15 @@
 // The report of `rpr eval` (SPEC section 7): metrics.json, metrics.csv (one row per threshold
 // and model), auc.csv, report.md and plots/{errors_translation, errors_rotation, auc,
 // translation_scatter, pair_histogram, subspace_diameter}.png, written atomically into a
-// directory (eval/report_writer.h).
+// directory (report/report_writer.h).
 
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "eval/predictions.h"
-#include "eval/report_writer.h"
-#include "eval/sweep.h"
+#include "metrics/sweep.h"
+#include "report/report_writer.h"
 
 namespace rpr {
 

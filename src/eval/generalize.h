@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "eval/retrieval.h"
-#include "eval/sweep.h"
+#include "metrics/sweep.h"
 
 namespace rpr {
 

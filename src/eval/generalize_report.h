@@ -2,12 +2,12 @@
 // The report of `rpr generalize` (SPEC section 7): generalize.json, generalize.csv (one row per
 // train scene, eval scene, threshold and model), similarity.csv, report.md and
 // plots/{generalize_heatmap, similarity}.png, written atomically into a directory
-// (eval/report_writer.h).
+// (report/report_writer.h).
 
 #include <string>
 
 #include "eval/generalize.h"
-#include "eval/report_writer.h"
+#include "report/report_writer.h"
 
 namespace rpr {
 

@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "eval/sweep.h"
+#include "metrics/sweep.h"
 
 namespace rpr {
 

@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "data/pose_codec.h"
-#include "eval/metrics.h"
-#include "eval/pose_file.h"
-#include "eval/sweep.h"
+#include "data/pose_file.h"
+#include "metrics/metrics.h"
+#include "metrics/sweep.h"
 #include "util/error.h"
 #include "util/files.h"
 #include "util/gnuplot.h"
@@ -287,7 +287,7 @@ ReportFiles write_reloc_report(const std::string& dir, const RelocResult& result
   writer.write("reloc.json", reloc_json(result, options, map_names, info).dump(1) + "\n");
   writer.write("reloc_summary.csv", summary_csv_text(result, options));
   writer.add_file(write_queries_csv(dir, result, map_names, query_names));
-  // The estimates as absolute pose files (world-to-camera, eval/pose_file.h) for rpr score.
+  // The estimates as absolute pose files (world-to-camera, data/pose_file.h) for rpr score.
   std::vector<std::string> names;
   std::vector<Rigid3> estimated, retrieved;
   for (const RelocQuery& q : result.queries) {

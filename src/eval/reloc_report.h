@@ -1,14 +1,14 @@
 #pragma once
 // The report of `rpr reloc` (SPEC section 7): reloc.json, reloc_summary.csv, queries.csv (one
 // row per query), report.md and plots/{reloc_errors, reloc_overlap}.png, written atomically into
-// a directory (eval/report_writer.h).
+// a directory (report/report_writer.h).
 
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "eval/relocalization.h"
-#include "eval/report_writer.h"
+#include "report/report_writer.h"
 
 namespace rpr {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "eval/metrics.h"
+#include "metrics/metrics.h"
 #include "util/error.h"
 #include "util/parallel.h"
 

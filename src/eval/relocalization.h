@@ -65,8 +65,8 @@ struct RelocSummary {
 };
 
 // The summary over `thresholds` of per-query errors e_t = |c_true - c_est| and e_R = angle of
-// R_true^T R_est: eval/metrics.h's translation_error and rotation_error_deg of the world_from_cam
-// poses (whose translations are the camera centres).
+// R_true^T R_est: metrics/metrics.h's translation_error and rotation_error_deg of the
+// world_from_cam poses (whose translations are the camera centres).
 RelocSummary summarize_errors(const std::vector<double>& e_t, const std::vector<double>& e_r,
                               const std::vector<std::pair<double, double>>& thresholds);
 

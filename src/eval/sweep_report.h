@@ -1,5 +1,5 @@
 #pragma once
-// The parts of a report about a threshold sweep (eval/sweep.h), shared by the eval report, each
+// The parts of a report about a threshold sweep (metrics/sweep.h), shared by the eval report, each
 // cell of the generalize report and `rpr score`: the Markdown tables, the JSON rows, the CSV rows
 // and the error-vs-threshold figures (model vs naive).
 
@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "eval/report_writer.h"
-#include "eval/sweep.h"
+#include "metrics/sweep.h"
+#include "report/report_writer.h"
 
 namespace rpr {
 

@@ -40,10 +40,6 @@ std::string model_options_json(const ModelOptions& options) {
     json["descriptor_dim"] = s.descriptor_dim;
     json["pool_grid"] = s.pool_grid;
     json["decoder_hidden"] = s.decoder_hidden;
-    // Only when not ReLU, so that the options of every model written before read as before.
-    if (s.decoder_activation != DecoderActivation::kRelu) {
-      json["decoder_activation"] = to_string(s.decoder_activation);
-    }
     // Only with the correlation decoder, so that the descriptor decoder's options read as
     // before (and match the checkpoints written before decoder_input existed).
     if (s.decoder_input == DecoderInput::kCorrelation) {
@@ -52,8 +48,6 @@ std::string model_options_json(const ModelOptions& options) {
       json["correlation_grid"] = s.correlation_grid;
       json["correlation_stage"] = s.correlation_stage;
       json["correlation_context"] = s.correlation_context;
-      // Only when on, so that the correlation models written before read as before.
-      if (s.correlation_flow) json["correlation_flow"] = true;
     }
   }
   return json.dump();
@@ -74,9 +68,13 @@ ModelOptions model_options_from_json(const std::string& text, const std::string&
       // Checkpoints written before the pooling grid existed pooled globally.
       if (json.contains("pool_grid")) s.pool_grid = json.at("pool_grid").get<std::array<int, 2>>();
       s.decoder_hidden = json.at("decoder_hidden").get<std::vector<int>>();
-      if (json.contains("decoder_activation")) {
-        s.decoder_activation =
-            parse_decoder_activation(json.at("decoder_activation").get<std::string>());
+      // Options of experiments that were removed (CHANGELOG.md): a model trained with one
+      // cannot be rebuilt, so it is refused by name rather than loaded as something else.
+      for (const char* removed : {"decoder_activation", "correlation_flow"}) {
+        if (json.contains(removed)) {
+          throw ConfigError(str_cat("'", removed, "' was removed in rpr 0.2 (CHANGELOG.md); ",
+                                    "this model was trained with it and cannot be loaded"));
+        }
       }
       if (json.contains("decoder_input")) {
         s.decoder_input = parse_decoder_input(json.at("decoder_input").get<std::string>());
@@ -86,9 +84,6 @@ ModelOptions model_options_from_json(const std::string& text, const std::string&
         // Written by every correlation model since the context channels exist; none before.
         if (json.contains("correlation_context")) {
           s.correlation_context = json.at("correlation_context").get<int>();
-        }
-        if (json.contains("correlation_flow")) {
-          s.correlation_flow = json.at("correlation_flow").get<bool>();
         }
       }
     }

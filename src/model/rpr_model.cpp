@@ -15,38 +15,25 @@ namespace nn = torch::nn;
 // Channels of the correlation decoder's two convolutions.
 constexpr int kCorrelationChannels = 64;
 
-void push_activation(nn::Sequential& sequence, DecoderActivation activation) {
-  if (activation == DecoderActivation::kRelu) {
-    sequence->push_back(nn::ReLU());
-  } else {
-    sequence->push_back(nn::LeakyReLU(nn::LeakyReLUOptions().negative_slope(kLeakySlope)));
-  }
-}
-
-nn::Sequential make_mlp(int in, const std::vector<int>& hidden, DecoderActivation activation) {
+nn::Sequential make_mlp(int in, const std::vector<int>& hidden) {
   nn::Sequential mlp;
   for (int width : hidden) {
     mlp->push_back(nn::Linear(in, width));
-    push_activation(mlp, activation);
+    mlp->push_back(nn::ReLU());
     in = width;
   }
   return mlp;
 }
 
-// The correlation decoder's two 3 x 3 convolutions, each followed by the activation.
-nn::Sequential make_convolutions(int in_channels, DecoderActivation activation) {
+// The correlation decoder's two 3 x 3 convolutions, each followed by a ReLU.
+nn::Sequential make_convolutions(int in_channels) {
   nn::Sequential conv;
   conv->push_back(nn::Conv2d(nn::Conv2dOptions(in_channels, kCorrelationChannels, 3).padding(1)));
-  push_activation(conv, activation);
+  conv->push_back(nn::ReLU());
   conv->push_back(
       nn::Conv2d(nn::Conv2dOptions(kCorrelationChannels, kCorrelationChannels, 3).padding(1)));
-  push_activation(conv, activation);
+  conv->push_back(nn::ReLU());
   return conv;
-}
-
-torch::Tensor activate(const torch::Tensor& x, DecoderActivation activation) {
-  return activation == DecoderActivation::kRelu ? torch::relu(x)
-                                                : torch::leaky_relu(x, kLeakySlope);
 }
 
 int mlp_out(int in, const std::vector<int>& hidden) { return hidden.empty() ? in : hidden.back(); }
@@ -60,17 +47,12 @@ double input_scale(int descriptor_dim) { return std::sqrt(static_cast<double>(de
 // chunks make the GEMMs slower (bench/bench_eval.cpp).
 constexpr int64_t kChunkRows = 4096;
 
-// What the fused passes below apply to each output: nothing, ReLU, or the leaky ReLU.
-enum class Fused { kNone, kRelu, kLeakyRelu };
-
-Fused fused(DecoderActivation activation) {
-  return activation == DecoderActivation::kRelu ? Fused::kRelu : Fused::kLeakyRelu;
-}
+// What the fused passes below apply to each output: nothing or ReLU.
+enum class Fused { kNone, kRelu };
 
 template <Fused kMode>
 inline float apply(float v) {
   if (kMode == Fused::kRelu) return std::max(v, 0.0f);
-  if (kMode == Fused::kLeakyRelu) return std::max(v, kLeakySlope * v);
   return v;
 }
 
@@ -83,8 +65,6 @@ void with_mode(Fused mode, Pass&& pass) {
       return pass(std::integral_constant<Fused, Fused::kNone>{});
     case Fused::kRelu:
       return pass(std::integral_constant<Fused, Fused::kRelu>{});
-    case Fused::kLeakyRelu:
-      return pass(std::integral_constant<Fused, Fused::kLeakyRelu>{});
   }
 }
 
@@ -156,17 +136,6 @@ DecoderInput parse_decoder_input(const std::string& text) {
       str_cat("decoder_input must be 'descriptors' or 'correlation' (got '", text, "')"));
 }
 
-std::string to_string(DecoderActivation activation) {
-  return activation == DecoderActivation::kRelu ? "relu" : "leaky_relu";
-}
-
-DecoderActivation parse_decoder_activation(const std::string& text) {
-  if (text == "relu") return DecoderActivation::kRelu;
-  if (text == "leaky_relu") return DecoderActivation::kLeakyRelu;
-  throw ConfigError(
-      str_cat("decoder_activation must be 'relu' or 'leaky_relu' (got '", text, "')"));
-}
-
 void RprModelOptions::check() const {
   try {
     backbone.check();
@@ -197,9 +166,6 @@ void RprModelOptions::check() const {
           str_cat("correlation_grid[", i, "] must be in [1, 32] (got ", correlation_grid[i], ")"));
     }
   }
-  if (correlation_flow && decoder_input != DecoderInput::kCorrelation) {
-    throw ConfigError("correlation_flow needs decoder_input 'correlation'");
-  }
   for (size_t i = 0; i < decoder_hidden.size(); ++i) {
     if (decoder_hidden[i] < 1 || decoder_hidden[i] > 65536) {
       throw ConfigError(
@@ -212,11 +178,9 @@ torch::Tensor normalize_quaternion(const torch::Tensor& rotation) {
   return rotation / rotation.norm(2, {-1}, /*keepdim=*/true).clamp_min(1e-12);
 }
 
-PoseDecoderImpl::PoseDecoderImpl(int descriptor_dim, const std::vector<int>& hidden,
-                                 DecoderActivation activation)
+PoseDecoderImpl::PoseDecoderImpl(int descriptor_dim, const std::vector<int>& hidden)
     : descriptor_dim_(descriptor_dim),
-      activation_(activation),
-      mlp_(register_module("mlp", make_mlp(2 * descriptor_dim, hidden, activation))),
+      mlp_(register_module("mlp", make_mlp(2 * descriptor_dim, hidden))),
       translation_(
           register_module("translation", nn::Linear(mlp_out(2 * descriptor_dim, hidden), 3))),
       rotation_(register_module("rotation", nn::Linear(mlp_out(2 * descriptor_dim, hidden), 4))) {
@@ -318,12 +282,12 @@ PosePrediction PoseDecoderImpl::decode_projected(const torch::Tensor& p_anchor,
       r.copy_(x.narrow(1, 3, 4));
       continue;
     }
-    gather_add(fused(activation_), a_data, q_data, a_index, q_index, h, start, start + n,
+    gather_add(Fused::kRelu, a_data, q_data, a_index, q_index, h, start, start + n,
                x.data_ptr<float>());
     for (size_t k = 1; k < work.size(); ++k) {
       const nn::LinearImpl& layer = mlp_->at<nn::LinearImpl>(2 * k);
       torch::Tensor y = work[k].narrow(0, 0, n);
-      linear_into(fused(activation_), y, x, layer.weight, layer.bias);
+      linear_into(Fused::kRelu, y, x, layer.weight, layer.bias);
       x = y;
     }
     linear_into(Fused::kNone, t, x, translation_->weight, translation_->bias);
@@ -338,39 +302,16 @@ void PoseDecoderImpl::set_bias(const torch::Tensor& translation, const torch::Te
   rotation_->bias.copy_(rotation.reshape({4}));
 }
 
-torch::Tensor correlation_flow(const torch::Tensor& cosines, std::array<int, 2> grid,
-                               const torch::Tensor& temperature) {
-  const int64_t rows = grid[0], cols = grid[1], g = rows * cols;
-  if (cosines.dim() != 3 || cosines.size(1) != g || cosines.size(2) != g) {
-    throw InputError(
-        str_cat("correlation_flow: expected cosines [B, ", g, ", ", g, "], got ", cosines.sizes()));
-  }
-  const auto options = torch::TensorOptions().dtype(cosines.dtype()).device(cosines.device());
-  // Cell centres in [-1, 1]: u by column, v by row, [G, 2] in the cells' row-major order.
-  const torch::Tensor u = (torch::arange(cols, options) * 2 + 1) / static_cast<double>(cols) - 1;
-  const torch::Tensor v = (torch::arange(rows, options) * 2 + 1) / static_cast<double>(rows) - 1;
-  const torch::Tensor centres =
-      torch::stack({u.repeat({rows}), v.repeat_interleave(cols)}, 1);      // [G, 2]
-  const torch::Tensor p = torch::softmax(cosines / temperature, 2);        // over anchor cells
-  const torch::Tensor displacement = torch::matmul(p, centres) - centres;  // [B, G, 2]
-  return torch::cat({displacement, std::get<0>(cosines.max(2, /*keepdim=*/true))}, 2);
-}
-
 CorrelationDecoderImpl::CorrelationDecoderImpl(int in_channels, int feature_dim, int context_dim,
                                                std::array<int, 2> grid,
-                                               const std::vector<int>& hidden,
-                                               DecoderActivation activation, bool flow)
+                                               const std::vector<int>& hidden)
     : feature_dim_(feature_dim),
       context_dim_(context_dim),
       grid_(grid),
-      activation_(activation),
       project_(
           register_module("project", nn::Conv2d(nn::Conv2dOptions(in_channels, feature_dim, 1)))),
-      conv_(register_module(
-          "conv",
-          make_convolutions(grid[0] * grid[1] + 2 * context_dim + (flow ? 3 : 0), activation))),
-      mlp_(register_module("mlp",
-                           make_mlp(kCorrelationChannels * grid[0] * grid[1], hidden, activation))),
+      conv_(register_module("conv", make_convolutions(grid[0] * grid[1] + 2 * context_dim))),
+      mlp_(register_module("mlp", make_mlp(kCorrelationChannels * grid[0] * grid[1], hidden))),
       translation_(register_module(
           "translation", nn::Linear(mlp_out(kCorrelationChannels * grid[0] * grid[1], hidden), 3))),
       rotation_(register_module(
@@ -378,10 +319,6 @@ CorrelationDecoderImpl::CorrelationDecoderImpl(int in_channels, int feature_dim,
   if (context_dim > 0) {
     context_ =
         register_module("context", nn::Conv2d(nn::Conv2dOptions(in_channels, context_dim, 1)));
-  }
-  if (flow) {
-    flow_log_temperature_ =
-        register_parameter("flow_log_temperature", torch::tensor(std::log(0.1f)));
   }
   torch::NoGradGuard no_grad;
   translation_->bias.zero_();
@@ -396,8 +333,8 @@ torch::Tensor CorrelationDecoderImpl::encode(const torch::Tensor& feature_map) {
   // [N, K, rows, cols] -> cell-major [N, G * K] (see forward()).
   const torch::Tensor cells = x.flatten(2).transpose(1, 2).flatten(1);
   if (!context_) return cells.contiguous();
-  return torch::cat(
-      {cells, activate(context_(pooled), activation_).flatten(2).transpose(1, 2).flatten(1)}, 1);
+  return torch::cat({cells, torch::relu(context_(pooled)).flatten(2).transpose(1, 2).flatten(1)},
+                    1);
 }
 
 PosePrediction CorrelationDecoderImpl::forward(const torch::Tensor& c_anchor,
@@ -420,9 +357,6 @@ PosePrediction CorrelationDecoderImpl::forward(const torch::Tensor& c_anchor,
     const int64_t x_dim = context_dim_ * g;
     channels_last.push_back(c_anchor.narrow(1, k, x_dim).view({b, g, context_dim_}));
     channels_last.push_back(c_query.narrow(1, k, x_dim).view({b, g, context_dim_}));
-  }
-  if (flow_log_temperature_.defined()) {
-    channels_last.push_back(correlation_flow(cosines, grid_, flow_log_temperature_.exp()));
   }
   const torch::Tensor rows = channels_last.size() == 1 ? cosines : torch::cat(channels_last, 2);
   const int64_t channels = rows.size(2);
@@ -447,15 +381,13 @@ RprModelImpl::RprModelImpl(const RprModelOptions& options)
           nn::Linear(backbone_->out_channels() * options.pool_grid[0] * options.pool_grid[1],
                      options.descriptor_dim))) {
   if (options.decoder_input == DecoderInput::kDescriptors) {
-    decoder_ = register_module(
-        "decoder",
-        PoseDecoder(options.descriptor_dim, options.decoder_hidden, options.decoder_activation));
+    decoder_ =
+        register_module("decoder", PoseDecoder(options.descriptor_dim, options.decoder_hidden));
   } else {
     correlation_ = register_module(
         "decoder", CorrelationDecoder(backbone_->stage_channels(options.correlation_stage),
                                       options.correlation_dim, options.correlation_context,
-                                      options.correlation_grid, options.decoder_hidden,
-                                      options.decoder_activation, options.correlation_flow));
+                                      options.correlation_grid, options.decoder_hidden));
   }
 }
 

@@ -55,19 +55,6 @@ enum class DecoderInput {
 std::string to_string(DecoderInput input);
 DecoderInput parse_decoder_input(const std::string& text);
 
-// The decoder's nonlinearity (every one after a layer of the decoder: the MLP, the correlation
-// decoder's convolutions and context channels; the backbone keeps ReLU). With ReLU a unit whose
-// pre-activation is negative on every training pair gets no gradient, and weight decay then
-// takes its weights to 0 for good ("dead" units, README: A scene-agnostic model); the leaky
-// ReLU, max(x, 0.01 x), passes 1% of the gradient there, so such a unit can come back.
-enum class DecoderActivation {
-  kRelu,       // "relu"
-  kLeakyRelu,  // "leaky_relu": negative slope kLeakySlope (torch's default)
-};
-constexpr float kLeakySlope = 0.01f;
-std::string to_string(DecoderActivation activation);
-DecoderActivation parse_decoder_activation(const std::string& text);
-
 struct RprModelOptions {
   BackboneOptions backbone;  // the shared feature extractor
   int descriptor_dim = 256;  // D: descriptor length (the decoder sees 2D)
@@ -93,13 +80,6 @@ struct RprModelOptions {
   // cosines say where each cell went, not how far away it is; these say what each cell shows,
   // e.g. how far a wall is, which the translation's length depends on.
   int correlation_context = 0;
-  // Correlation decoder only: three more channels per query cell, where its content went in the
-  // anchor as a soft-argmax over the cosines (the displacement to the expected anchor cell, in
-  // grid units of [-1, 1] across each axis, then the best cosine). The cosines place a match to
-  // the cell; the expectation places it between cells, finer than the grid, where the small
-  // expansion of a forward move shows (see correlation_flow()).
-  bool correlation_flow = false;
-  DecoderActivation decoder_activation = DecoderActivation::kRelu;
 
   // Throws ConfigError naming the field; checks backbone with the "backbone." prefix.
   void check() const;
@@ -129,8 +109,7 @@ torch::Tensor normalize_quaternion(const torch::Tensor& rotation);
 // float rounding (tests/model/decoder_test.cpp).
 class PoseDecoderImpl : public torch::nn::Module {
  public:
-  PoseDecoderImpl(int descriptor_dim, const std::vector<int>& hidden,
-                  DecoderActivation activation = DecoderActivation::kRelu);
+  PoseDecoderImpl(int descriptor_dim, const std::vector<int>& hidden);
 
   // d_anchor, d_query [B, D] (unit norm) -> prediction for the B pairs. The training path.
   PosePrediction forward(const torch::Tensor& d_anchor, const torch::Tensor& d_query);
@@ -162,7 +141,6 @@ class PoseDecoderImpl : public torch::nn::Module {
   torch::Tensor first_bias() const;
 
   int descriptor_dim_;
-  DecoderActivation activation_;
   torch::nn::Sequential mlp_;
   torch::nn::Linear translation_;
   torch::nn::Linear rotation_;
@@ -180,16 +158,11 @@ TORCH_MODULE(PoseDecoder);
 // The cosines only say which cell went where (a coarse flow field), whatever the room's
 // textures, so what the decoder learns is the geometry of the motion rather than the
 // appearance of the training rooms.
-// With flow, correlation_flow()'s three channels follow (volume [G + 2X + 3, rows, cols]); its
-// temperature is learned (flow_log_temperature, starting at log 0.1).
-// Keys: project.*, context.* (X > 0), conv.0.*, conv.2.*, mlp.*, translation.*, rotation.*,
-// flow_log_temperature (flow).
+// Keys: project.*, context.* (X > 0), conv.0.*, conv.2.*, mlp.*, translation.*, rotation.*.
 class CorrelationDecoderImpl : public torch::nn::Module {
  public:
   CorrelationDecoderImpl(int in_channels, int feature_dim, int context_dim, std::array<int, 2> grid,
-                         const std::vector<int>& hidden,
-                         DecoderActivation activation = DecoderActivation::kRelu,
-                         bool flow = false);
+                         const std::vector<int>& hidden);
 
   // Backbone map [N, C, h, w] -> codes [N, (K + X) * G]: the unit cell features, then the
   // X = context_dim context channels (both cell-major).
@@ -205,9 +178,6 @@ class CorrelationDecoderImpl : public torch::nn::Module {
   int feature_dim_;
   int context_dim_;
   std::array<int, 2> grid_;
-  DecoderActivation activation_;
-  // Log of correlation_flow()'s temperature; defined only with flow, which it stands for.
-  torch::Tensor flow_log_temperature_;
   torch::nn::Conv2d project_;
   torch::nn::Conv2d context_{nullptr};
   torch::nn::Sequential conv_;
@@ -216,14 +186,6 @@ class CorrelationDecoderImpl : public torch::nn::Module {
   torch::nn::Linear rotation_;
 };
 TORCH_MODULE(CorrelationDecoder);
-
-// Soft-argmax flow of a correlation volume. cosines [B, G, G] (rows[b, j, i] = cosine of query
-// cell j and anchor cell i, as CorrelationDecoderImpl::forward builds it) of a rows x cols grid
-// (G = rows * cols, cells row-major) and a temperature > 0 -> [B, G, 3]: for query cell j, with
-// p_i = softmax_i(cosine_ji / temperature) and cell centres u_c = (2 c + 1) / cols - 1,
-// v_r = (2 r + 1) / rows - 1, channels (sum_i p_i u_i - u_j, sum_i p_i v_i - v_j, max_i cosine_ji).
-torch::Tensor correlation_flow(const torch::Tensor& cosines, std::array<int, 2> grid,
-                               const torch::Tensor& temperature);
 
 // The Siamese regressor. Keys: backbone.* (torchvision names), descriptor.{weight, bias},
 // decoder.* (PoseDecoder or CorrelationDecoder, as decoder_input says).

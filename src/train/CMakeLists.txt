@@ -2,7 +2,7 @@
 # distributed data-parallel on c10d (ProcessGroupGloo, when the libgloo-dev headers exist).
 rpr_add_library(NAME rpr_train
   SRCS distributed.cpp train_data.cpp train_options.cpp trainer.cpp
-  PUBLIC_LINK rpr_model rpr_eval rpr_data rpr_geometry rpr_util ${TORCH_LIBRARIES}
+  PUBLIC_LINK rpr_model rpr_metrics rpr_data rpr_geometry rpr_util ${TORCH_LIBRARIES}
   PRIVATE_LINK spdlog::spdlog)
 target_precompile_headers(rpr_train PRIVATE <torch/torch.h>)
 if(RPR_GLOO_INCLUDE_DIR)

@@ -205,21 +205,11 @@ CombinedScenes combine_scenes(const std::vector<ScenePairs>& scenes,
     out.scenes.push_back(range);
   }
   out.own_train_pairs = train.size();
-  // Each scene's samples per pass: its own pairs, then its pairs of two sequences again
-  // (cross_sequence_weight - 1 more times each), appended after every scene's own pairs.
+  // Each scene's samples per pass: its own pairs.
   std::vector<std::vector<size_t>> samples(out.scenes.size());
   for (size_t s = 0; s < out.scenes.size(); ++s) {
     const SceneRange& range = out.scenes[s];
-    std::vector<size_t>& own = samples[s];
-    for (size_t i = range.train_begin; i < range.train_end; ++i) own.push_back(i);
-    for (int repeat = 1; repeat < selection.cross_sequence_weight; ++repeat) {
-      for (size_t i = range.train_begin; i < range.train_end; ++i) {
-        const PairRecord record = train[i];  // (push_back may reallocate)
-        if (out.frames[record.anchor].sequence == out.frames[record.query].sequence) continue;
-        own.push_back(train.size());
-        train.push_back(record);
-      }
-    }
+    for (size_t i = range.train_begin; i < range.train_end; ++i) samples[s].push_back(i);
   }
   if (selection.scene_weighting == SceneWeighting::kBalanced) {
     size_t largest = 0;

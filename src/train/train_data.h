@@ -73,11 +73,9 @@ struct CombinedScenes {
 
 // Concatenates the scenes (at least one); the first own_train_pairs training pairs are each
 // scene's own pairs once, and every repeat comes after them. A scene's samples per pass are its
-// own pairs plus, with selection.cross_sequence_weight w > 1, w - 1 repeats of each of its pairs
-// whose frames come from two sequences (Frame::sequence). With SceneWeighting::kBalanced each
-// scene's samples are then repeated in a seeded order (from `seed`) up to the largest scene's
-// count, so every scene has as many; validation pairs are never repeated. Throws InputError
-// when two scenes have the same name.
+// own pairs. With SceneWeighting::kBalanced each scene's samples are then repeated in a seeded
+// order (from `seed`) up to the largest scene's count, so every scene has as many; validation pairs
+// are never repeated. Throws InputError when two scenes have the same name.
 CombinedScenes combine_scenes(const std::vector<ScenePairs>& scenes,
                               const PairSelectionOptions& selection, uint64_t seed);
 

@@ -163,10 +163,6 @@ void PairSelectionOptions::check() const {
   }
   if (max_pairs < 0)
     throw ConfigError(str_cat("max_pairs must be >= 0 (0: all) (got ", max_pairs, ")"));
-  if (cross_sequence_weight < 1) {
-    throw ConfigError(str_cat("cross_sequence_weight must be >= 1 (1: every pair once) (got ",
-                              cross_sequence_weight, ")"));
-  }
 }
 
 }  // namespace rpr

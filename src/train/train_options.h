@@ -2,7 +2,7 @@
 // Options of a training run (SPEC section 5, issue 4): the optimiser (Adam with weight decay),
 // the learning-rate schedule, epochs, threads, checkpoints, logging, and which pairs train and
 // which validate. Plain structs with defaults; check() throws ConfigError naming the field.
-// No torch here: app/options_io reads these from YAML without the torch headers.
+// No torch here: config/options_io reads these from YAML without the torch headers.
 
 #include <cstdint>
 #include <string>
@@ -126,9 +126,6 @@ struct PairSelectionOptions {
   int max_pairs = 0;         // keep a fixed random subset of at most this many training
                              // pairs (per scene); 0: all
   SceneWeighting scene_weighting = SceneWeighting::kProportional;  // several scenes
-  int cross_sequence_weight = 1;  // a training pair whose two frames come from two sequences
-                                  // is drawn this many times per pass (>= 1); the naive model
-                                  // is still fit on each pair once (combine_scenes)
 
   void check() const;  // throws ConfigError naming the field
 };

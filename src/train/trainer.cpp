@@ -11,7 +11,7 @@
 #include <optional>
 #include <sstream>
 
-#include "eval/metrics.h"
+#include "metrics/metrics.h"
 #include "model/checkpoint.h"
 #include "train/train_data.h"
 #include "util/blas_threads.h"

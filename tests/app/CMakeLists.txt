@@ -1,15 +1,10 @@
-rpr_add_test(LAYER app NAME config SRCS config_test.cpp LINK rpr_app)
-rpr_add_test(LAYER app NAME cli SRCS cli_test.cpp LINK rpr_app)
-rpr_add_test(LAYER app NAME synth_command SRCS synth_command_test.cpp LINK rpr_app)
-rpr_add_test(LAYER app NAME pairs_depth SRCS pairs_depth_test.cpp LINK rpr_app opencv_core opencv_imgcodecs)
-if(TARGET rpr_train AND TARGET rpr_model)
-  rpr_add_test(LAYER app NAME eval_command SRCS eval_command_test.cpp
-               LINK rpr_app nlohmann_json::nlohmann_json)
-  target_precompile_headers(app_eval_command_test REUSE_FROM rpr_model)
+set(app_tests cli_test.cpp synth_command_test.cpp pairs_depth_test.cpp output_lock_test.cpp
+              fuzz_regressions_test.cpp)
+if(RPR_WITH_TORCH)
+  list(APPEND app_tests eval_command_test.cpp)
 endif()
-if(TARGET rpr_train)
-  rpr_add_test(LAYER app NAME config_keys SRCS config_keys_test.cpp LINK rpr_app)
-  target_precompile_headers(app_config_keys_test REUSE_FROM rpr_model)
+rpr_add_tests(LAYER app LINK rpr_app opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json
+  SRCS ${app_tests})
+if(RPR_WITH_TORCH)
+  target_precompile_headers(app_tests REUSE_FROM rpr_model)
 endif()
-rpr_add_test(LAYER app NAME output_lock SRCS output_lock_test.cpp LINK rpr_app)
-rpr_add_test(LAYER app NAME fuzz_regressions SRCS fuzz_regressions_test.cpp LINK rpr_app)

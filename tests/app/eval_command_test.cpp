@@ -11,9 +11,9 @@
 #include <sstream>
 
 #include "app/commands.h"
-#include "app/config.h"
 #include "app/eval_common.h"
-#include "app/options_io.h"
+#include "config/config.h"
+#include "config/options_io.h"
 #include "model/checkpoint.h"
 #include "model/model.h"
 #include "run_command.h"

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "app/config.h"
+#include "config/config.h"
 #include "test_util.h"
 #include "util/error.h"
 

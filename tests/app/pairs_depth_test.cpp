@@ -12,8 +12,8 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
-#include "app/config.h"
-#include "app/options_io.h"
+#include "config/config.h"
+#include "config/options_io.h"
 #include "data/pair_file.h"
 #include "run_command.h"
 #include "test_util.h"

@@ -8,11 +8,11 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
-#include "app/config.h"
-#include "app/options_io.h"
+#include "config/config.h"
+#include "config/options_io.h"
 #include "data/dataset.h"
-#include "data/synth_corpus.h"
 #include "run_command.h"
+#include "synth/synth_corpus.h"
 #include "test_util.h"
 
 namespace rpr {

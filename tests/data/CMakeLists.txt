@@ -1,11 +1,5 @@
-rpr_add_test(LAYER data NAME dataset SRCS dataset_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)
-rpr_add_test(LAYER data NAME reader_errors SRCS reader_errors_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)
-rpr_add_test(LAYER data NAME pair_file SRCS pair_file_test.cpp LINK rpr_data)
-rpr_add_test(LAYER data NAME pair_mining SRCS pair_mining_test.cpp LINK rpr_data)
-rpr_add_test(LAYER data NAME image SRCS image_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)
-rpr_add_test(LAYER data NAME pair_loader SRCS pair_loader_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)
-rpr_add_test(LAYER data NAME depth_overlap SRCS depth_overlap_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)
-rpr_add_test(LAYER data NAME pair_compare SRCS pair_compare_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)
-rpr_add_test(LAYER data NAME synth SRCS synth_test.cpp LINK rpr_data opencv_core opencv_imgcodecs)
-rpr_add_test(LAYER data NAME synth_corpus SRCS synth_corpus_test.cpp LINK rpr_data)
-rpr_add_test(LAYER data NAME fuzz_regressions SRCS fuzz_regressions_test.cpp LINK rpr_data nlohmann_json::nlohmann_json)
+# Some reader tests read a synthetic scene written by rpr_synth (the fixture of every image path).
+rpr_add_tests(LAYER data LINK rpr_data rpr_synth opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json
+  SRCS dataset_test.cpp reader_errors_test.cpp pair_file_test.cpp pair_mining_test.cpp
+       image_test.cpp pair_loader_test.cpp depth_overlap_test.cpp pair_compare_test.cpp
+       fuzz_regressions_test.cpp)

@@ -524,55 +524,6 @@ TEST(PairLoader, RotationAugmentationTurnsImagesAndLabelTogether) {
   EXPECT_TRUE(std::equal(label, label + 7, label_again));
 }
 
-TEST(PairLoader, MirrorFlipsBothImagesAndMirrorsTheLabel) {
-  // Frames with random poses and one left-right asymmetric image; every pair mirrored.
-  Camera camera;
-  camera.width = 40;
-  camera.height = 30;
-  camera.fx = camera.fy = 35;
-  camera.cx = 20;  // the image centre: the mirror is an exact left-right flip
-  camera.cy = 15;
-  cv::Mat bgr(camera.height, camera.width, CV_8UC3);
-  for (int y = 0; y < camera.height; ++y) {
-    for (int x = 0; x < camera.width; ++x) bgr.at<cv::Vec3b>(y, x) = cv::Vec3b(7 * y, 6 * x, 100);
-  }
-  const OneImageScene scene(camera, bgr,
-                            {test::random_pose(), test::random_pose(), test::random_pose()});
-  const PairSet& set = scene.set;
-  PairDatasetOptions d;
-  d.mirror_probability = 1.0;
-  const PairDataset dataset = scene.dataset(d);
-  cv::Mat flipped;
-  cv::flip(bgr, flipped, 1);
-  const size_t plane = static_cast<size_t>(camera.width) * camera.height;
-  std::vector<float> images(dataset.sample_floats());
-  float label[7];
-  const Eigen::Matrix3d s = Eigen::Vector3d(-1, 1, 1).asDiagonal();
-  for (size_t i = 0; i < set.pairs.size(); ++i) {
-    dataset.get(i, 0, images.data(), label);
-    // The label in the mirrored world, from matrices: S R S and S t.
-    const Rigid3 original = set.pairs[i].anchor_from_query();
-    const Rigid3 l = Rigid3::from_wxyz(label[3], label[4], label[5], label[6],
-                                       Eigen::Vector3d(label[0], label[1], label[2]));
-    EXPECT_LT((l.rotation_matrix() - s * original.rotation_matrix() * s).cwiseAbs().maxCoeff(),
-              1e-5);
-    EXPECT_LT((l.translation - s * original.translation).norm(), 1e-5);
-    // Both images are the left-right flip (R channel = the BGR image's third channel).
-    for (int k = 0; k < 2; ++k) {
-      int wrong = 0;
-      for (int y = 0; y < camera.height; ++y) {
-        for (int x = 0; x < camera.width; ++x) {
-          const cv::Vec3b expected = flipped.at<cv::Vec3b>(y, x);
-          const float* img = images.data() + 3 * k * plane + y * camera.width + x;
-          wrong += std::abs(std::lround(img[0] * 255) - expected[2]) > 1;
-          wrong += std::abs(std::lround(img[plane] * 255) - expected[1]) > 1;
-        }
-      }
-      EXPECT_EQ(wrong, 0) << "pair " << i << " image " << k;
-    }
-  }
-}
-
 TEST(PairLoader, SharedWindowCutsBothImagesAsOneCamera) {
   // Two frames showing one textured image. With a scale range, shared_window (the default) cuts
   // both images of a pair with one window: the same zoom, so identical images without colour
@@ -658,9 +609,6 @@ TEST(LoaderOptions, CheckNamesTheField) {
   d.rotate_deg = 50;
   EXPECT_THAT([&] { d.check(); }, testing::ThrowsMessage<ConfigError>(testing::HasSubstr(
                                       "rotate_deg must be in [0, 45] (got 50)")));
-  d = PairDatasetOptions();
-  d.mirror_probability = -0.1;
-  EXPECT_THROW(d.check(), ConfigError);
 }
 
 TEST(ImageLoader, BatchesFramesInOrder) {

@@ -11,7 +11,7 @@
 #include "data/dataset.h"
 #include "data/depth_overlap.h"
 #include "data/image.h"
-#include "data/synth.h"
+#include "synth/synth.h"
 #include "test_util.h"
 #include "util/error.h"
 #include "util/text.h"

@@ -9,7 +9,7 @@
 #include <iterator>
 #include <string>
 
-#include "eval/pose_file.h"
+#include "data/pose_file.h"
 #include "test_util.h"
 #include "util/error.h"
 

@@ -17,7 +17,7 @@
 
 #include "data/image.h"
 #include "eval/eval_report.h"
-#include "eval/report_writer.h"
+#include "report/report_writer.h"
 #include "test_util.h"
 #include "util/error.h"
 #include "util/files.h"

@@ -1,4 +1,2 @@
-rpr_add_test(LAYER geometry NAME rigid3 SRCS rigid3_test.cpp LINK rpr_geometry)
-rpr_add_test(LAYER geometry NAME frustum SRCS frustum_test.cpp LINK rpr_geometry)
-rpr_add_test(LAYER geometry NAME rotation SRCS rotation_test.cpp LINK rpr_geometry)
-rpr_add_test(LAYER geometry NAME camera SRCS camera_test.cpp LINK rpr_geometry)
+rpr_add_tests(LAYER geometry LINK rpr_geometry
+  SRCS rigid3_test.cpp frustum_test.cpp rotation_test.cpp camera_test.cpp)

@@ -1,6 +1,5 @@
 # Model tests; they reuse rpr_model's precompiled torch header.
-foreach(name backbone checkpoint decoder loss naive_model pretrained rpr_model fuzz_regressions
-             shipped_model)
-  rpr_add_test(LAYER model NAME ${name} SRCS ${name}_test.cpp LINK rpr_model)
-  target_precompile_headers(model_${name}_test REUSE_FROM rpr_model)
-endforeach()
+rpr_add_tests(LAYER model LINK rpr_model
+  SRCS backbone_test.cpp checkpoint_test.cpp decoder_test.cpp loss_test.cpp naive_model_test.cpp
+       pretrained_test.cpp rpr_model_test.cpp fuzz_regressions_test.cpp shipped_model_test.cpp)
+target_precompile_headers(model_tests REUSE_FROM rpr_model)

@@ -245,12 +245,6 @@ TEST_F(CheckpointTest, OptionsJsonRoundTripAndErrors) {
   EXPECT_EQ(correlated.siamese.correlation_dim, 12);
   EXPECT_EQ(correlated.siamese.correlation_grid, (std::array<int, 2>{4, 5}));
   EXPECT_EQ(correlated.siamese.correlation_context, 3);
-  // The flow channels are written only when on: older correlation models read without them.
-  EXPECT_FALSE(correlated.siamese.correlation_flow);
-  EXPECT_EQ(model_options_json(options).find("correlation_flow"), std::string::npos);
-  options.siamese.correlation_flow = true;
-  EXPECT_TRUE(model_options_from_json(model_options_json(options), "x").siamese.correlation_flow);
-  options.siamese.correlation_flow = false;
   try {
     model_options_from_json(
         R"({"type":"siamese","backbone":{"depth":18,"width":8,"stem":"standard"},)"
@@ -264,24 +258,20 @@ TEST_F(CheckpointTest, OptionsJsonRoundTripAndErrors) {
     EXPECT_THAT(e.what(), HasSubstr("decoder_input must be 'descriptors' or 'correlation'"));
   }
 
-  // The activation round-trips; ReLU is not written, so older files read as ReLU.
-  EXPECT_EQ(model_options_json(options).find("decoder_activation"), std::string::npos);
-  EXPECT_EQ(old.siamese.decoder_activation, DecoderActivation::kRelu);
-  options.siamese.decoder_activation = DecoderActivation::kLeakyRelu;
-  EXPECT_NE(model_options_json(options).find("\"decoder_activation\":\"leaky_relu\""),
-            std::string::npos);
-  EXPECT_EQ(model_options_from_json(model_options_json(options), "x").siamese.decoder_activation,
-            DecoderActivation::kLeakyRelu);
-  try {
-    model_options_from_json(
-        R"({"type":"siamese","backbone":{"depth":18,"width":8,"stem":"standard"},)"
-        R"("descriptor_dim":8,"decoder_hidden":[],"decoder_activation":"gelu"})",
-        "act.pt");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_THAT(e.what(), HasSubstr("act.pt: invalid model options"));
-    EXPECT_THAT(e.what(), HasSubstr("decoder_activation must be 'relu' or 'leaky_relu' (got "
-                                    "'gelu')"));
+  // Models trained with a removed experiment's option are refused by name, not loaded as
+  // something else.
+  for (const char* removed :
+       {R"("decoder_activation":"leaky_relu")", R"("correlation_flow":true)"}) {
+    try {
+      model_options_from_json(
+          str_cat(R"({"type":"siamese","backbone":{"depth":18,"width":8,"stem":"standard"},)",
+                  R"("descriptor_dim":8,"decoder_hidden":[],)", removed, "}"),
+          "old.pt");
+      FAIL() << removed;
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("old.pt: invalid model options"));
+      EXPECT_THAT(e.what(), HasSubstr("was removed in rpr 0.2"));
+    }
   }
 }
 

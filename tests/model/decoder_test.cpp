@@ -28,21 +28,18 @@ torch::Tensor unit_rows(int64_t rows, int64_t dim) {
 struct DecoderShape {
   int descriptor_dim;
   std::vector<int> hidden;
-  DecoderActivation activation = DecoderActivation::kRelu;
 };
 
 // Equal within float rounding: outputs are O(1) and the two paths sum the same products in
 // another order (measured: at most 5e-7), so a bound of 1e-5 relative to the largest output
 // magnitude leaves a margin for other BLAS kernels and fails on any wrong index, bias or scale.
 TEST_F(DecoderTest, FactorisedPathEqualsForwardForEveryShape) {
-  const auto leaky = DecoderActivation::kLeakyRelu;
   const std::vector<DecoderShape> shapes = {
-      {32, {}}, {32, {64}},        {256, {512, 256}},        {16, {24, 12, 8}},
-      {8, {1}}, {32, {64}, leaky}, {256, {512, 256}, leaky}, {16, {24, 12, 8}, leaky}};
+      {32, {}}, {32, {64}}, {256, {512, 256}}, {16, {24, 12, 8}}, {8, {1}}};
   for (const DecoderShape& shape : shapes) {
     SCOPED_TRACE(::testing::Message() << "D " << shape.descriptor_dim << ", " << shape.hidden.size()
-                                      << " hidden layers, " << to_string(shape.activation));
-    PoseDecoder decoder(shape.descriptor_dim, shape.hidden, shape.activation);
+                                      << " hidden layers");
+    PoseDecoder decoder(shape.descriptor_dim, shape.hidden);
     // Non-zero head biases, so that a lost or doubled bias shows.
     decoder->set_bias(torch::randn({3}), torch::randn({4}));
     decoder->eval();
@@ -76,36 +73,27 @@ TEST_F(DecoderTest, FactorisedPathEqualsForwardForEveryShape) {
   }
 }
 
-// The leaky decoder by hand: translation = W_t leaky(W_1 s [d_a; d_q] + b_1) + b_t, with
-// leaky(x) = x for x > 0 and 0.01 x otherwise, written out with elementwise tensor ops.
-TEST_F(DecoderTest, LeakyReluDecoderMatchesTheFormula) {
+// The decoder by hand: translation = W_t relu(W_1 s [d_a; d_q] + b_1) + b_t, s = sqrt(D), written
+// out with elementwise tensor ops.
+TEST_F(DecoderTest, DecoderMatchesTheFormula) {
   const int d = 16;
-  PoseDecoder leaky(d, std::vector<int>{32}, DecoderActivation::kLeakyRelu);
-  PoseDecoder relu(d, std::vector<int>{32}, DecoderActivation::kRelu);
-  {
-    torch::NoGradGuard no_grad;
-    for (const auto& item : leaky->named_parameters()) {
-      relu->named_parameters()[item.key()].copy_(item.value());
-    }
-  }
+  PoseDecoder decoder(d, std::vector<int>{32});
+  decoder->set_bias(torch::randn({3}), torch::randn({4}));
   torch::NoGradGuard no_grad;
   const torch::Tensor d_a = unit_rows(64, d), d_q = unit_rows(64, d);
-  auto params = leaky->named_parameters();
+  auto params = decoder->named_parameters();
   const torch::Tensor z =
       torch::mm(torch::cat({d_a, d_q}, 1) * std::sqrt(double(d)), params["mlp.0.weight"].t()) +
       params["mlp.0.bias"];
-  ASSERT_GT((z < 0).sum().item<int64_t>(), 0);  // some units are negative: the slope matters
-  const torch::Tensor hidden = torch::where(z > 0, z, z * 0.01);
+  ASSERT_GT((z < 0).sum().item<int64_t>(), 0);  // some units are negative: the clipping matters
+  const torch::Tensor hidden = torch::where(z > 0, z, torch::zeros_like(z));
   const torch::Tensor expected =
       torch::mm(hidden, params["translation.weight"].t()) + params["translation.bias"];
-  const PosePrediction out = leaky->forward(d_a, d_q);
-  EXPECT_LT(max_abs_diff(out.translation, expected), 1e-5);
-  // The same weights with ReLU give another answer (the negative part is dropped).
-  const torch::Tensor relu_expected =
-      torch::mm(torch::clamp_min(z, 0), params["translation.weight"].t()) +
-      params["translation.bias"];
-  EXPECT_LT(max_abs_diff(relu->forward(d_a, d_q).translation, relu_expected), 1e-5);
-  EXPECT_GT(max_abs_diff(out.translation, relu_expected), 1e-4);
+  EXPECT_LT(max_abs_diff(decoder->forward(d_a, d_q).translation, expected), 1e-5);
+  // Without the clipping the answer differs, so the comparison sees the nonlinearity.
+  const torch::Tensor linear =
+      torch::mm(z, params["translation.weight"].t()) + params["translation.bias"];
+  EXPECT_GT(max_abs_diff(expected, linear), 1e-4);
 }
 
 TEST_F(DecoderTest, NoPairsGiveEmptyPredictions) {

@@ -10,11 +10,11 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/config.h"
-#include "app/train_options_io.h"
+#include "config/config.h"
+#include "config/train_options_io.h"
 #include "data/pair_file.h"
-#include "data/synth.h"
-#include "data/synth_corpus.h"
+#include "synth/synth.h"
+#include "synth/synth_corpus.h"
 #include "train_test_util.h"
 #include "util/error.h"
 #include "util/files.h"
@@ -92,9 +92,19 @@ TEST(TrainConfig, ErrorsNameTheKey) {
             std::string::npos);
   EXPECT_NE(config_error(base + "model: {backbone: {depth: 20}}\n").find("model.backbone.depth"),
             std::string::npos);
-  EXPECT_EQ(config_error(base + "model: {decoder_activation: tanh}\n"),
-            "model.decoder_activation must be 'relu' or 'leaky_relu' (got 'tanh')");
-  EXPECT_EQ(config_error(base + "model: {decoder_activation: leaky_relu}\n"), "");
+  // The keys of experiments that were removed (docs/keys_audit.md) are unknown keys now.
+  for (const char* removed :
+       {"model: {decoder_activation: relu}", "model: {correlation_flow: false}",
+        "train: {cross_sequence_weight: 1}", "loader: {mirror_probability: 0}",
+        "eval: {both_orders: false}"}) {
+    const std::string key = std::string(removed).substr(0, std::string(removed).find(':')) + "." +
+                            std::string(removed).substr(std::string(removed).find('{') + 1,
+                                                        std::string(removed).rfind(':') -
+                                                            std::string(removed).find('{') - 1);
+    EXPECT_NE(config_error(base + removed + "\n").find("unknown config key '" + key + "'"),
+              std::string::npos)
+        << removed << ": " << config_error(base + removed + "\n");
+  }
   EXPECT_EQ(config_error(base + "train: {channels_last: yes}\n"),
             "train.channels_last must be 'true', 'false' or 'auto' (got 'yes')");
   for (const char* value : {"true", "false", "auto"}) {
@@ -307,30 +317,6 @@ TEST_F(TrainCommandRun, SeveralScenesPerSceneNaiveModelsValidationAndExactResume
                             join_path(twin, "checkpoints/last.pt"));
   EXPECT_EQ(read_all(join_path(full, "log_validation_scenes.csv")),
             read_all(join_path(twin, "log_validation_scenes.csv")));
-}
-
-TEST_F(TrainCommandRun, CrossSequenceWeightLeavesTheNaiveModelAlone) {
-  // Without validation every train sequence trains, so some pairs join two sequences (492
-  // pairs, drawn as 702 samples per pass with weight 3); the naive model sees each pair once.
-  const std::string config = dir_.file("c.yaml");
-  test::write_file(config, tiny_config(test::tiny_scene_dir()));
-  std::string err;
-  const std::string once = dir_.file("once"), thrice = dir_.file("thrice");
-  for (const auto& [out, weight] :
-       {std::pair<std::string, std::string>{once, "1"}, {thrice, "3"}}) {
-    ASSERT_EQ(run_train({"--config", config, "--out", out, "--stop-after", "1", "--set",
-                         "validation.mode=none", "--set", "train.cross_sequence_weight=" + weight},
-                        &err),
-              0)
-        << err;
-  }
-  test::expect_same_tensors(join_path(once, "naive.pt"), join_path(thrice, "naive.pt"));
-  EXPECT_NE(run_train({"--config", config, "--out", dir_.file("bad"), "--set",
-                       "train.cross_sequence_weight=0"},
-                      &err),
-            0);
-  EXPECT_NE(err.find("train.cross_sequence_weight"), std::string::npos) << err;
-  EXPECT_FALSE(is_file(dir_.file("bad/config.yaml")));
 }
 
 TEST(TrainConfig, SeveralScenesBadInput) {

@@ -298,10 +298,9 @@ int scene_of(const PairRecord& r) {
   return anchor == query ? anchor : -1;
 }
 
-PairSelectionOptions weighting(SceneWeighting scenes, int cross_sequence_weight = 1) {
+PairSelectionOptions weighting(SceneWeighting scenes) {
   PairSelectionOptions selection;
   selection.scene_weighting = scenes;
-  selection.cross_sequence_weight = cross_sequence_weight;
   return selection;
 }
 
@@ -355,58 +354,6 @@ TEST(CombineScenes, PairsNeverCrossScenesAndWeightingDrawsAsSpecified) {
   EXPECT_THROW(combine_scenes(twins, weighting(SceneWeighting::kProportional), 5), InputError);
   EXPECT_EQ(parse_scene_weighting("balanced"), SceneWeighting::kBalanced);
   EXPECT_THROW(parse_scene_weighting("equal"), ConfigError);
-}
-
-TEST(CombineScenes, CrossSequenceWeightRepeatsPairsOfTwoSequences) {
-  // Scene a: frames 0, 1 in seq-01, 2, 3 in seq-02; of its 3 pairs (i, i + 1) one crosses.
-  // Scene b: frames 0..2 in seq-01, 3..5 in seq-02; of its 10 pairs (i, i + 1 mod 6) three cross.
-  std::vector<ScenePairs> scenes = fake_scenes(3, 10);
-  for (ScenePairs& scene : scenes) {
-    const size_t half = scene.frames.size() / 2;
-    for (size_t f = 0; f < scene.frames.size(); ++f) {
-      scene.frames[f].sequence = f < half ? "seq-01" : "seq-02";
-    }
-  }
-  auto crosses = [](const CombinedScenes& c, const PairRecord& r) {
-    return c.frames[r.anchor].sequence != c.frames[r.query].sequence;
-  };
-  const CombinedScenes once = combine_scenes(scenes, weighting(SceneWeighting::kProportional), 5);
-  const CombinedScenes three =
-      combine_scenes(scenes, weighting(SceneWeighting::kProportional, 3), 5);
-  ASSERT_EQ(once.split.train.pairs.size(), 13u);
-  EXPECT_EQ(three.own_train_pairs, 13u);  // each scene's own pairs first, once
-  ASSERT_EQ(three.split.train.pairs.size(), 13u + 2 * (1 + 3));
-  std::map<int, int> per_pair;
-  for (const PairRecord& r : three.split.train.pairs) {
-    ASSERT_NE(scene_of(r), -1);
-    ++per_pair[static_cast<int>(r.tx)];
-  }
-  ASSERT_EQ(per_pair.size(), 13u);
-  int crossing = 0;
-  for (size_t i = 0; i < 13; ++i) {
-    const PairRecord& r = three.split.train.pairs[i];
-    EXPECT_EQ(r.tx, once.split.train.pairs[i].tx);
-    crossing += crosses(three, r) ? 1 : 0;
-    EXPECT_EQ(per_pair[static_cast<int>(r.tx)], crosses(three, r) ? 3 : 1) << r.tx;
-  }
-  EXPECT_EQ(crossing, 4);
-  EXPECT_EQ(three.split.validation.pairs.size(), 2u);  // never repeated
-
-  // Balanced on top: a has 3 + 2 samples per pass, b 10 + 6; a's 5 are drawn in whole seeded
-  // permutations up to 16: its own 5 (3 crossing), 2 more passes (6) and 1 of a third (0 or 1).
-  const CombinedScenes both = combine_scenes(scenes, weighting(SceneWeighting::kBalanced, 3), 5);
-  EXPECT_EQ(both.own_train_pairs, 13u);
-  ASSERT_EQ(both.split.train.pairs.size(), 32u);
-  size_t a_samples = 0, a_crossing = 0;
-  for (const PairRecord& r : both.split.train.pairs) {
-    if (scene_of(r) != 0) continue;
-    ++a_samples;
-    a_crossing += crosses(both, r) ? 1 : 0;
-  }
-  EXPECT_EQ(a_samples, 16u);
-  EXPECT_TRUE(a_crossing == 9 || a_crossing == 10) << a_crossing;
-
-  EXPECT_THROW(weighting(SceneWeighting::kProportional, 0).check(), ConfigError);
 }
 
 TEST(Schedule, WarmupStepAndCosine) {

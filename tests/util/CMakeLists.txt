@@ -1,6 +1,3 @@
-rpr_add_test(LAYER util NAME text SRCS text_test.cpp LINK rpr_util)
-rpr_add_test(LAYER util NAME files SRCS files_test.cpp LINK rpr_util)
-rpr_add_test(LAYER util NAME run_lock SRCS run_lock_test.cpp LINK rpr_util)
-rpr_add_test(LAYER util NAME allocator SRCS allocator_test.cpp LINK rpr_util)
-rpr_add_test(LAYER util NAME float_env SRCS float_env_test.cpp LINK rpr_util)
-rpr_add_test(LAYER util NAME cpu_features SRCS cpu_features_test.cpp LINK rpr_util)
+rpr_add_tests(LAYER util LINK rpr_util
+  SRCS text_test.cpp files_test.cpp run_lock_test.cpp allocator_test.cpp float_env_test.cpp
+       cpu_features_test.cpp)
