@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.18)
-project(rpr VERSION 0.1.0 LANGUAGES CXX)
+project(rpr VERSION 0.2.0 LANGUAGES CXX
+        DESCRIPTION "Relative pose regression for camera re-localization, with an overlap-aware evaluation")
 
 # Layers, bottom to top (a layer links only to layers below it):
 #   util -> geometry -> data -> model -> train, eval -> app -> tools (the rpr binary)
@@ -33,6 +34,7 @@ if(RPR_FUZZ)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(Helpers)
 include(Dependencies)
 
@@ -50,4 +52,13 @@ if(RPR_BUILD_BENCH)
 endif()
 if(RPR_FUZZ)
   add_subdirectory(fuzz)
+endif()
+
+# cmake --install build --prefix P: P/bin/rpr, the shipped configs and model under P/share/rpr/
+# (where an installed rpr finds them: util/install_paths.h), the guide under P/share/doc/rpr/.
+if(RPR_WITH_TORCH)
+  install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rpr/configs)
+  install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/rpr/models)
+  install(FILES README.md CHANGELOG.md LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
+  include(Packaging)
 endif()

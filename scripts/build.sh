@@ -21,3 +21,6 @@ cmake -S . -B "$dir" -G Ninja "${flags[@]}" "${launcher[@]}" >/dev/null
 cmake --build "$dir" -j "$jobs" 2>&1 | tee "$dir/build.log"
 bash scripts/check_warnings.sh "$dir/build.log"
 echo "built $kind in $dir/"
+if [ -x "$dir/tools/rpr" ]; then
+  echo "the rpr binary: $(pwd)/$dir/tools/rpr  (put it on PATH: export PATH=\"$(pwd)/$dir/tools:\$PATH\")"
+fi

@@ -8,11 +8,23 @@
 
 #include "util/error.h"
 #include "util/files.h"
+#include "util/install_paths.h"
 
 namespace rpr {
 
+CLI::Validator shipped_path_transform() {
+  return CLI::Validator(
+      [](std::string& path) {
+        path = resolve_shipped_path(path);
+        return std::string();
+      },
+      "", "shipped path");
+}
+
 void add_common_flags(CLI::App& app, CommonFlags* flags) {
-  app.add_option("-c,--config", flags->config_path, "YAML configuration file");
+  app.add_option("-c,--config", flags->config_path,
+                 "YAML configuration file (a shipped one, e.g. configs/quick.yaml, from anywhere)")
+      ->transform(shipped_path_transform());
   app.add_option("--set", flags->overrides,
                  "Override a config key, e.g. --set overlap.far=4 (repeatable)")
       ->take_all();

@@ -11,7 +11,8 @@
 
 namespace CLI {
 class App;
-}
+class Validator;
+}  // namespace CLI
 
 namespace rpr {
 
@@ -22,7 +23,12 @@ struct CommonFlags {
   bool verbose = false;                // --verbose: debug messages
 };
 
-// Adds --config, --set, --quiet and --verbose to a CLI11 app.
+// A CLI11 transform that maps a relative path which does not exist from the working directory
+// to the shipped copy of it (util/install_paths.h), e.g. `--config configs/quick.yaml` or
+// `--checkpoint models/synth_multiroom.pt` of an installed rpr.
+CLI::Validator shipped_path_transform();
+
+// Adds --config (shipped paths resolved), --set, --quiet and --verbose to a CLI11 app.
 void add_common_flags(CLI::App& app, CommonFlags* flags);
 
 // Configures spdlog (stderr, "[rpr] level: message").

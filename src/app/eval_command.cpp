@@ -129,7 +129,8 @@ int eval_main(int argc, char** argv) {
   app.footer(config_help_footer("eval"));
   app.add_option("--checkpoint", flags.checkpoint,
                  "Model checkpoint (e.g. RUN/checkpoints/best.pt)")
-      ->required();
+      ->required()
+      ->transform(shipped_path_transform());
   app.add_option("--naive", flags.naive,
                  "Naive-model checkpoint (config eval.naive; default: naive.pt of the checkpoint's "
                  "run, else fit on the training pairs)");

@@ -60,7 +60,8 @@ int export_main(int argc, char** argv) {
   ExportFlags flags;
   add_common_flags(app, &flags.common);
   app.add_option("--checkpoint", flags.checkpoint, "A checkpoint (rpr train's, or a model file)")
-      ->required();
+      ->required()
+      ->transform(shipped_path_transform());
   app.add_option("--out", flags.out, "The model file to write (replaced atomically)")->required();
   return parse_and_run(app, argc, argv, [&] { return run_export(flags); });
 }

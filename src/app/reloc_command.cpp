@@ -117,7 +117,9 @@ int reloc_main(int argc, char** argv) {
   RelocFlags flags;
   add_common_flags(app, &flags.common);
   app.footer(config_help_footer("reloc"));
-  app.add_option("--checkpoint", flags.checkpoint, "Model checkpoint")->required();
+  app.add_option("--checkpoint", flags.checkpoint, "Model checkpoint")
+      ->required()
+      ->transform(shipped_path_transform());
   app.add_option("--naive", flags.naive,
                  "Naive-model checkpoint for the baseline row, or 'none' (config eval.naive)");
   app.add_option("-k,--k", flags.k, "Anchors retrieved per query (config reloc.k)");
