@@ -4,13 +4,15 @@
 # (data/real_poses) and small fixtures (fuzz/seeds/). Prints one row per target: executions,
 # coverage (libFuzzer's final cov: and ft:), corpus size, crashes. Exits non-zero when a target
 # crashed, timed out or ran out of memory; the reproducer's path is in the output (crash-*,
-# timeout-*, oom-*, leak-* under build-fuzz/crashes/<target>/).
+# timeout-*, oom-*, leak-* under <build dir>/crashes/<target>/).
 #
 # usage: scripts/fuzz.sh [SECONDS] [TARGET ...]     (targets: without _fuzzer; default: all)
 #   RPR_FUZZ_TORCH=1  also build and run the checkpoint harness in build-fuzz-torch/ (libtorch,
 #                     clang against Debian's gcc-built libtorch; several minutes to compile)
 #   RPR_JOBS=N        compile jobs (default 2)
-#   RPR_FUZZ_BUILD_DIR=DIR  build directory (default build-fuzz; the torch build is DIR-torch)
+#   RPR_FUZZ_BUILD_DIR=DIR  build directory (default build-asan: the sanitizer build of
+#                     scripts/build.sh sanitize, which also runs the torch-free test suite
+#                     under ASan + UBSan; the torch build is build-fuzz-torch)
 # Installs nothing (scripts/install_deps.sh installs clang and its fuzzer runtime).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,8 +20,8 @@ top="$(pwd)"
 seconds="${1:-60}"
 shift || true
 jobs="${RPR_JOBS:-2}"
-dir="${RPR_FUZZ_BUILD_DIR:-build-fuzz}"
-torch_dir="$dir-torch"
+dir="${RPR_FUZZ_BUILD_DIR:-build-asan}"
+torch_dir=build-fuzz-torch
 lock=/tmp/rpr-build.lock
 
 all_targets=(seven_scenes_pose seven_scenes_split intrinsics cambridge pose_list npy pair_file
@@ -46,7 +48,11 @@ build() {  # build DIR TORCH TARGET...
   local build_dir="$1" with_torch="$2"
   shift 2
   if [ ! -f "$build_dir/build.ninja" ]; then
-    cmake -S . -B "$build_dir" "${common[@]}" -DRPR_WITH_TORCH="$with_torch" >/dev/null
+    if [ "$build_dir" = build-asan ]; then  # the shared sanitizer build, configured in one place
+      flock "$lock" bash scripts/build.sh sanitize
+    else
+      cmake -S . -B "$build_dir" "${common[@]}" -DRPR_WITH_TORCH="$with_torch" >/dev/null
+    fi
   fi
   local names=(make_seeds)
   for t in "$@"; do names+=("${t}_fuzzer"); done

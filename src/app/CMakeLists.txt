@@ -11,3 +11,10 @@ if(RPR_WITH_TORCH)
   target_link_libraries(rpr_app PUBLIC rpr_config_train rpr_inference rpr_train)
   target_compile_definitions(rpr_app PUBLIC RPR_WITH_TRAIN RPR_WITH_EVAL)
 endif()
+# Every command includes CLI11 and spdlog, and most the torch headers: one precompiled header for
+# all of them (CLI11's header alone takes several seconds per file).
+if(RPR_WITH_TORCH)
+  target_precompile_headers(rpr_app PRIVATE <torch/torch.h> <CLI/CLI.hpp> <spdlog/spdlog.h>)
+else()
+  target_precompile_headers(rpr_app PRIVATE <CLI/CLI.hpp> <spdlog/spdlog.h>)
+endif()
