@@ -120,9 +120,10 @@ std::string config_help_footer(const std::string& command) {
 void read_all_sections(Config& config) {
   const DatasetOptions dataset = read_dataset_options(config);
   read_pair_mining_options(config, dataset.format);
-  std::string split;
-  config.read("pairs.anchor_split", &split);
-  config.read("pairs.query_split", &split);
+  std::string anchor_split = "train";  // the defaults of rpr pairs (pairs_command.cpp)
+  std::string query_split = "train";
+  config.read("pairs.anchor_split", &anchor_split);
+  config.read("pairs.query_split", &query_split);
   read_synth_options(config);
   read_eval_run_options(config);
   read_reloc_run_options(config, dataset.format);

@@ -1,11 +1,14 @@
 // The one declaration of the config keys (config/config_keys.h): every key a reader reads is
 // declared and every declared key is read; each command reads only keys of its sections; one
 // file holding every command's sections is accepted while undeclared keys and mistyped values
-// anywhere are refused; the README documents exactly the declared keys.
+// anywhere are refused; docs/configuration.md documents exactly the declared keys and the README
+// and docs/ name no other.
 #include "config/config_keys.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <regex>
 #include <set>
@@ -184,22 +187,33 @@ TEST(ConfigKeys, MistypedValuesInOtherCommandsSectionsAreRefused) {
   EXPECT_EQ(error_of(base + "train:\n  lr:\n"), "");  // null: the default
 }
 
-// The README's key reference (between the markers) is what `rpr keys --markdown` prints, and
-// every key named anywhere in the README is declared.
-TEST(ConfigKeys, ReadmeDocumentsExactlyTheDeclaredKeys) {
-  std::ifstream in(test::source_dir() + "/README.md");
-  ASSERT_TRUE(in) << "README.md not found under " << test::source_dir();
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << path << " not found";
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string readme = buffer.str();
+  return buffer.str();
+}
+
+// The key reference of docs/configuration.md (between the markers) is what `rpr keys --markdown`
+// prints, and every key named in README.md and in any docs/*.md page is declared.
+TEST(ConfigKeys, DocsDocumentExactlyTheDeclaredKeys) {
+  const std::string reference = read_text(test::source_dir() + "/docs/configuration.md");
   const std::string begin = "<!-- config-keys:begin (rpr keys --markdown) -->\n";
   const std::string end = "<!-- config-keys:end -->";
-  const size_t a = readme.find(begin);
-  const size_t b = readme.find(end);
-  ASSERT_NE(a, std::string::npos) << "README lacks the key reference markers";
+  const size_t a = reference.find(begin);
+  const size_t b = reference.find(end);
+  ASSERT_NE(a, std::string::npos) << "docs/configuration.md lacks the key reference markers";
   ASSERT_NE(b, std::string::npos);
-  EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), describe_keys({}, true))
-      << "regenerate the README's key reference with `rpr keys --markdown`";
+  EXPECT_EQ(reference.substr(a + begin.size(), b - a - begin.size()), describe_keys({}, true))
+      << "regenerate the key reference of docs/configuration.md with `rpr keys --markdown`";
+
+  std::vector<std::string> pages = {test::source_dir() + "/README.md"};
+  for (const auto& entry : std::filesystem::directory_iterator(test::source_dir() + "/docs")) {
+    if (entry.path().extension() == ".md") pages.push_back(entry.path().string());
+  }
+  std::sort(pages.begin(), pages.end());
+  ASSERT_GT(pages.size(), 2u) << "docs/*.md not found";
 
   // Every `section.key` token in the prose names a declared key, family or section.
   const std::set<std::string> file_suffixes = {"md",  "html", "json", "csv",  "yaml", "txt",
@@ -207,33 +221,34 @@ TEST(ConfigKeys, ReadmeDocumentsExactlyTheDeclaredKeys) {
                                                "py",  "zip",  "log",  "load", "svg"};
   const std::regex token("`([a-z_]+(\\.[a-zA-Z_0-9*{},]+)+)`");
   std::vector<std::string> stale;
-  for (auto it = std::sregex_iterator(readme.begin(), readme.end(), token);
-       it != std::sregex_iterator(); ++it) {
-    const std::string text = (*it)[1];
-    const std::string first = text.substr(0, text.find('.'));
-    const std::string last = text.substr(text.rfind('.') + 1);
-    if (!is_config_section(first) || file_suffixes.count(last)) continue;
-    std::vector<std::string> names;
-    const size_t brace = text.find('{');
-    if (brace != std::string::npos) {  // a.b.{x,y}
-      std::stringstream parts(text.substr(brace + 1, text.find('}') - brace - 1));
-      for (std::string part; std::getline(parts, part, ',');) {
-        names.push_back(text.substr(0, brace) + part);
-      }
-    } else {
-      names.push_back(text);
-    }
-    for (const std::string& name : names) {
-      if (name.size() > 2 && name.substr(name.size() - 2) == ".*") {
-        if (!is_config_section(name.substr(0, name.size() - 2)) && !find_config_key(name)) {
-          stale.push_back(name);
+  for (const std::string& page : pages) {
+    const std::string text = read_text(page);
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), token);
+         it != std::sregex_iterator(); ++it) {
+      const std::string word = (*it)[1];
+      const std::string first = word.substr(0, word.find('.'));
+      const std::string last = word.substr(word.rfind('.') + 1);
+      if (!is_config_section(first) || file_suffixes.count(last)) continue;
+      std::vector<std::string> names;
+      const size_t brace = word.find('{');
+      if (brace != std::string::npos) {  // a.b.{x,y}
+        std::stringstream parts(word.substr(brace + 1, word.find('}') - brace - 1));
+        for (std::string part; std::getline(parts, part, ',');) {
+          names.push_back(word.substr(0, brace) + part);
         }
-      } else if (!find_config_key(name) && !is_config_section(name)) {
-        stale.push_back(name);
+      } else {
+        names.push_back(word);
+      }
+      for (const std::string& name : names) {
+        const bool family = name.size() > 2 && name.substr(name.size() - 2) == ".*";
+        const bool declared =
+            family ? is_config_section(name.substr(0, name.size() - 2)) || find_config_key(name)
+                   : find_config_key(name) || is_config_section(name);
+        if (!declared) stale.push_back(page.substr(page.rfind('/') + 1) + ": " + name);
       }
     }
   }
-  EXPECT_TRUE(stale.empty()) << "README names undeclared keys: " << ::testing::PrintToString(stale);
+  EXPECT_TRUE(stale.empty()) << "undeclared keys named: " << ::testing::PrintToString(stale);
 }
 
 }  // namespace
