@@ -66,7 +66,7 @@ class Rpr:
             if re.match(r"^[A-Za-z].*:\s*$", line):
                 section = line.strip().rstrip(":").lower()
                 continue
-            if section == "subcommands":
+            if section in ("subcommands", "commands"):
                 m = re.match(r"^\s+([a-z][\w-]*)\b", line)
                 if m:
                     names.append(m.group(1))
@@ -287,6 +287,7 @@ def main():
     problems = Checker(os.path.abspath(args.root), Rpr(args.rpr)).run()
     for p in problems:
         print(p)
+    sys.stdout.flush()
     if problems:
         print("check_docs: %d problem(s)" % len(problems), file=sys.stderr)
         return 1

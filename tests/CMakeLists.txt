@@ -22,7 +22,9 @@ if(RPR_WITH_TORCH)
 endif()
 
 # The docs check (scripts/check_docs.sh) rejects a fixture with a broken command, flag, link,
-# anchor and key, and passes a good one.
-add_test(NAME docs/check_docs_self_test
-         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_docs.sh --self-test)
-set_tests_properties(docs/check_docs_self_test PROPERTIES ENVIRONMENT "RPR=$<TARGET_FILE:rpr>")
+# anchor and key, and passes a good one (needs the full rpr binary: every subcommand).
+if(RPR_WITH_TORCH)
+  add_test(NAME docs/check_docs_self_test
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check_docs.sh --self-test)
+  set_tests_properties(docs/check_docs_self_test PROPERTIES ENVIRONMENT "RPR=$<TARGET_FILE:rpr>")
+endif()
