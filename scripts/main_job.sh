@@ -10,7 +10,7 @@
 # it training the quick config's 14 epochs, 123 s the generalize stage with the correlation-decoder
 # multi-room model; 604 s there with 8 epochs before the heap and BLAS settings of util/allocator.h
 # and util/blas_threads.h); on a 2.6 GHz Intel Xeon, slower per core, 970 s in float and 833 s
-# with the quick config's train.precision: auto (bfloat16 convolutions on its AMX; README); the
+# with the quick config's train.precision: auto (bfloat16 convolutions on its AMX; docs/results.md); the
 # build itself is longer on a clean machine.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -176,7 +176,8 @@ int keys_main(int argc, char** argv) {
   app.add_option("names", names,
                  "Commands (their sections) or sections to list, e.g. train, eval, overlap; "
                  "none: every key");
-  app.add_flag("--markdown", markdown, "Markdown tables (the README's key reference)");
+  app.add_flag("--markdown", markdown,
+               "Markdown tables (the key reference of docs/configuration.md)");
   return parse_and_run(app, argc, argv, [&] {
     std::vector<std::string> sections;
     for (const std::string& name : names) {

@@ -1,8 +1,8 @@
 #pragma once
 // Which config sections each rpr command reads, and `rpr keys`: the declared keys
 // (config/config_keys.h) with their types, defaults and meanings, for a terminal, for a command's
-// --help footer, or as the README's Markdown reference. A test checks that each command's
-// readers read only keys of its sections and that the README holds exactly this reference.
+// --help footer, or as the Markdown reference of docs/configuration.md. A test checks that each
+// command's readers read only keys of its sections and that docs/configuration.md holds exactly it.
 
 #include <string>
 #include <vector>
@@ -27,7 +27,7 @@ std::string config_help_footer(const std::string& command);
 void read_all_sections(Config& config);
 
 // Each declared key of the given sections (all when empty) with its type, default and meaning:
-// aligned text for a terminal, or Markdown tables (one per section) for the README.
+// aligned text for a terminal, or Markdown tables (one per section) for docs/configuration.md.
 std::string describe_keys(const std::vector<std::string>& sections, bool markdown);
 
 // rpr keys [COMMAND | SECTION ...] [--markdown]

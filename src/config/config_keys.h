@@ -7,8 +7,8 @@
 //   it, checks its value's type, and refuses anything else, naming the key path, the line and
 //   the closest declared key;
 // - the resolved config.yaml (the keys a command read, with their values, defaults included);
-// - `rpr keys` and each command's --help footer (app/command_keys.h), and the README's key
-//   reference (a test checks that the README documents exactly these keys).
+// - `rpr keys` and each command's --help footer (app/command_keys.h), and the key
+//   reference of docs/configuration.md (a test checks that it documents exactly these keys).
 //
 // A key is a dotted path ("train.lr"). A final component "*" declares a family of keys whose
 // last name is free ("generalize.checkpoints.*": one checkpoint per scene name). A key of type
@@ -37,7 +37,7 @@ struct ConfigKey {
   std::string_view default_note = {};
 };
 
-// Every declared key, grouped by section in the order the README lists them.
+// Every declared key, grouped by section in the order docs/configuration.md lists them.
 const std::vector<ConfigKey>& config_keys();
 
 // The declaration of `key` (exact, or a "*" family matching it); nullptr when undeclared.

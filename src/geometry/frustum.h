@@ -55,7 +55,7 @@ struct OverlapOptions {
   double max_rotation_deg = 60.0;  // pairs with a larger relative rotation score 0; (0, 180]
   OverlapSymmetry symmetry = OverlapSymmetry::kNone;  // none: overlap(a, b); mean/min of both
 
-  // Per-dataset defaults (documented in the README):
+  // Per-dataset defaults (documented in docs/pairs.md):
   // indoor (7-Scenes, synthetic): near 0.1 m, far 3 m, grid 16x12x16, rotation limit 60 deg.
   static OverlapOptions indoor();
   // outdoor (Cambridge): near 1 m, far 50 m, grid 16x12x16, rotation limit 60 deg.

@@ -67,7 +67,7 @@ struct TrainOptions {
                                   // distributed-equivalence test
   // NHWC or NCHW (see ChannelsLast; use_channels_last() in trainer.h resolves it): the same
   // maths, in oneDNN's faster layout for the CPU. NHWC is 10-20% faster on AVX-512 CPUs and
-  // slower on AVX2 ones (ResNet-18 at 224x224: README, Benchmark).
+  // slower on AVX2 ones (ResNet-18 at 224x224: docs/benchmarks.md).
   ChannelsLast channels_last = ChannelsLast::kAuto;
   bool init_from_naive = true;          // start the decoder's heads at the naive model's prediction
                                         // (the mean training label), so training starts at MASE ~1

@@ -1,4 +1,4 @@
-// The model shipped in the repository (models/synth_multiroom.pt, README "A scene-agnostic
+// The model shipped in the repository (models/synth_multiroom.pt, docs/model.md "The shipped
 // model") is usable for retrieval as well as for decoding: its retrieval descriptors of different
 // images are unit vectors that differ (rpr reloc refuses a zero descriptor), and it holds no
 // subnormal float, which costs a microcode assist per operation on Intel CPUs when read without
