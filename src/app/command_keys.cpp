@@ -120,9 +120,10 @@ std::string config_help_footer(const std::string& command) {
 void read_all_sections(Config& config) {
   const DatasetOptions dataset = read_dataset_options(config);
   read_pair_mining_options(config, dataset.format);
-  std::string split;
-  config.read("pairs.anchor_split", &split);
-  config.read("pairs.query_split", &split);
+  std::string anchor_split = "train";  // the defaults of rpr pairs (pairs_command.cpp)
+  std::string query_split = "train";
+  config.read("pairs.anchor_split", &anchor_split);
+  config.read("pairs.query_split", &query_split);
   read_synth_options(config);
   read_eval_run_options(config);
   read_reloc_run_options(config, dataset.format);
@@ -175,7 +176,8 @@ int keys_main(int argc, char** argv) {
   app.add_option("names", names,
                  "Commands (their sections) or sections to list, e.g. train, eval, overlap; "
                  "none: every key");
-  app.add_flag("--markdown", markdown, "Markdown tables (the README's key reference)");
+  app.add_flag("--markdown", markdown,
+               "Markdown tables (the key reference of docs/configuration.md)");
   return parse_and_run(app, argc, argv, [&] {
     std::vector<std::string> sections;
     for (const std::string& name : names) {
