@@ -65,6 +65,9 @@ int compare_main(int argc, char** argv) {
                "Compare runs whose protocols differ (the card lists the differences)");
   app.add_flag("--with-baselines", flags.options.with_baselines,
                "Add the first run's naive model (and closest map frame) as entries");
+  app.add_option("--rank-by", flags.options.rank_metric,
+                 "One more metric to show and rank by, any per-entry key of the runs' "
+                 "metrics.json (e.g. precision_25cm_5deg, auc_vcre_90px, pose_auc_10deg)");
   app.add_flag("--no-plots", flags.no_plots, "Skip the figures");
   return parse_and_run(app, argc, argv, [&] { return run_compare(flags); });
 }

@@ -103,7 +103,7 @@ int run_eval(const EvalFlags& flags) {
   info.descriptor_seconds = result.descriptor_seconds;
   info.decode_seconds = result.decode_seconds;
   info.plots = options.plots;
-  info.protocol = protocol_json("relative", setup, train, test, options.eval.sweep.thresholds);
+  info.protocol = protocol_json("relative", setup, train, test, options.eval.sweep);
   const ReportFiles files = write_eval_report(flags.out_dir, result.sweep, options.eval.sweep,
                                               result.predictions, result.naive, info);
   log_report_warnings(files.warnings);

@@ -9,6 +9,7 @@
 #include "config/options_io.h"
 #include "data/pair_loader.h"
 #include "data/pair_mining.h"
+#include "protocol/protocol_record.h"
 #include "train/train_data.h"
 #include "train/trainer.h"
 #include "util/error.h"
@@ -93,16 +94,16 @@ PairSet evaluation_pairs(const TrainConfig& setup, const EvalRunOptions& options
 
 nlohmann::json protocol_json(const std::string& kind, const TrainConfig& setup,
                              const SplitFrames& train, const SplitFrames& test,
-                             const std::vector<double>& thresholds) {
-  return {{"kind", kind},
-          {"dataset",
-           {{"format", to_string(setup.dataset.format)},
-            {"root", setup.dataset.root},
-            {"name", setup.dataset.scene_name()},
-            {"train_source", train.source},
-            {"test_source", test.source}}},
-          {"overlap", overlap_to_json(to_string(setup.mining.method), setup.mining.overlap)},
-          {"thresholds", thresholds}};
+                             const SweepOptions& sweep) {
+  ProtocolRecord record;
+  record.kind = kind;
+  record.dataset = setup.dataset;
+  record.train_source = train.source;
+  record.test_source = test.source;
+  record.mining = setup.mining;
+  record.thresholds = sweep.thresholds;
+  record.mase_reference = sweep.mase_reference;
+  return protocol_json(record);
 }
 
 std::vector<std::string> run_scenes(const std::string& run_dir) {

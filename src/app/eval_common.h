@@ -32,11 +32,12 @@ PairSet evaluation_pairs(const TrainConfig& setup, const EvalRunOptions& options
                          const SplitFrames& train, const SplitFrames& test, bool progress,
                          const std::string& out_dir, std::string* source);
 
-// What makes two evaluations comparable (rpr compare): kind ("relative" | "absolute"), the
-// dataset (format, root, name, split sources), the overlap settings and the thresholds.
+// What makes two evaluations comparable (rpr compare): protocol/protocol_record.h's object of
+// the config's dataset, overlap settings (with the depth-overlap settings for method depth),
+// the sweep's thresholds and MASE reference.
 nlohmann::json protocol_json(const std::string& kind, const TrainConfig& setup,
                              const SplitFrames& train, const SplitFrames& test,
-                             const std::vector<double>& thresholds);
+                             const SweepOptions& sweep);
 
 // The names of the scenes a run directory's config.yaml trains on (its dataset, or each of its
 // datasets); empty when the directory has no config rpr train can read.

@@ -7,7 +7,6 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
-#include <nlohmann/json.hpp>
 #include <optional>
 
 #include "app/cli.h"
@@ -56,14 +55,10 @@ std::string convention_warning(const std::string& what, double t, double r, doub
                  "); check the convention");
 }
 
-void write_score_json(const std::string& dir, const nlohmann::json& json) {
-  write_text_atomic(join_path(dir, "score.json"), json.dump(1) + "\n");
-}
-
-int score_relative(const ScoreFlags& flags, const TrainConfig& setup, const EvalRunOptions& options,
-                   const SplitFrames& train, const SplitFrames& test,
-                   const ResolvedPredictions& resolved, RelativeConvention convention,
-                   TranslationError translation) {
+int run_relative_score(const ScoreFlags& flags, const TrainConfig& setup,
+                       const EvalRunOptions& options, const SplitFrames& train,
+                       const SplitFrames& test, const ResolvedPredictions& resolved,
+                       RelativeConvention convention, TranslationMode translation) {
   const bool progress = !flags.common.quiet;
   std::string pairs_source;
   const PairSet pairs =
@@ -79,7 +74,8 @@ int score_relative(const ScoreFlags& flags, const TrainConfig& setup, const Eval
     naive_model = fit_naive_model(pair_labels(training));
   }
   const NaivePrediction naive = naive_prediction(naive_model);
-  const RelativeJoin join = join_relative(pairs, resolved.relative, naive);
+  RelativeJoin join = join_relative(pairs, resolved.relative, naive);
+  for (const Frame& f : test.frames) join.query_cameras.push_back(f.camera);
   if (join.predictions.empty()) {
     throw InputError(str_cat(flags.predictions, ": none of the ", resolved.relative.size(),
                              " predicted pairs is a test x train pair with overlap >= ",
@@ -102,30 +98,9 @@ int score_relative(const ScoreFlags& flags, const TrainConfig& setup, const Eval
   const RelativeScore scored = score_relative(join, naive, score_options);
   write_predictions_npy(join_path(flags.out_dir, "predictions.npy"), join.predictions);
 
-  nlohmann::json score;
-  score["format"] = "relative";
-  score["convention"] = to_string(convention);
-  score["translation"] = to_string(translation);
-  score["translation_unit"] = translation_unit(translation);
-  score["predictions"] = flags.predictions;
-  score["lines"] = resolved.relative.size() + resolved.invalid.size();
-  score["matched"] = join.predictions.size();
-  score["outside_sweep"] = join.outside;
-  score["missing"] = join.missing.size();
-  score["invalid"] = resolved.invalid.size();
-  score["invalid_lines"] = resolved.invalid;
-  score["ground_truth_pairs"] = pairs.pairs.size();
-  score["warnings"] = warnings;
-  nlohmann::json per_threshold = nlohmann::json::array();
-  for (const RelativeRow& row : scored.rows) {
-    per_threshold.push_back(
-        {{"threshold", row.threshold},
-         {"predicted", row.predicted},
-         {"missing", row.pairs - row.predicted},
-         {"coverage", row.pairs ? static_cast<double>(row.predicted) / row.pairs : 0.0}});
-  }
-  score["coverage"] = per_threshold;
-  write_score_json(flags.out_dir, score);
+  write_score_summary(flags.out_dir, relative_score_summary_json(
+                                         flags.predictions, convention, translation, resolved, join,
+                                         pairs.pairs.size(), scored, warnings));
 
   ScoreReportInfo info;
   info.scene = setup.dataset.scene_name();
@@ -138,9 +113,9 @@ int score_relative(const ScoreFlags& flags, const TrainConfig& setup, const Eval
                               join.missing.size(), " missing (failures in the rows 'model'), ",
                               join.outside, " predicted pairs outside the protocol's pairs");
   info.plots = options.plots;
-  info.protocol = protocol_json("relative", setup, train, test, options.eval.sweep.thresholds);
+  info.protocol = protocol_json("relative", setup, train, test, options.eval.sweep);
   // Scores of the two modes are not comparable: rpr compare sees a protocol difference.
-  if (translation == TranslationError::kDirection) info.protocol["translation"] = "direction";
+  if (translation == TranslationMode::kDirection) info.protocol["translation"] = "direction";
   info.warnings = warnings;
   if (!join.missing.empty()) {
     info.warnings.push_back(
@@ -162,9 +137,9 @@ int score_relative(const ScoreFlags& flags, const TrainConfig& setup, const Eval
   return kExitOk;
 }
 
-int score_absolute_file(const ScoreFlags& flags, const TrainConfig& setup,
-                        const EvalRunOptions& options, const SplitFrames& train,
-                        const SplitFrames& test, const ResolvedPredictions& resolved) {
+int run_absolute_score(const ScoreFlags& flags, const TrainConfig& setup,
+                       const EvalRunOptions& options, const SplitFrames& train,
+                       const SplitFrames& test, const ResolvedPredictions& resolved) {
   AbsoluteScoreOptions score_options;
   score_options.thresholds = options.eval.sweep.thresholds;
   score_options.threads = setup.mining.threads;
@@ -179,22 +154,15 @@ int score_absolute_file(const ScoreFlags& flags, const TrainConfig& setup,
   }
   const size_t missing = test.frames.size() - resolved.absolute.size();
   write_absolute_predictions_npy(join_path(flags.out_dir, "predictions.npy"), score);
-  nlohmann::json json;
-  json["format"] = "absolute";
-  json["predictions"] = flags.predictions;
-  json["queries"] = test.frames.size();
-  json["matched"] = resolved.absolute.size();
-  json["missing"] = missing;
-  json["invalid"] = resolved.invalid.size();
-  json["invalid_lines"] = resolved.invalid;
-  json["warnings"] = warnings;
-  write_score_json(flags.out_dir, json);
+  write_score_summary(
+      flags.out_dir,
+      absolute_score_summary_json(flags.predictions, test.frames.size(), resolved, warnings));
 
   ScoreReportInfo info;
   info.scene = setup.dataset.scene_name();
   info.config = flags.common.config_path;
   info.predictions = flags.predictions;
-  info.protocol = protocol_json("absolute", setup, train, test, options.eval.sweep.thresholds);
+  info.protocol = protocol_json("absolute", setup, train, test, options.eval.sweep);
   info.warnings = warnings;
   if (missing > 0) {
     info.warnings.push_back(str_cat(missing, " of the ", test.frames.size(),
@@ -230,7 +198,7 @@ int run_score(const ScoreFlags& flags) {
   std::optional<PoseFileFormat> format;
   if (!flags.format.empty()) format = parse_pose_file_format(flags.format);
   const RelativeConvention convention = parse_relative_convention(flags.convention);
-  const TranslationError translation = parse_translation_error(flags.translation);
+  const TranslationMode translation = parse_translation_mode(flags.translation);
 
   const SplitFrames train = read_split(setup.dataset, "train");
   log_split_warnings(train);
@@ -239,7 +207,7 @@ int run_score(const ScoreFlags& flags) {
   // Everything that can fail on the input is read and resolved before anything is written.
   const PoseFile file =
       read_pose_file(flags.predictions, format, setup.dataset.scene_name(), flags.skip_invalid);
-  check_translation_error(translation, file.format, file.source);
+  check_translation_mode(translation, file.format, file.source);
   const ResolvedPredictions resolved = resolve_predictions(
       file, train.frames, test.frames, setup.dataset.root, convention, flags.skip_invalid);
   if (!resolved.invalid.empty()) {
@@ -257,9 +225,10 @@ int run_score(const ScoreFlags& flags) {
   ensure_directory(flags.out_dir);
   write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
   if (file.format == PoseFileFormat::kRelative) {
-    return score_relative(flags, setup, options, train, test, resolved, convention, translation);
+    return run_relative_score(flags, setup, options, train, test, resolved, convention,
+                              translation);
   }
-  return score_absolute_file(flags, setup, options, train, test, resolved);
+  return run_absolute_score(flags, setup, options, train, test, resolved);
 }
 
 }  // namespace

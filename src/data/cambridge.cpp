@@ -53,7 +53,7 @@ SplitFrames read_cambridge_split(const DatasetOptions& options, const std::strin
     const std::string where = file_line(path, static_cast<long>(i + 1));
     const ListRow row = split_list_row(lines[i], where);
     if (row.name.empty()) continue;
-    const std::vector<std::string_view>& fields = row.values;
+    const std::vector<std::string>& fields = row.values;
     if (fields.size() + 1 != kColumns) {
       throw InputError(
           str_cat(where, ": expected 8 columns 'image X Y Z W P Q R', found ", fields.size() + 1));

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <limits>
 
 #include "data/image.h"
+#include "data/pose_line.h"
 
 #include "util/error.h"
 #include "util/files.h"
@@ -166,26 +168,12 @@ void ListedNames::add(const std::string& name, long line) {
 }
 
 ListRow split_list_row(std::string_view line, const std::string& where) {
-  line = trim(line);
+  std::vector<std::string> fields = split_pose_fields(line, where);
   ListRow row;
-  if (line.empty() || line.front() != '"') {
-    const auto fields = split_whitespace(line);
-    if (fields.empty()) return row;
-    row.name = std::string(fields[0]);
-    row.values.assign(fields.begin() + 1, fields.end());
-    return row;
-  }
-  const size_t close = line.find('"', 1);
-  if (close == std::string_view::npos) {
-    throw InputError(str_cat(where, ": unterminated quoted name (expected a closing '\"')"));
-  }
-  row.name = std::string(line.substr(1, close - 1));
-  const std::string_view rest = line.substr(close + 1);
-  if (row.name.empty()) throw InputError(str_cat(where, ": empty quoted name \"\""));
-  if (!rest.empty() && rest.front() != ' ' && rest.front() != '\t') {
-    throw InputError(str_cat(where, ": expected a space after the quoted name \"", row.name, "\""));
-  }
-  row.values = split_whitespace(rest);
+  if (fields.empty()) return row;
+  row.name = std::move(fields.front());
+  row.values.assign(std::make_move_iterator(fields.begin() + 1),
+                    std::make_move_iterator(fields.end()));
   return row;
 }
 

@@ -107,12 +107,12 @@ class ListedNames {
   std::unordered_map<std::string, long> first_line_;
 };
 
-// A list row "name value value ...": the name is the first field, or, to hold spaces, a
-// double-quoted string ("my scène/img 1.png" 1 0 0 0 0 0 0). Throws InputError at `where` for
-// an unterminated quote or nothing after the closing quote.
+// A list row "name value value ...", split by the pose-line tokenizer (data/pose_line.h): the
+// name is the first field, double-quoted to hold spaces ("my scène/img 1.png" 1 0 0 0 0 0 0).
+// Throws InputError at `where` for an unterminated or empty quote or text right after it.
 struct ListRow {
   std::string name;
-  std::vector<std::string_view> values;  // the fields after the name (views into the line)
+  std::vector<std::string> values;  // the fields after the name
 };
 ListRow split_list_row(std::string_view line, const std::string& where);
 

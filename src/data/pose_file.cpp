@@ -9,6 +9,7 @@
 #include <memory>
 #include <sstream>
 
+#include "data/pose_line.h"
 #include "util/error.h"
 #include "util/files.h"
 #include "util/text.h"
@@ -16,29 +17,6 @@
 namespace rpr {
 
 namespace {
-
-// Splits a line into fields on whitespace; a field may be a double-quoted string (no escapes).
-std::vector<std::string> split_fields(std::string_view line, const std::string& where) {
-  std::vector<std::string> fields;
-  size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    if (i >= line.size()) break;
-    if (line[i] == '"') {
-      const size_t close = line.find('"', i + 1);
-      if (close == std::string_view::npos) {
-        throw InputError(where + ": unterminated quoted name (expected a closing '\"')");
-      }
-      fields.emplace_back(line.substr(i + 1, close - i - 1));
-      i = close + 1;
-    } else {
-      const size_t start = i;
-      while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-      fields.emplace_back(line.substr(start, i - start));
-    }
-  }
-  return fields;
-}
 
 bool is_number(const std::string& field) {
   double value = 0;
@@ -76,8 +54,7 @@ PoseEntry parse_entry(const std::vector<std::string>& fields, PoseFileFormat for
           str_cat(where, ": ", what, " is ", fields[k], " (expected a finite number)"));
     }
   }
-  const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-  if (!(norm > 1e-12)) {
+  if (is_zero_quaternion(v[0], v[1], v[2], v[3])) {
     throw InputError(where + ": the quaternion (qw qx qy qz) is zero; expected a rotation");
   }
   PoseEntry entry;
@@ -207,16 +184,15 @@ PoseFile parse_pose_text(const std::string& text, const std::string& source,
   }
   PoseFile file;
   file.source = source;
-  std::istringstream in(text);
+  std::istringstream in(std::string(strip_utf8_bom(text)));
   std::string line;
   long number = 0;
   while (std::getline(in, line)) {
     ++number;
-    const std::string_view body = trim(line);
-    if (body.empty() || body.front() == '#') continue;
+    if (is_blank_or_comment(line)) continue;
     const std::string where = str_cat(source, ":", number);
     try {
-      const std::vector<std::string> fields = split_fields(body, where);
+      const std::vector<std::string> fields = split_pose_fields(line, where);
       if (!format) {
         format = detect(fields);
         if (!format) {
@@ -271,8 +247,7 @@ void write_absolute_pose_file(const std::string& path, const std::vector<std::st
   for (size_t i = 0; i < names.size(); ++i) {
     const Eigen::Vector4d q = cam_from_world[i].quaternion_wxyz();
     const Eigen::Vector3d& t = cam_from_world[i].translation;
-    const bool quote = names[i].find_first_of(" \t") != std::string::npos;
-    out << (quote ? "\"" : "") << names[i] << (quote ? "\"" : "");
+    out << quote_pose_name(names[i]);
     std::snprintf(buffer, sizeof(buffer), " %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n", q[0],
                   q[1], q[2], q[3], t[0], t[1], t[2]);
     out << buffer;

@@ -1,7 +1,9 @@
 #pragma once
 // Pose files of other methods, read for `rpr score` (SPEC section 6, "Other methods'
-// predictions"). One entry per line; blank lines and lines starting with '#' are skipped;
-// fields are separated by any whitespace; a name holding spaces is written in double quotes.
+// predictions"). One entry per line, read by the pose-line tokenizer of data/pose_line.h (the
+// same rules as a dataset's pose list): a leading UTF-8 byte-order mark is dropped, blank lines
+// and lines starting with '#' are skipped, fields are separated by blanks, and a name holding
+// blanks or '"', or starting with '#', is double-quoted with `\"` and `\\` escapes.
 //
 //   relative:  anchor query qw qx qy qz tx ty tz [confidence]
 //              the predicted relative pose, Hamilton (w, x, y, z), metres; anchor_from_query
@@ -45,7 +47,8 @@ struct PoseFile {
 // Reads a pose file (or a map-free .zip; `scene` picks pose_<scene>.txt when the archive holds
 // several). `format`: detected when absent: 8 fields or 9 with a numeric second field is
 // absolute, 9 with a name second or 10 is relative. Throws InputError naming the file and line
-// for a wrong column count, a non-number, NaN/Inf, a zero quaternion, an unterminated quote,
+// for a wrong column count, a non-number, NaN/Inf, a zero quaternion (norm <=
+// kZeroQuaternionNorm), an unterminated or empty quote,
 // an empty file (no entries), a binary file, a zip without pose_*.txt; with `skip_invalid`
 // the bad lines are listed in PoseFile::invalid instead (empty and binary files still throw).
 PoseFile read_pose_file(const std::string& path, std::optional<PoseFileFormat> format,
@@ -56,7 +59,8 @@ PoseFile parse_pose_text(const std::string& text, const std::string& source,
                          std::optional<PoseFileFormat> format, bool skip_invalid);
 
 // Writes an absolute pose file: one "name qw qx qy qz tx ty tz" line per pose (cam_from_world,
-// %.17g), with a '#' header line; atomically. Names holding whitespace are double-quoted.
+// %.17g), with a '#' header line; atomically. Names are written by quote_pose_name
+// (data/pose_line.h), so that read_pose_file reads back exactly these names.
 void write_absolute_pose_file(const std::string& path, const std::vector<std::string>& names,
                               const std::vector<Rigid3>& cam_from_world, const std::string& header);
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "data/dataset.h"
+#include "data/pose_line.h"
 #include "util/error.h"
 #include "util/files.h"
 #include "util/text.h"
@@ -22,15 +23,15 @@ SplitFrames read_pose_list_split(const DatasetOptions& options, const std::strin
   if (!is_file(path)) throw InputError(str_cat(path, ": pose list not found"));
   const Camera camera = options.default_camera();
   const std::string image_root = options.image_root.empty() ? options.root : options.image_root;
-  const std::vector<std::string> lines = read_lines(path);
+  std::vector<std::string> lines = read_lines(path);
+  if (!lines.empty()) lines.front() = std::string(strip_utf8_bom(lines.front()));
   ListedNames listed(path, "image");
   std::vector<std::string> missing_images;
   for (size_t i = 0; i < lines.size(); ++i) {
-    const std::string_view line = trim(lines[i]);
-    if (line.empty() || line.front() == '#') continue;
+    if (is_blank_or_comment(lines[i])) continue;
     const std::string where = file_line(path, static_cast<long>(i + 1));
-    const ListRow row = split_list_row(line, where);
-    const std::vector<std::string_view>& fields = row.values;
+    const ListRow row = split_list_row(lines[i], where);
+    const std::vector<std::string>& fields = row.values;
     if (fields.size() != 7 && fields.size() != 8) {
       throw InputError(str_cat(where,
                                ": expected 8 or 9 columns 'name qw qx qy qz tx ty tz [f]', found ",
@@ -49,8 +50,10 @@ SplitFrames read_pose_list_split(const DatasetOptions& options, const std::strin
         throw InputError(str_cat(where, ": value '", fields[k], "' is not finite (NaN/Inf)"));
       }
     }
+    if (is_zero_quaternion(v[0], v[1], v[2], v[3])) {
+      throw InputError(str_cat(where, ": quaternion is zero"));
+    }
     const double norm = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2] + v[3] * v[3]);
-    if (!(norm > 1e-9)) throw InputError(str_cat(where, ": quaternion is zero"));
     if (std::abs(norm - 1.0) > kUnitTolerance) {
       result.warnings.push_back(
           str_cat(where, ": quaternion of ", row.name, " has norm ", norm, "; normalised"));

@@ -75,7 +75,23 @@ std::vector<PairPrediction> read_predictions_npy(const std::string& path) {
     throw InputError(str_cat(path, ": not an rpr prediction array (dtype ", header.descr,
                              "; expected ", npy_descr(prediction_fields()), ")"));
   }
-  std::vector<PredictionRecord> records(header.shape[0]);
+  // The data the file holds, checked before anything is allocated: a forged header may claim
+  // any count, and count * record size may not fit in 64 bits.
+  const std::streampos data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streampos file_end = in.tellg();
+  in.seekg(data_start);
+  if (data_start < 0 || file_end < data_start || !in) {
+    throw InputError(str_cat(path, ": cannot determine the size of the prediction array"));
+  }
+  const uint64_t available = static_cast<uint64_t>(file_end - data_start);
+  const uint64_t count = header.shape[0];
+  if (count > available / sizeof(PredictionRecord)) {
+    throw InputError(str_cat(path, ": truncated: the header promises ", count, " records of ",
+                             sizeof(PredictionRecord), " bytes, the file holds ", available,
+                             " data bytes"));
+  }
+  std::vector<PredictionRecord> records(static_cast<size_t>(count));
   const std::streamsize bytes =
       static_cast<std::streamsize>(records.size() * sizeof(PredictionRecord));
   if (!in.read(reinterpret_cast<char*>(records.data()), bytes)) {

@@ -21,7 +21,7 @@ constexpr const char* kMetricsFile = "metrics.json";
 constexpr double kThresholdTolerance = 1e-9;
 constexpr double kTieTolerance = 1e-12;
 
-// The keys of the four compared metrics in a run's rows and AUCs, in EntryMetrics order.
+// The keys of the four compared metrics in a run's rows and AUCs, in CompareMetrics order.
 struct MetricKeys {
   const char* median_t;
   const char* median_r;
@@ -86,9 +86,10 @@ double metric_value(const json& object, const std::string& name, const std::stri
   return value.get<double>();
 }
 
-EntryMetrics read_metrics(const json& object, const MetricKeys& keys, const std::string& file,
-                          const std::string& parent) {
-  EntryMetrics m;
+CompareMetrics read_metrics(const json& object, const MetricKeys& keys, const std::string& file,
+                            const std::string& parent, const std::string& rank_metric) {
+  CompareMetrics m;
+  if (!rank_metric.empty()) m.ranked = metric_value(object, rank_metric, file, parent);
   m.median_t = metric_value(object, keys.median_t, file, parent);
   m.median_r = metric_value(object, keys.median_r, file, parent);
   m.mase_t = metric_value(object, keys.mase_t, file, parent);
@@ -96,16 +97,17 @@ EntryMetrics read_metrics(const json& object, const MetricKeys& keys, const std:
   return m;
 }
 
-EntryMetrics read_auc(const json& auc, const MetricKeys& keys, const std::string& source,
-                      const std::string& file) {
+CompareMetrics read_auc(const json& auc, const MetricKeys& keys, const std::string& source,
+                        const std::string& file, const std::string& rank_metric) {
   const auto one = [&](const char* key) {
     return metric_value(object_member(auc, key, file, "auc"), source, file, key_path("auc", key));
   };
-  EntryMetrics m;
+  CompareMetrics m;
   m.median_t = one(keys.median_t);
   m.median_r = one(keys.median_r);
   m.mase_t = one(keys.mase_t);
   m.mase_r = one(keys.mase_r);
+  if (!rank_metric.empty()) m.ranked = one(rank_metric.c_str());
   return m;
 }
 
@@ -157,9 +159,11 @@ void flatten(const json& value, const std::string& prefix, std::map<std::string,
 // keys it does not know after them.
 int key_rank(const std::string& key) {
   static const std::vector<std::string> order = {
-      "kind",        "dataset",    "format",           "name",      "root",      "train_source",
-      "test_source", "overlap",    "method",           "near",      "far",       "grid_u",
-      "grid_v",      "grid_depth", "max_rotation_deg", "symmetric", "thresholds"};
+      "kind",          "dataset",       "format",     "name",          "root",
+      "train_source",  "test_source",   "overlap",    "method",        "near",
+      "far",           "grid_u",        "grid_v",     "grid_depth",    "max_rotation_deg",
+      "symmetric",     "depth",         "downsample", "stride",        "focal",
+      "abs_tolerance", "rel_tolerance", "thresholds", "mase_reference"};
   return static_cast<int>(std::find(order.begin(), order.end(), key) - order.begin());
 }
 
@@ -236,22 +240,26 @@ CompareEntry make_entry(const CompareRun& run, const RunEntry& source, std::stri
   return entry;
 }
 
-void rank_entries(std::vector<CompareEntry>* entries, size_t thresholds) {
+void rank_entries(std::vector<CompareEntry>* entries, size_t thresholds, bool higher_better) {
   for (CompareEntry& e : *entries) {
     e.rank_mase_t.assign(thresholds, 0);
     e.rank_median_t.assign(thresholds, 0);
+    e.rank_ranked.assign(thresholds, 0);
   }
   for (size_t k = 0; k < thresholds; ++k) {
-    std::vector<double> mase, median;
+    std::vector<double> mase, median, ranked;
     for (const CompareEntry& e : *entries) {
       mase.push_back(e.rows[k].mase_t);
       median.push_back(e.rows[k].median_t);
+      ranked.push_back(higher_better ? -e.rows[k].ranked : e.rows[k].ranked);
     }
     const std::vector<int> by_mase = competition_ranks(mase);
     const std::vector<int> by_median = competition_ranks(median);
+    const std::vector<int> by_ranked = competition_ranks(ranked);
     for (size_t i = 0; i < entries->size(); ++i) {
       (*entries)[i].rank_mase_t[k] = by_mase[i];
       (*entries)[i].rank_median_t[k] = by_median[i];
+      (*entries)[i].rank_ranked[k] = by_ranked[i];
     }
   }
 }
@@ -305,7 +313,7 @@ std::string csv_field(const std::string& text) {
   return out + "\"";
 }
 
-json metrics_json(const EntryMetrics& m) {
+json metrics_json(const CompareMetrics& m) {
   return {{"median_t", number_json(m.median_t)},
           {"median_r", number_json(m.median_r)},
           {"mase_t", number_json(m.mase_t)},
@@ -405,7 +413,7 @@ std::string protocol_markdown(const Comparison& c) {
 
 // A wide table: one row per threshold, one column per entry, "value (rank)", rank 1 in bold.
 std::string metric_table(const Comparison& c, const std::string& title,
-                         double EntryMetrics::*metric, std::vector<int> CompareEntry::*ranks) {
+                         double CompareMetrics::*metric, std::vector<int> CompareEntry::*ranks) {
   std::ostringstream md;
   md << "### " << title << "\n\n| overlap >= |";
   for (const CompareEntry& e : c.entries) md << " `" << e.name << "` |";
@@ -431,8 +439,10 @@ std::string flips_markdown(const Comparison& c) {
   md << "## Ranking flips\n\n"
      << "Where two entries swap places from one threshold to the next, a single threshold would "
         "crown a different method.\n\n";
-  for (const auto& [metric, label] :
-       {std::pair<std::string, std::string>{"mase_t", "MASE t"}, {"median_t", "median e_t"}}) {
+  std::vector<std::pair<std::string, std::string>> metrics = {{"mase_t", "MASE t"},
+                                                              {"median_t", "median e_t"}};
+  if (!c.rank_metric.empty()) metrics.emplace_back(c.rank_metric, "`" + c.rank_metric + "`");
+  for (const auto& [metric, label] : metrics) {
     md << "- by " << label << ": ";
     bool any = false;
     for (const RankFlip& f : c.flips) {
@@ -556,7 +566,15 @@ CompareFigures draw_figures(ReportWriter& writer, const Comparison& c) {
 
 std::string to_string(RunKind kind) { return kind == RunKind::kAbsolute ? "absolute" : "relative"; }
 
-CompareRun read_compare_run(const std::string& dir, const std::string& name) {
+bool higher_is_better(const std::string& key) {
+  for (const char* prefix : {"precision_", "auc_", "pose_auc_", "within_"}) {
+    if (key.rfind(prefix, 0) == 0) return true;
+  }
+  return key == "frames_estimated";
+}
+
+CompareRun read_compare_run(const std::string& dir, const std::string& name,
+                            const std::string& rank_metric) {
   CompareRun run;
   run.dir = dir;
   run.path = join_path(dir, kMetricsFile);
@@ -609,12 +627,14 @@ CompareRun read_compare_run(const std::string& dir, const std::string& name) {
     run.counts.push_back(count != row.end() && count->is_number() ? count->get<double>() : NAN);
     for (RunEntry& entry : run.entries) {
       const std::string entry_key = key_path(row_key, entry.source);
-      entry.rows.push_back(
-          read_metrics(object_member(row, entry.source, file, row_key), keys, file, entry_key));
+      entry.rows.push_back(read_metrics(object_member(row, entry.source, file, row_key), keys, file,
+                                        entry_key, rank_metric));
     }
   }
   const json& auc = object_member(root, "auc", file, "");
-  for (RunEntry& entry : run.entries) entry.auc = read_auc(auc, keys, entry.source, file);
+  for (RunEntry& entry : run.entries) {
+    entry.auc = read_auc(auc, keys, entry.source, file, rank_metric);
+  }
   return run;
 }
 
@@ -734,11 +754,17 @@ Comparison compare_runs(const std::vector<CompareRun>& runs, const CompareOption
       add(first, *it, source);
     }
   }
-  rank_entries(&c.entries, c.thresholds.size());
+  c.rank_metric = options.rank_metric;
+  rank_entries(&c.entries, c.thresholds.size(), higher_is_better(c.rank_metric));
   c.flips = find_flips(c.entries, c.thresholds, "mase_t", &CompareEntry::rank_mase_t);
   const std::vector<RankFlip> by_median =
       find_flips(c.entries, c.thresholds, "median_t", &CompareEntry::rank_median_t);
   c.flips.insert(c.flips.end(), by_median.begin(), by_median.end());
+  if (!c.rank_metric.empty()) {
+    const std::vector<RankFlip> by_ranked =
+        find_flips(c.entries, c.thresholds, c.rank_metric, &CompareEntry::rank_ranked);
+    c.flips.insert(c.flips.end(), by_ranked.begin(), by_ranked.end());
+  }
   return c;
 }
 
@@ -757,22 +783,30 @@ Comparison load_comparison(const std::vector<std::string>& dirs, const CompareOp
     if (name.empty()) {
       throw InputError(str_cat("--names: name ", i + 1, " (for ", dirs[i], ") is empty"));
     }
-    runs.push_back(read_compare_run(dirs[i], name));
+    runs.push_back(read_compare_run(dirs[i], name, options.rank_metric));
   }
   return compare_runs(runs, options);
 }
 
 std::string compare_csv(const Comparison& c) {
   std::ostringstream csv;
-  csv << "threshold,entry,median_t,median_r,mase_t,mase_r,rank_mase_t,rank_median_t\n";
+  csv << "threshold,entry,median_t,median_r,mase_t,mase_r,rank_mase_t,rank_median_t";
+  if (!c.rank_metric.empty()) {
+    csv << ',' << csv_field(c.rank_metric) << ',' << csv_field("rank_" + c.rank_metric);
+  }
+  csv << '\n';
   const auto rank = [](int r) { return r > 0 ? std::to_string(r) : std::string(); };
   for (size_t k = 0; k < c.thresholds.size(); ++k) {
     for (const CompareEntry& e : c.entries) {
-      const EntryMetrics& m = e.rows[k];
+      const CompareMetrics& m = e.rows[k];
       csv << csv_number(c.thresholds[k]) << ',' << csv_field(e.name) << ','
           << csv_number(m.median_t) << ',' << csv_number(m.median_r) << ',' << csv_number(m.mase_t)
           << ',' << csv_number(m.mase_r) << ',' << rank(e.rank_mase_t[k]) << ','
-          << rank(e.rank_median_t[k]) << '\n';
+          << rank(e.rank_median_t[k]);
+      if (!c.rank_metric.empty()) {
+        csv << ',' << csv_number(m.ranked) << ',' << rank(e.rank_ranked[k]);
+      }
+      csv << '\n';
     }
   }
   return csv.str();
@@ -783,6 +817,7 @@ json compare_json(const Comparison& c) {
   out["kind"] = to_string(c.kind);
   out["protocol"] = c.protocol;
   out["forced"] = c.forced;
+  out["rank_metric"] = c.rank_metric.empty() ? json(nullptr) : json(c.rank_metric);
   out["thresholds"] = c.thresholds;
   out["runs"] = json::array();
   for (size_t i = 0; i < c.runs.size(); ++i) {
@@ -802,6 +837,10 @@ json compare_json(const Comparison& c) {
       m["count"] = number_json(e.counts[k]);
       m["rank_mase_t"] = e.rank_mase_t[k] > 0 ? json(e.rank_mase_t[k]) : json(nullptr);
       m["rank_median_t"] = e.rank_median_t[k] > 0 ? json(e.rank_median_t[k]) : json(nullptr);
+      if (!c.rank_metric.empty()) {
+        m[c.rank_metric] = number_json(e.rows[k].ranked);
+        m["rank_" + c.rank_metric] = e.rank_ranked[k] > 0 ? json(e.rank_ranked[k]) : json(nullptr);
+      }
       row["entries"][e.name] = m;
     }
     out["rows"].push_back(row);
@@ -840,15 +879,22 @@ std::string compare_markdown(const Comparison& c, const CompareFigures& figures)
      << "Lower is better. In parentheses the entry's rank at that threshold (1 = best, in bold; "
         "equal values share a rank); MASE below 1 beats the naive model on the same "
      << (c.kind == RunKind::kAbsolute ? "queries" : "pairs") << ".\n\n"
-     << metric_table(c, "MASE t (rank by MASE t)", &EntryMetrics::mase_t,
+     << metric_table(c, "MASE t (rank by MASE t)", &CompareMetrics::mase_t,
                      &CompareEntry::rank_mase_t)
      << metric_table(c,
                      c.direction ? "median e_t in degrees, the angle between translation "
                                    "directions (rank by median e_t)"
                                  : "median e_t in metres (rank by median e_t)",
-                     &EntryMetrics::median_t, &CompareEntry::rank_median_t)
-     << metric_table(c, "MASE R", &EntryMetrics::mase_r, nullptr)
-     << metric_table(c, "median e_R in degrees", &EntryMetrics::median_r, nullptr)
+                     &CompareMetrics::median_t, &CompareEntry::rank_median_t)
+     << metric_table(c, "MASE R", &CompareMetrics::mase_r, nullptr)
+     << metric_table(c, "median e_R in degrees", &CompareMetrics::median_r, nullptr)
+     << (c.rank_metric.empty()
+             ? std::string()
+             : metric_table(
+                   c,
+                   str_cat("`", c.rank_metric, "` (rank by it; ",
+                           higher_is_better(c.rank_metric) ? "higher" : "lower", " is better)"),
+                   &CompareMetrics::ranked, &CompareEntry::rank_ranked))
      << markdown_image("MASE t and median e_t vs threshold", figures.errors);
   md << flips_markdown(c) << auc_table(c) << markdown_image("AUC per entry", figures.auc);
   md << "## Files\n\n"

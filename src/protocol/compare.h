@@ -35,25 +35,34 @@ struct CompareOptions {
   bool force = false;              // compare runs whose protocols differ (the card lists them)
   bool with_baselines = false;     // add the first run's naive (and closest_map_frame) entries
   bool plots = true;               // draw the figures
+  // One more metric of the runs' rows to show and rank by, any key rpr eval / rpr score write
+  // per entry (for example precision_25cm_5deg, auc_vcre_90px, pose_auc_10deg,
+  // mapfree median_vcre_px); empty: none. Higher is better for precision_*, auc_*, pose_auc_*,
+  // within_* and frames_estimated, lower for every other key.
+  std::string rank_metric;
 };
+
+// True when a larger value of the metric `key` is better (see CompareOptions::rank_metric).
+bool higher_is_better(const std::string& key);
 
 enum class RunKind { kRelative, kAbsolute };
 // "relative" / "absolute".
 std::string to_string(RunKind kind);
 
 // The four compared metrics of one entry at one threshold (NaN: no value there).
-struct EntryMetrics {
+struct CompareMetrics {
   double median_t = NAN;  // metres (absolute: camera-centre distance)
   double median_r = NAN;  // degrees
   double mase_t = NAN;    // relative: MASE t (L1); absolute: MASE t
   double mase_r = NAN;    // relative: MASE R (L1, Euler); absolute: MASE R
+  double ranked = NAN;    // CompareOptions::rank_metric (NaN: none or no value)
 };
 
 // One entry of one run's metrics.json ("model", "naive" or "closest_map_frame").
 struct RunEntry {
-  std::string source;              // "model", "naive", "closest_map_frame"
-  std::vector<EntryMetrics> rows;  // one per row of the run
-  EntryMetrics auc;                // the run's AUCs of the four metrics
+  std::string source;                // "model", "naive", "closest_map_frame"
+  std::vector<CompareMetrics> rows;  // one per row of the run
+  CompareMetrics auc;                // the run's AUCs of the four metrics
 };
 
 // One run directory as read from its metrics.json.
@@ -91,14 +100,15 @@ struct RankFlip {
 
 // One compared entry: values and ranks per threshold of Comparison::thresholds.
 struct CompareEntry {
-  std::string name;                // unique within the comparison
-  std::string run;                 // the run it comes from
-  std::string source;              // "model", "naive", "closest_map_frame"
-  std::vector<EntryMetrics> rows;  // per Comparison::thresholds
-  std::vector<double> counts;      // pairs / queries per threshold (NaN: absent)
-  std::vector<int> rank_mase_t;    // 1 = best; 0 = no value at this threshold
+  std::string name;                  // unique within the comparison
+  std::string run;                   // the run it comes from
+  std::string source;                // "model", "naive", "closest_map_frame"
+  std::vector<CompareMetrics> rows;  // per Comparison::thresholds
+  std::vector<double> counts;        // pairs / queries per threshold (NaN: absent)
+  std::vector<int> rank_mase_t;      // 1 = best; 0 = no value at this threshold
   std::vector<int> rank_median_t;
-  EntryMetrics auc;
+  std::vector<int> rank_ranked;  // by CompareOptions::rank_metric (all 0 without one)
+  CompareMetrics auc;
 };
 
 struct Comparison {
@@ -110,14 +120,18 @@ struct Comparison {
   std::vector<std::string> run_dirs;
   std::vector<double> thresholds;  // the union of the runs' thresholds, increasing
   std::vector<CompareEntry> entries;
-  std::vector<RankFlip> flips;                  // by metric (mase_t, median_t), then threshold
+  std::string rank_metric;                      // CompareOptions::rank_metric ("" none)
+  std::vector<RankFlip> flips;                  // by metric (mase_t, median_t, rank_metric),
+                                                // then threshold
   std::vector<ProtocolDifference> differences;  // empty unless forced
   bool forced = false;
 };
 
-// Reads dir/metrics.json. Throws InputError naming the file (and the key) for a missing
-// directory or file, invalid JSON, or a missing / mistyped key.
-CompareRun read_compare_run(const std::string& dir, const std::string& name);
+// Reads dir/metrics.json (and the `rank_metric` of each row's entries and of "auc", when given).
+// Throws InputError naming the file (and the key) for a missing directory or file, invalid JSON,
+// or a missing / mistyped key.
+CompareRun read_compare_run(const std::string& dir, const std::string& name,
+                            const std::string& rank_metric = "");
 
 // Every protocol field in which `run` differs from `reference`, with both values. A missing
 // "protocol" differs from every protocol, a missing one included.
@@ -135,7 +149,8 @@ Comparison compare_runs(const std::vector<CompareRun>& runs, const CompareOption
 // Reads the runs (names from options.names, whose count must match) and compares them.
 Comparison load_comparison(const std::vector<std::string>& dirs, const CompareOptions& options);
 
-// compare.csv: "threshold,entry,median_t,median_r,mase_t,mase_r,rank_mase_t,rank_median_t".
+// compare.csv: "threshold,entry,median_t,median_r,mase_t,mase_r,rank_mase_t,rank_median_t",
+// then "<rank_metric>,rank_<rank_metric>" with a rank metric. Entry names are CSV-quoted.
 std::string compare_csv(const Comparison& comparison);
 // compare.json: the protocol, runs, entries, rows, AUCs, flips and differences.
 nlohmann::json compare_json(const Comparison& comparison);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -145,6 +146,7 @@ ResolvedPredictions resolve_predictions(const PoseFile& file, const std::vector<
         p.query = static_cast<uint32_t>(q);
         p.anchor_from_query =
             convention == RelativeConvention::kAnchorFromQuery ? e.pose : e.pose.inverse();
+        p.confidence = e.confidence;
         p.where = e.where;
         out.relative.push_back(p);
       } else {
@@ -155,7 +157,7 @@ ResolvedPredictions resolve_predictions(const PoseFile& file, const std::vector<
           throw InputError(str_cat(e.where, ": query '", queries[q].name, "' already predicted at ",
                                    it->second));
         }
-        out.absolute.emplace_back(q, e.pose);
+        out.absolute.push_back({q, e.pose, e.confidence});
       }
     } catch (const InputError& error) {
       if (!skip_invalid) throw;
@@ -195,6 +197,7 @@ RelativeJoin join_relative(const PairSet& truth, const std::vector<RelativePredi
     inv_t.push_back(translation_error(p.truth, inverted));
     inv_r.push_back(rotation_error_deg(p.truth, inverted));
     join.predictions.push_back(p);
+    join.confidence.push_back(predicted[it->second].confidence);
   }
   join.outside = static_cast<size_t>(std::count(used.begin(), used.end(), false));
   join.median_t = median(e_t);
@@ -204,23 +207,22 @@ RelativeJoin join_relative(const PairSet& truth, const std::vector<RelativePredi
   return join;
 }
 
-TranslationError parse_translation_error(const std::string& text) {
-  if (text == "metric") return TranslationError::kMetric;
-  if (text == "direction") return TranslationError::kDirection;
+TranslationMode parse_translation_mode(const std::string& text) {
+  if (text == "metric") return TranslationMode::kMetric;
+  if (text == "direction") return TranslationMode::kDirection;
   throw ConfigError(str_cat("translation must be metric or direction (got '", text, "')"));
 }
 
-std::string to_string(TranslationError mode) {
-  return mode == TranslationError::kMetric ? "metric" : "direction";
+std::string to_string(TranslationMode mode) {
+  return mode == TranslationMode::kMetric ? "metric" : "direction";
 }
 
-std::string translation_unit(TranslationError mode) {
-  return mode == TranslationError::kMetric ? "m" : "deg";
+std::string translation_unit(TranslationMode mode) {
+  return mode == TranslationMode::kMetric ? "m" : "deg";
 }
 
-void check_translation_error(TranslationError mode, PoseFileFormat format,
-                             const std::string& file) {
-  if (mode == TranslationError::kDirection && format == PoseFileFormat::kAbsolute) {
+void check_translation_mode(TranslationMode mode, PoseFileFormat format, const std::string& file) {
+  if (mode == TranslationMode::kDirection && format == PoseFileFormat::kAbsolute) {
     throw InputError(str_cat(
         file,
         ": --translation direction scores relative files only; an absolute pose's camera centre "
@@ -245,8 +247,8 @@ std::vector<std::pair<double, double>> direction_within(
 }
 
 std::vector<MetricDefinition> relative_metric_definitions(const MetricOptions& metrics,
-                                                          TranslationError mode) {
-  if (mode == TranslationError::kMetric) return metric_definitions(metrics);
+                                                          TranslationMode mode) {
+  if (mode == TranslationMode::kMetric) return metric_definitions(metrics);
   MetricOptions direction = metrics;
   direction.thresholds = direction_within(metrics.thresholds);
   std::vector<MetricDefinition> defs = metric_definitions(direction);
@@ -271,13 +273,13 @@ std::vector<MetricDefinition> relative_metric_definitions(const MetricOptions& m
 
 namespace {
 
-// The metrics of one entry over `truth` and its predictions (nullptr: missing, a failure),
+// rpr's metrics of one entry over `truth` and its predictions (nullptr: missing, a failure),
 // against `reference` (the t_bar of MASE / MAPSE); see the header comment for both modes.
-MetricReport entry_metrics(const std::vector<Rigid3>& truth,
-                           const std::vector<const Rigid3*>& predicted,
-                           const NaivePrediction& reference, const RelativeScoreOptions& options,
-                           size_t* zero_predictions) {
-  const bool direction = options.translation == TranslationError::kDirection;
+MetricReport relative_entry_report(const std::vector<Rigid3>& truth,
+                                   const std::vector<const Rigid3*>& predicted,
+                                   const NaivePrediction& reference,
+                                   const RelativeScoreOptions& options, size_t* zero_predictions) {
+  const bool direction = options.translation == TranslationMode::kDirection;
   MetricOptions metrics = options.sweep.metrics;
   if (direction) metrics.thresholds = direction_within(metrics.thresholds);
   const size_t missing =
@@ -356,59 +358,169 @@ double auc_with_failures(const std::vector<double>& thresholds, const std::vecto
 
 }  // namespace
 
+namespace {
+
+// The field's view of one pair, computed once: the model's and the naive model's FieldQuery
+// and pose-AUC error (protocol/field_metrics.h).
+struct PairField {
+  double score = 0.0;
+  bool predicted = false;
+  FieldQuery model, naive;
+  double model_error = NAN, naive_error = NAN;
+};
+
+std::vector<PairField> pair_fields(const RelativeJoin& join, const Rigid3& naive_pose,
+                                   double epsilon) {
+  const auto camera = [&](uint32_t query) -> const Camera* {
+    return query < join.query_cameras.size() ? &join.query_cameras[query] : nullptr;
+  };
+  std::vector<PairField> out;
+  for (size_t i = 0; i < join.predictions.size(); ++i) {
+    const PairPrediction& p = join.predictions[i];
+    PairField f;
+    f.score = p.score;
+    f.predicted = true;
+    const double confidence = i < join.confidence.size() ? join.confidence[i] : NAN;
+    f.model = field_query(p.truth, &p.model, camera(p.query), confidence);
+    f.naive = field_query(p.truth, &naive_pose, camera(p.query), NAN);
+    f.model_error = pose_auc_error_deg(p.truth, p.model, epsilon);
+    f.naive_error = pose_auc_error_deg(p.truth, naive_pose, epsilon);
+    out.push_back(f);
+  }
+  for (const PairRecord& record : join.missing) {
+    PairField f;
+    f.score = record.score;
+    const Rigid3 truth = canonical_pose(record.anchor_from_query());
+    f.model = field_query(truth, nullptr, nullptr, NAN);
+    f.naive = field_query(truth, &naive_pose, camera(record.query), NAN);
+    const double error = pose_auc_error_deg(truth, truth, epsilon);  // NaN: no direction
+    f.model_error = std::isnan(error) ? NAN : kInf;
+    f.naive_error = pose_auc_error_deg(truth, naive_pose, epsilon);
+    out.push_back(f);
+  }
+  return out;
+}
+
+// The field's metrics of one threshold's row (header comment of score.h).
+void add_field_metrics(const std::vector<PairField>& fields, TranslationMode mode,
+                       RelativeRow* row) {
+  std::vector<FieldQuery> model, model_predicted, naive;
+  std::vector<double> model_errors, model_predicted_errors, naive_errors;
+  for (const PairField& f : fields) {
+    if (f.score < row->threshold) continue;
+    model.push_back(f.model);
+    naive.push_back(f.naive);
+    model_errors.push_back(f.model_error);
+    naive_errors.push_back(f.naive_error);
+    if (f.predicted) {
+      model_predicted.push_back(f.model);
+      model_predicted_errors.push_back(f.model_error);
+    }
+  }
+  if (mode == TranslationMode::kMetric) {
+    row->model_mapfree = mapfree_metrics(model, 1);
+    row->model_predicted_mapfree = mapfree_metrics(model_predicted, 1);
+    row->naive_mapfree = mapfree_metrics(naive, 1);
+  }
+  row->model_pose_auc = pose_auc_of(model_errors);
+  row->model_predicted_pose_auc = pose_auc_of(model_predicted_errors);
+  row->naive_pose_auc = pose_auc_of(naive_errors);
+}
+
+// The rows of one threshold: every pair in the join's order, the predicted ones, then the
+// missing ones.
+RelativeRow relative_row(const RelativeJoin& join, const NaivePrediction& naive,
+                         const Rigid3& naive_pose, double tau,
+                         const RelativeScoreOptions& options) {
+  RelativeRow row;
+  row.threshold = tau;
+  std::vector<Rigid3> truth, truth_predicted;
+  std::vector<const Rigid3*> model, model_predicted, naive_poses;
+  for (const PairPrediction& p : join.predictions) {
+    if (p.score < tau) continue;
+    truth.push_back(p.truth);
+    model.push_back(&p.model);
+    truth_predicted.push_back(p.truth);
+    model_predicted.push_back(&p.model);
+  }
+  for (const PairRecord& record : join.missing) {
+    if (record.score < tau) continue;
+    truth.push_back(canonical_pose(record.anchor_from_query()));
+    model.push_back(nullptr);
+  }
+  naive_poses.assign(truth.size(), &naive_pose);
+  row.pairs = truth.size();
+  row.predicted = truth_predicted.size();
+  const bool evaluated = options.sweep.mase_reference == MaseReference::kEvaluated;
+  row.reference = evaluated && !truth.empty() ? fit_naive(truth) : naive;
+  row.reference_predicted =
+      evaluated && !truth_predicted.empty() ? fit_naive(truth_predicted) : naive;
+  row.model = relative_entry_report(truth, model, row.reference, options, nullptr);
+  row.model_predicted = relative_entry_report(
+      truth_predicted, model_predicted, row.reference_predicted, options, &row.zero_predictions);
+  row.naive = relative_entry_report(truth, naive_poses, row.reference, options, nullptr);
+  row.subspace_diameter = truth.empty() ? NAN : row.naive.subspace_diameter;
+  return row;
+}
+
+// The AUC over the thresholds of one metric of the three entries.
+RelativeAuc relative_auc(const std::string& key, const std::vector<RelativeRow>& rows,
+                         const std::vector<double>& thresholds,
+                         const std::function<double(const RelativeRow&, int)>& value) {
+  RelativeAuc auc;
+  auc.key = key;
+  std::vector<double> values[3];
+  for (const RelativeRow& row : rows) {
+    values[0].push_back(row.pairs ? value(row, 0) : NAN);
+    values[1].push_back(row.predicted ? value(row, 1) : NAN);
+    values[2].push_back(row.pairs ? value(row, 2) : NAN);
+    auc.points += row.pairs ? 1 : 0;
+  }
+  auc.model = auc_with_failures(thresholds, values[0]);
+  auc.model_predicted = auc_with_failures(thresholds, values[1]);
+  auc.naive = auc_with_failures(thresholds, values[2]);
+  return auc;
+}
+
+}  // namespace
+
 RelativeScore score_relative(const RelativeJoin& join, const NaivePrediction& naive,
                              const RelativeScoreOptions& options) {
   options.sweep.check();
   RelativeScore score;
   score.translation = options.translation;
   const Rigid3 naive_pose = canonical_pose(naive.as_pose());
+  const std::vector<PairField> fields =
+      pair_fields(join, naive_pose, options.sweep.metrics.epsilon);
   for (const double tau : options.sweep.thresholds) {
-    RelativeRow row;
-    row.threshold = tau;
-    // Every pair in the join's order: the predicted ones, then the missing ones.
-    std::vector<Rigid3> truth, truth_predicted;
-    std::vector<const Rigid3*> model, model_predicted, naive_poses;
-    for (const PairPrediction& p : join.predictions) {
-      if (p.score < tau) continue;
-      truth.push_back(p.truth);
-      model.push_back(&p.model);
-      truth_predicted.push_back(p.truth);
-      model_predicted.push_back(&p.model);
-    }
-    for (const PairRecord& record : join.missing) {
-      if (record.score < tau) continue;
-      truth.push_back(canonical_pose(record.anchor_from_query()));
-      model.push_back(nullptr);
-    }
-    naive_poses.assign(truth.size(), &naive_pose);
-    row.pairs = truth.size();
-    row.predicted = truth_predicted.size();
-    const bool evaluated = options.sweep.mase_reference == MaseReference::kEvaluated;
-    row.reference = evaluated && !truth.empty() ? fit_naive(truth) : naive;
-    row.reference_predicted =
-        evaluated && !truth_predicted.empty() ? fit_naive(truth_predicted) : naive;
-    row.model = entry_metrics(truth, model, row.reference, options, nullptr);
-    row.model_predicted = entry_metrics(truth_predicted, model_predicted, row.reference_predicted,
-                                        options, &row.zero_predictions);
-    row.naive = entry_metrics(truth, naive_poses, row.reference, options, nullptr);
-    row.subspace_diameter = truth.empty() ? NAN : row.naive.subspace_diameter;
+    RelativeRow row = relative_row(join, naive, naive_pose, tau, options);
+    add_field_metrics(fields, options.translation, &row);
     score.rows.push_back(std::move(row));
   }
+  const std::vector<double>& thresholds = options.sweep.thresholds;
   for (const MetricDefinition& def :
        relative_metric_definitions(options.sweep.metrics, options.translation)) {
-    RelativeAuc auc;
-    auc.key = def.key;
-    std::vector<double> values[3];
-    for (const RelativeRow& row : score.rows) {
-      values[0].push_back(row.pairs ? def.value(row.model) : NAN);
-      values[1].push_back(row.predicted ? def.value(row.model_predicted) : NAN);
-      values[2].push_back(row.pairs ? def.value(row.naive) : NAN);
-      auc.points += row.pairs ? 1 : 0;
-    }
-    auc.model = auc_with_failures(options.sweep.thresholds, values[0]);
-    auc.model_predicted = auc_with_failures(options.sweep.thresholds, values[1]);
-    auc.naive = auc_with_failures(options.sweep.thresholds, values[2]);
-    score.auc.push_back(auc);
+    score.auc.push_back(
+        relative_auc(def.key, score.rows, thresholds, [&](const RelativeRow& row, int entry) {
+          const MetricReport* reports[3] = {&row.model, &row.model_predicted, &row.naive};
+          return def.value(*reports[entry]);
+        }));
+  }
+  for (const FieldMetricDefinition& def : mapfree_definitions()) {
+    score.auc.push_back(
+        relative_auc(def.key, score.rows, thresholds, [&](const RelativeRow& row, int entry) {
+          const MapFreeMetrics* m[3] = {&row.model_mapfree, &row.model_predicted_mapfree,
+                                        &row.naive_mapfree};
+          return mapfree_value(*m[entry], def.key);
+        }));
+  }
+  for (const FieldMetricDefinition& def : pose_auc_definitions()) {
+    score.auc.push_back(
+        relative_auc(def.key, score.rows, thresholds, [&](const RelativeRow& row, int entry) {
+          const PoseAuc* a[3] = {&row.model_pose_auc, &row.model_predicted_pose_auc,
+                                 &row.naive_pose_auc};
+          return pose_auc_value(*a[entry], def.key);
+        }));
   }
   return score;
 }
@@ -496,20 +608,100 @@ AbsoluteMetrics absolute_metrics(const std::vector<double>& e_t, const std::vect
   return m;
 }
 
-AbsoluteScore score_absolute(const std::vector<std::pair<size_t, Rigid3>>& predicted,
-                             const std::vector<Frame>& map, const std::vector<Frame>& queries,
-                             const OverlapOptions& overlap, const AbsoluteScoreOptions& options) {
-  if (map.empty()) throw InputError("rpr score: the map (train split) has no frames");
-  if (queries.empty()) throw InputError("rpr score: the test split has no frames");
-  // The naive model: the mean map pose.
+const std::vector<std::string>& absolute_auc_metrics() {
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out = {"median_t", "median_r", "mase_t", "mase_r"};
+    for (const FieldMetricDefinition& d : mapfree_definitions()) out.push_back(d.key);
+    return out;
+  }();
+  return keys;
+}
+
+double absolute_metric_value(const AbsoluteMetrics& m, const std::string& key) {
+  if (key == "median_t") return m.median_t;
+  if (key == "mean_t") return m.mean_t;
+  if (key == "median_r") return m.median_r;
+  if (key == "mean_r") return m.mean_r;
+  if (key == "mase_t") return m.mase_t;
+  if (key == "mase_r") return m.mase_r;
+  for (const FieldMetricDefinition& d : mapfree_definitions()) {
+    if (d.key == key) return mapfree_value(m.mapfree, key);
+  }
+  std::string valid = "mean_t, mean_r";
+  for (const std::string& k : absolute_auc_metrics()) valid += ", " + k;
+  throw InputError(str_cat("unknown absolute metric '", key, "'; expected one of ", valid));
+}
+
+namespace {
+
+// The naive model of absolute scoring: the mean map pose (mean centre, chordal mean rotation).
+Rigid3 mean_map_pose(const std::vector<Frame>& map) {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   std::vector<Eigen::Quaterniond> rotations;
   for (const Frame& f : map) {
     centre += f.world_from_cam.translation;
     rotations.push_back(f.world_from_cam.rotation);
   }
-  const Rigid3 naive(chordal_mean(rotations), centre / static_cast<double>(map.size()));
+  return Rigid3(chordal_mean(rotations), centre / static_cast<double>(map.size()));
+}
 
+// The per-query errors of one entry over the queries of a threshold.
+struct QueryErrors {
+  std::vector<double> translation, rotation;
+  std::vector<FieldQuery> field;
+  void add(double e_t, double e_r, const FieldQuery& f) {
+    translation.push_back(e_t);
+    rotation.push_back(e_r);
+    field.push_back(f);
+  }
+};
+
+AbsoluteRow absolute_row(const AbsoluteScore& score, const std::vector<Frame>& queries, double tau,
+                         const AbsoluteScoreOptions& options) {
+  AbsoluteRow row;
+  row.threshold = tau;
+  QueryErrors model, predicted_only, naive_on_predicted, naive, closest;
+  for (const AbsoluteQuery& a : score.queries) {
+    if (a.overlap < tau) continue;
+    ++row.queries;
+    const Camera& camera = queries[a.query].camera;
+    const double naive_t = translation_error(a.truth, a.naive);
+    const double naive_r = rotation_error_deg(a.truth, a.naive);
+    const FieldQuery naive_field = field_query(a.truth, &a.naive, &camera, NAN);
+    naive.add(naive_t, naive_r, naive_field);
+    closest.add(translation_error(a.truth, a.closest), rotation_error_deg(a.truth, a.closest),
+                field_query(a.truth, &a.closest, &camera, NAN));
+    if (a.predicted) {
+      ++row.predicted;
+      const FieldQuery f = field_query(a.truth, &a.estimate, &camera, a.confidence);
+      model.add(f.e_t, f.e_r, f);
+      predicted_only.add(f.e_t, f.e_r, f);
+      naive_on_predicted.add(naive_t, naive_r, naive_field);
+    } else {
+      model.add(kInf, kInf, field_query(a.truth, nullptr, nullptr, NAN));
+    }
+  }
+  const auto metrics = [&](const QueryErrors& entry, const QueryErrors& against) {
+    AbsoluteMetrics m = absolute_metrics(entry.translation, entry.rotation, against.translation,
+                                         against.rotation, options.within);
+    m.mapfree = mapfree_metrics(entry.field, 1);
+    return m;
+  };
+  row.model = metrics(model, naive);
+  row.model_predicted = metrics(predicted_only, naive_on_predicted);
+  row.naive = metrics(naive, naive);
+  row.closest_map_frame = metrics(closest, naive);
+  return row;
+}
+
+}  // namespace
+
+AbsoluteScore score_absolute(const std::vector<AbsolutePrediction>& predicted,
+                             const std::vector<Frame>& map, const std::vector<Frame>& queries,
+                             const OverlapOptions& overlap, const AbsoluteScoreOptions& options) {
+  if (map.empty()) throw InputError("rpr score: the map (train split) has no frames");
+  if (queries.empty()) throw InputError("rpr score: the test split has no frames");
+  const Rigid3 naive = mean_map_pose(map);
   const std::vector<std::pair<double, size_t>> best =
       best_map_overlap(map, queries, overlap, options.threads);
   AbsoluteScore score;
@@ -523,75 +715,38 @@ AbsoluteScore score_absolute(const std::vector<std::pair<size_t, Rigid3>>& predi
     a.naive = naive;
     a.closest = map[a.closest_map].world_from_cam;
   }
-  std::vector<double> given_t, given_r, inv_t, inv_r;
-  for (const auto& [q, cam_from_world] : predicted) {
-    AbsoluteQuery& a = score.queries[q];
+  std::vector<double> given_t, given_r, inverted_t, inverted_r;
+  for (const AbsolutePrediction& p : predicted) {
+    AbsoluteQuery& a = score.queries.at(p.query);
     a.predicted = true;
-    a.estimate = cam_from_world.inverse();
+    a.confidence = p.confidence;
+    a.estimate = p.cam_from_world.inverse();
     given_t.push_back(translation_error(a.truth, a.estimate));
     given_r.push_back(rotation_error_deg(a.truth, a.estimate));
-    inv_t.push_back(translation_error(a.truth, cam_from_world));
-    inv_r.push_back(rotation_error_deg(a.truth, cam_from_world));
+    inverted_t.push_back(translation_error(a.truth, p.cam_from_world));
+    inverted_r.push_back(rotation_error_deg(a.truth, p.cam_from_world));
   }
   score.median_t = median(given_t);
   score.median_r = median(given_r);
-  score.inverted_median_t = median(inv_t);
-  score.inverted_median_r = median(inv_r);
+  score.inverted_median_t = median(inverted_t);
+  score.inverted_median_r = median(inverted_r);
 
   std::vector<double> thresholds = {0.0};
   thresholds.insert(thresholds.end(), options.thresholds.begin(), options.thresholds.end());
-  for (const double tau : thresholds) {
-    AbsoluteRow row;
-    row.threshold = tau;
-    std::vector<double> mt, mr, pt, pr, pnt, pnr, nt, nr, ct, cr;
-    for (const AbsoluteQuery& a : score.queries) {
-      if (a.overlap < tau) continue;
-      ++row.queries;
-      const double naive_t = translation_error(a.truth, a.naive);
-      const double naive_r = rotation_error_deg(a.truth, a.naive);
-      nt.push_back(naive_t);
-      nr.push_back(naive_r);
-      ct.push_back(translation_error(a.truth, a.closest));
-      cr.push_back(rotation_error_deg(a.truth, a.closest));
-      if (a.predicted) {
-        ++row.predicted;
-        const double et = translation_error(a.truth, a.estimate);
-        const double er = rotation_error_deg(a.truth, a.estimate);
-        mt.push_back(et);
-        mr.push_back(er);
-        pt.push_back(et);
-        pr.push_back(er);
-        pnt.push_back(naive_t);
-        pnr.push_back(naive_r);
-      } else {
-        mt.push_back(kInf);
-        mr.push_back(kInf);
-      }
-    }
-    row.model = absolute_metrics(mt, mr, nt, nr, options.within);
-    row.model_predicted = absolute_metrics(pt, pr, pnt, pnr, options.within);
-    row.naive = absolute_metrics(nt, nr, nt, nr, options.within);
-    row.closest_map_frame = absolute_metrics(ct, cr, nt, nr, options.within);
-    score.rows.push_back(row);
-  }
+  for (const double tau : thresholds)
+    score.rows.push_back(absolute_row(score, queries, tau, options));
   // AUCs over the configured thresholds (rows 1..).
-  for (const std::string& metric : score.auc_metrics) {
-    std::vector<double> values[3];
+  for (const std::string& key : absolute_auc_metrics()) {
+    std::vector<double> model, naive_values, closest;
     for (size_t r = 1; r < score.rows.size(); ++r) {
       const AbsoluteRow& row = score.rows[r];
-      const AbsoluteMetrics* entries[3] = {&row.model, &row.naive, &row.closest_map_frame};
-      for (int e = 0; e < 3; ++e) {
-        const AbsoluteMetrics& m = *entries[e];
-        const double v = metric == "median_t"   ? m.median_t
-                         : metric == "median_r" ? m.median_r
-                         : metric == "mase_t"   ? m.mase_t
-                                                : m.mase_r;
-        values[e].push_back(row.queries ? v : NAN);
-      }
+      model.push_back(row.queries ? absolute_metric_value(row.model, key) : NAN);
+      naive_values.push_back(row.queries ? absolute_metric_value(row.naive, key) : NAN);
+      closest.push_back(row.queries ? absolute_metric_value(row.closest_map_frame, key) : NAN);
     }
-    score.auc.push_back({area_under_curve(options.thresholds, values[0]),
-                         area_under_curve(options.thresholds, values[1]),
-                         area_under_curve(options.thresholds, values[2])});
+    score.auc.push_back({key, area_under_curve(options.thresholds, model),
+                         area_under_curve(options.thresholds, naive_values),
+                         area_under_curve(options.thresholds, closest)});
   }
   return score;
 }

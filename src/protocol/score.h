@@ -21,7 +21,7 @@
 // eval.pairs) are counted (`outside`) and scored by no row. To score a method on a subset by
 // design, give eval.pairs the pair file of that subset (rpr pairs writes one).
 //
-// Translation error (TranslationError): metric, e_t = ||t - t_hat||_2 in metres; or direction,
+// Translation error mode (TranslationMode): metric, e_t = ||t - t_hat||_2 in metres; or direction,
 // for methods without metric scale, e_t = angle(t, t_hat) = atan2(|t x t_hat|, t . t_hat) in
 // degrees (so any positive scaling of t scores 0, the negation 180). In direction mode:
 //   - a pair whose true |t| < MetricOptions::epsilon has no direction: left out of every
@@ -34,7 +34,7 @@
 //     the naive prediction (its direction t_bar / |t_bar|); NaN when |t_bar| < epsilon;
 //   - MAPE t and MAPSE t have no meaning for angles: NaN (written empty / null);
 //   - rotation metrics and the subspace diameter (metres, of the true translations) unchanged.
-// Absolute files are refused in direction mode (check_translation_error): a camera centre
+// Absolute files are refused in direction mode (check_translation_mode): a camera centre
 // alone has no direction; a scale-free method's poses are relative to the map frame it used,
 // so they are scored as a relative file of (that map frame, query) pairs.
 //
@@ -47,6 +47,12 @@
 // queries with a prediction), naive (the mean map pose: mean centre, chordal mean rotation)
 // and closest_map_frame (the pose of the map frame that overlaps the query most; the nearest
 // map camera centre when none overlaps).
+//
+// Every entry of both kinds also gets the field's own metrics (protocol/field_metrics.h): the
+// map-free benchmark's set (MapFreeMetrics, with the confidences of the file's optional last
+// column; missing predictions count as the benchmark counts them) and, for relative files, the
+// pose AUC at 5 / 10 / 20 degrees. In direction mode the map-free set needs metric
+// translations and is NaN (unavailable); the pose AUC is the same in both modes.
 
 #include <optional>
 #include <string>
@@ -60,6 +66,7 @@
 #include "eval/predictions.h"
 #include "geometry/frustum.h"
 #include "metrics/sweep.h"
+#include "protocol/field_metrics.h"
 
 namespace rpr {
 
@@ -93,13 +100,21 @@ struct RelativePrediction {
   uint32_t anchor = 0;
   uint32_t query = 0;
   Rigid3 anchor_from_query;
+  double confidence = NAN;  // the optional last column; NaN when absent
   std::string where;
 };
 
+// An absolute prediction resolved to a test query.
+struct AbsolutePrediction {
+  size_t query = 0;  // index into the query (test) frames
+  Rigid3 cam_from_world;
+  double confidence = NAN;  // the optional last column; NaN when absent
+};
+
 struct ResolvedPredictions {
-  std::vector<RelativePrediction> relative;         // relative files
-  std::vector<std::pair<size_t, Rigid3>> absolute;  // absolute files: (test query, cam_from_world)
-  std::vector<std::string> invalid;                 // "file:line: why" (skip_invalid)
+  std::vector<RelativePrediction> relative;  // relative files
+  std::vector<AbsolutePrediction> absolute;  // absolute files
+  std::vector<std::string> invalid;          // "file:line: why" (skip_invalid)
 };
 
 // Resolves every entry: names (an error: no frame, several frames, a frame of the other split
@@ -117,7 +132,11 @@ ResolvedPredictions resolve_predictions(const PoseFile& file, const std::vector<
 // missing pairs as failures in the rows `model`.
 struct RelativeJoin {
   std::vector<PairPrediction> predictions;
+  std::vector<double> confidence;  // of each prediction (NaN: none given)
   std::vector<PairRecord> missing;
+  // The intrinsics of each query (test) frame, by query index, for the VCRE; empty: the VCRE
+  // metrics are NaN (unavailable). join_relative leaves it empty; the caller fills it.
+  std::vector<Camera> query_cameras;
   size_t outside = 0;
   double median_t = NAN, median_r = NAN;                    // of the predictions as given
   double inverted_median_t = NAN, inverted_median_r = NAN;  // of their inverses
@@ -125,19 +144,19 @@ struct RelativeJoin {
 RelativeJoin join_relative(const PairSet& truth, const std::vector<RelativePrediction>& predicted,
                            const NaivePrediction& naive);
 
-enum class TranslationError {
+enum class TranslationMode {
   kMetric,     // "metric": ||t - t_hat||_2, metres
   kDirection,  // "direction": the angle between t and t_hat, degrees
 };
 // "metric" / "direction"; throws ConfigError otherwise.
-TranslationError parse_translation_error(const std::string& text);
-std::string to_string(TranslationError mode);
+TranslationMode parse_translation_mode(const std::string& text);
+std::string to_string(TranslationMode mode);
 // "m" / "deg".
-std::string translation_unit(TranslationError mode);
+std::string translation_unit(TranslationMode mode);
 
 // Throws InputError naming `file` when `mode` cannot score a file of `format` (direction mode
 // and an absolute file).
-void check_translation_error(TranslationError mode, PoseFileFormat format, const std::string& file);
+void check_translation_mode(TranslationMode mode, PoseFileFormat format, const std::string& file);
 
 // The angle between a and b in degrees, atan2(|a x b|, a . b), in [0, 180]; NaN when either
 // norm is below `epsilon`.
@@ -150,7 +169,7 @@ std::vector<std::pair<double, double>> direction_within(
 
 struct RelativeScoreOptions {
   SweepOptions sweep;  // thresholds, metric options (within, epsilon), MASE reference
-  TranslationError translation = TranslationError::kMetric;
+  TranslationMode translation = TranslationMode::kMetric;
 };
 
 // One threshold of the relative sweep (see the header comment).
@@ -163,6 +182,9 @@ struct RelativeRow {
   NaivePrediction reference_predicted;  // t_bar of model_predicted (over the predicted pairs)
   MetricReport model, model_predicted, naive;
   size_t zero_predictions = 0;  // direction mode: predicted pairs with |t_hat| < epsilon
+  // The field's metrics of the same entries (see the header comment).
+  MapFreeMetrics model_mapfree, model_predicted_mapfree, naive_mapfree;
+  PoseAuc model_pose_auc, model_predicted_pose_auc, naive_pose_auc;
 };
 
 // AUC (trapezoid over the thresholds) of one metric; +inf when the metric is +inf (failures)
@@ -174,16 +196,17 @@ struct RelativeAuc {
 };
 
 struct RelativeScore {
-  TranslationError translation = TranslationError::kMetric;
+  TranslationMode translation = TranslationMode::kMetric;
   std::vector<RelativeRow> rows;  // one per threshold
-  std::vector<RelativeAuc> auc;   // one per relative_metric_definitions entry
+  std::vector<RelativeAuc> auc;   // one per relative_metric_definitions entry, then one per
+                                  // mapfree_definitions and pose_auc_definitions entry
 };
 
 // The metric definitions of a relative score: rpr eval's (metrics/sweep.h) in metric mode; in
 // direction mode median_t_deg / mean_t_deg (degrees) for median_t / mean_t, the
 // within_<d>deg_<d>deg fractions of direction_within, and the t labels saying "angle".
 std::vector<MetricDefinition> relative_metric_definitions(const MetricOptions& metrics,
-                                                          TranslationError mode);
+                                                          TranslationMode mode);
 
 // Scores the join (its predictions and missing pairs) per threshold against `naive`.
 RelativeScore score_relative(const RelativeJoin& join, const NaivePrediction& naive,
@@ -195,10 +218,11 @@ struct AbsoluteQuery {
   double overlap = 0.0;    // highest overlap with a map frame
   size_t closest_map = 0;  // that map frame
   bool predicted = false;
-  Rigid3 truth;     // world_from_cam
-  Rigid3 estimate;  // world_from_cam (identity when not predicted)
-  Rigid3 naive;     // world_from_cam
-  Rigid3 closest;   // world_from_cam of closest_map
+  double confidence = NAN;  // of the prediction (NaN: none given)
+  Rigid3 truth;             // world_from_cam
+  Rigid3 estimate;          // world_from_cam (identity when not predicted)
+  Rigid3 naive;             // world_from_cam
+  Rigid3 closest;           // world_from_cam of closest_map
 };
 
 struct AbsoluteMetrics {
@@ -206,7 +230,15 @@ struct AbsoluteMetrics {
   double median_t = NAN, mean_t = NAN, median_r = NAN, mean_r = NAN;
   std::vector<double> within;  // per AbsoluteScoreOptions::within
   double mase_t = NAN, mase_r = NAN;
+  MapFreeMetrics mapfree;  // the map-free benchmark's metrics of the same queries
 };
+
+// The keys of AbsoluteMetrics' scalar metrics that have an AUC over the thresholds, in order:
+// median_t, median_r, mase_t, mase_r, then mapfree_definitions()' keys.
+const std::vector<std::string>& absolute_auc_metrics();
+// A scalar metric of AbsoluteMetrics by key (one of absolute_auc_metrics() or mean_t, mean_r);
+// throws InputError naming the valid keys for any other.
+double absolute_metric_value(const AbsoluteMetrics& m, const std::string& key);
 
 struct AbsoluteRow {
   double threshold = 0.0;
@@ -223,14 +255,18 @@ struct AbsoluteScoreOptions {
   int threads = 0;  // 0 = all cores
 };
 
+// The AUC of one metric for the three entries that have one.
+struct AbsoluteAuc {
+  std::string key;  // an absolute_auc_metrics() key
+  double model = NAN, naive = NAN, closest_map_frame = NAN;
+};
+
 struct AbsoluteScore {
   std::vector<AbsoluteQuery> queries;  // one per test frame
   std::vector<AbsoluteRow> rows;       // threshold 0 (all queries), then options.thresholds
-  // AUC (trapezoid over options.thresholds) of median_t, median_r, mase_t, mase_r, for model,
-  // naive and closest_map_frame: auc[metric][entry].
-  std::vector<std::string> auc_metrics = {"median_t", "median_r", "mase_t", "mase_r"};
-  std::vector<std::vector<double>> auc;   // [metric][0 model, 1 naive, 2 closest_map_frame]
-  double median_t = NAN, median_r = NAN;  // of the predictions as given
+  // AUC (trapezoid over options.thresholds) of each absolute_auc_metrics() key, in that order.
+  std::vector<AbsoluteAuc> auc;
+  double median_t = NAN, median_r = NAN;                    // of the predictions as given
   double inverted_median_t = NAN, inverted_median_r = NAN;  // read as camera-to-world
 };
 
@@ -239,7 +275,7 @@ std::vector<std::pair<double, size_t>> best_map_overlap(const std::vector<Frame>
                                                         const std::vector<Frame>& queries,
                                                         const OverlapOptions& overlap, int threads);
 
-AbsoluteScore score_absolute(const std::vector<std::pair<size_t, Rigid3>>& predicted,
+AbsoluteScore score_absolute(const std::vector<AbsolutePrediction>& predicted,
                              const std::vector<Frame>& map, const std::vector<Frame>& queries,
                              const OverlapOptions& overlap, const AbsoluteScoreOptions& options);
 

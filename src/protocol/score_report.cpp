@@ -32,6 +32,48 @@ const Entry kEntries[] = {
      &AbsoluteRow::closest_map_frame},
 };
 
+// The map-free metrics as keys of an entry's JSON object (null: unavailable).
+void add_mapfree_json(const MapFreeMetrics& m, nlohmann::json* entry) {
+  for (const FieldMetricDefinition& d : mapfree_definitions()) {
+    (*entry)[d.key] = number_json(mapfree_value(m, d.key));
+  }
+}
+
+void add_pose_auc_json(const PoseAuc& a, nlohmann::json* entry) {
+  for (const FieldMetricDefinition& d : pose_auc_definitions()) {
+    (*entry)[d.key] = number_json(pose_auc_value(a, d.key));
+  }
+}
+
+// The markdown table of the field's metrics, one row per metric, one column per entry.
+std::string field_table_markdown(const std::vector<std::string>& entries,
+                                 const std::vector<const MapFreeMetrics*>& mapfree,
+                                 const std::vector<const PoseAuc*>& pose_auc) {
+  std::ostringstream md;
+  md << "| field metric |";
+  for (const std::string& e : entries) md << " " << e << " |";
+  md << "\n|---|";
+  for (size_t i = 0; i < entries.size(); ++i) md << "---:|";
+  md << "\n";
+  const auto cell = [](const FieldMetricDefinition& d, double v) {
+    if (std::isnan(v)) return std::string("n/a");
+    return d.unit == "fraction" ? fraction_text(v) : format_metric(v);
+  };
+  for (const FieldMetricDefinition& d : mapfree_definitions()) {
+    md << "| `" << d.key << "` " << d.label << (d.unit == "fraction" ? "" : " (" + d.unit + ")");
+    for (const MapFreeMetrics* m : mapfree) md << " | " << cell(d, mapfree_value(*m, d.key));
+    md << " |\n";
+  }
+  if (!pose_auc.empty()) {
+    for (const FieldMetricDefinition& d : pose_auc_definitions()) {
+      md << "| `" << d.key << "` " << d.label;
+      for (const PoseAuc* a : pose_auc) md << " | " << cell(d, pose_auc_value(*a, d.key));
+      md << " |\n";
+    }
+  }
+  return md.str() + "\n";
+}
+
 std::string metric_text(double value) {
   return std::isinf(value) ? "inf (failures)" : format_metric(value);
 }
@@ -53,10 +95,10 @@ nlohmann::json score_json(const AbsoluteScore& score, const AbsoluteScoreOptions
       r[e.key] = absolute_metrics_json(row.*e.metrics, options.within);
     json["rows"].push_back(r);
   }
-  for (size_t m = 0; m < score.auc_metrics.size(); ++m) {
-    json["auc"][score.auc_metrics[m]] = {{"model", number_json(score.auc[m][0])},
-                                         {"naive", number_json(score.auc[m][1])},
-                                         {"closest_map_frame", number_json(score.auc[m][2])}};
+  for (const AbsoluteAuc& a : score.auc) {
+    json["auc"][a.key] = {{"model", number_json(a.model)},
+                          {"naive", number_json(a.naive)},
+                          {"closest_map_frame", number_json(a.closest_map_frame)}};
   }
   return json;
 }
@@ -65,7 +107,9 @@ std::string score_csv(const AbsoluteScore& score, const AbsoluteScoreOptions& op
   std::ostringstream csv;
   csv << "threshold,model,queries,median_t,mean_t,median_r,mean_r";
   for (const auto& [m, d] : options.within) csv << ",within_" << within_key(m, d);
-  csv << ",mase_t,mase_r\n";
+  csv << ",mase_t,mase_r";
+  for (const FieldMetricDefinition& d : mapfree_definitions()) csv << ',' << d.key;
+  csv << '\n';
   for (const AbsoluteRow& row : score.rows) {
     for (const Entry& e : kEntries) {
       const AbsoluteMetrics& m = row.*e.metrics;
@@ -73,7 +117,11 @@ std::string score_csv(const AbsoluteScore& score, const AbsoluteScoreOptions& op
           << csv_number(m.median_t) << ',' << csv_number(m.mean_t) << ',' << csv_number(m.median_r)
           << ',' << csv_number(m.mean_r);
       for (double w : m.within) csv << ',' << csv_number(w);
-      csv << ',' << csv_number(m.mase_t) << ',' << csv_number(m.mase_r) << '\n';
+      csv << ',' << csv_number(m.mase_t) << ',' << csv_number(m.mase_r);
+      for (const FieldMetricDefinition& d : mapfree_definitions()) {
+        csv << ',' << csv_number(mapfree_value(m.mapfree, d.key));
+      }
+      csv << '\n';
     }
   }
   return csv.str();
@@ -82,9 +130,9 @@ std::string score_csv(const AbsoluteScore& score, const AbsoluteScoreOptions& op
 std::string auc_csv_text(const AbsoluteScore& score) {
   std::ostringstream csv;
   csv << "metric,model,naive,closest_map_frame\n";
-  for (size_t m = 0; m < score.auc_metrics.size(); ++m) {
-    csv << score.auc_metrics[m] << ',' << csv_number(score.auc[m][0]) << ','
-        << csv_number(score.auc[m][1]) << ',' << csv_number(score.auc[m][2]) << '\n';
+  for (const AbsoluteAuc& a : score.auc) {
+    csv << a.key << ',' << csv_number(a.model) << ',' << csv_number(a.naive) << ','
+        << csv_number(a.closest_map_frame) << '\n';
   }
   return csv.str();
 }
@@ -133,7 +181,11 @@ std::string row_tables_markdown(const AbsoluteScore& score, const AbsoluteScoreO
       for (double w : m.within) md << " | " << fraction_text(w);
       md << " | " << metric_text(m.mase_t) << " | " << metric_text(m.mase_r) << " |\n";
     }
-    md << "\n";
+    md << "\n"
+       << field_table_markdown({"model", "model_predicted", "naive", "closest_map_frame"},
+                               {&row.model.mapfree, &row.model_predicted.mapfree,
+                                &row.naive.mapfree, &row.closest_map_frame.mapfree},
+                               {});
   }
   return md.str();
 }
@@ -183,12 +235,17 @@ struct RelativeEntry {
   const char* key;
   const char* label;
   MetricReport RelativeRow::*metrics;
+  MapFreeMetrics RelativeRow::*mapfree;
+  PoseAuc RelativeRow::*pose_auc;
 };
 
 const RelativeEntry kRelativeEntries[] = {
-    {"model", "predictions (missing = failure)", &RelativeRow::model},
-    {"model_predicted", "predictions (predicted pairs only)", &RelativeRow::model_predicted},
-    {"naive", "naive (t_bar)", &RelativeRow::naive},
+    {"model", "predictions (missing = failure)", &RelativeRow::model, &RelativeRow::model_mapfree,
+     &RelativeRow::model_pose_auc},
+    {"model_predicted", "predictions (predicted pairs only)", &RelativeRow::model_predicted,
+     &RelativeRow::model_predicted_mapfree, &RelativeRow::model_predicted_pose_auc},
+    {"naive", "naive (t_bar)", &RelativeRow::naive, &RelativeRow::naive_mapfree,
+     &RelativeRow::naive_pose_auc},
 };
 
 size_t entry_pairs(const RelativeRow& row, const RelativeEntry& e) {
@@ -200,8 +257,8 @@ std::string relative_value_text(const MetricDefinition& d, double value) {
   return d.unit == "fraction" ? fraction_text(value) : format_metric(value);
 }
 
-std::string translation_note(TranslationError mode) {
-  return mode == TranslationError::kMetric
+std::string translation_note(TranslationMode mode) {
+  return mode == TranslationMode::kMetric
              ? "metric: e_t = |t - t_hat| in metres"
              : "direction: e_t = the angle between the true and predicted translation "
                "directions, in degrees (not metres); MAPE t and MAPSE t do not apply (empty); "
@@ -234,7 +291,7 @@ nlohmann::json relative_json(const RelativeScore& score, const RelativeScoreOpti
   json["thresholds"] = options.sweep.thresholds;
   json["metric_epsilon"] = options.sweep.metrics.epsilon;
   nlohmann::json within = nlohmann::json::array();
-  const auto pairs = score.translation == TranslationError::kMetric
+  const auto pairs = score.translation == TranslationMode::kMetric
                          ? options.sweep.metrics.thresholds
                          : direction_within(options.sweep.metrics.thresholds);
   for (const auto& [t, r] : pairs) within.push_back({t, r});
@@ -249,11 +306,13 @@ nlohmann::json relative_json(const RelativeScore& score, const RelativeScoreOpti
     r["missing"] = row.pairs - row.predicted;
     r["subspace_diameter"] = number_json(row.subspace_diameter);
     r["reference"] = pose_json(row.reference.translation, row.reference.rotation);
-    if (score.translation == TranslationError::kDirection) {
+    if (score.translation == TranslationMode::kDirection) {
       r["zero_predictions"] = row.zero_predictions;
     }
     for (const RelativeEntry& e : kRelativeEntries) {
       r[e.key] = metrics_json(defs, row.*e.metrics, entry_pairs(row, e) > 0);
+      add_mapfree_json(row.*e.mapfree, &r[e.key]);
+      add_pose_auc_json(row.*e.pose_auc, &r[e.key]);
     }
     json["rows"].push_back(r);
   }
@@ -268,7 +327,12 @@ nlohmann::json relative_json(const RelativeScore& score, const RelativeScoreOpti
 
 std::string relative_csv(const RelativeScore& score, const std::vector<MetricDefinition>& defs) {
   std::ostringstream csv;
-  csv << sweep_csv_header(defs);
+  std::string header = sweep_csv_header(defs);
+  header.pop_back();  // its '\n'
+  csv << header;
+  for (const FieldMetricDefinition& d : mapfree_definitions()) csv << ',' << d.key;
+  for (const FieldMetricDefinition& d : pose_auc_definitions()) csv << ',' << d.key;
+  csv << '\n';
   for (const RelativeRow& row : score.rows) {
     for (const RelativeEntry& e : kRelativeEntries) {
       const size_t n = entry_pairs(row, e);
@@ -276,6 +340,12 @@ std::string relative_csv(const RelativeScore& score, const std::vector<MetricDef
           << csv_number(row.subspace_diameter);
       for (const MetricDefinition& d : defs) {
         csv << ',' << csv_number(n ? d.value(row.*e.metrics) : NAN);
+      }
+      for (const FieldMetricDefinition& d : mapfree_definitions()) {
+        csv << ',' << csv_number(mapfree_value(row.*e.mapfree, d.key));
+      }
+      for (const FieldMetricDefinition& d : pose_auc_definitions()) {
+        csv << ',' << csv_number(pose_auc_value(row.*e.pose_auc, d.key));
       }
       csv << '\n';
     }
@@ -309,7 +379,7 @@ std::string relative_tables_markdown(const RelativeScore& score,
     if (row.naive.translation.excluded > 0) {
       md << "; " << row.naive.translation.excluded << " pairs with |t| < "
          << options.sweep.metrics.epsilon << " left out of "
-         << (score.translation == TranslationError::kMetric ? "MAPE t" : "every t metric");
+         << (score.translation == TranslationMode::kMetric ? "MAPE t" : "every t metric");
     }
     if (row.zero_predictions > 0) {
       md << "; " << row.zero_predictions << " predictions with |t_hat| < "
@@ -324,12 +394,67 @@ std::string relative_tables_markdown(const RelativeScore& score,
       }
       md << " |\n";
     }
-    md << "\n";
+    md << "\n"
+       << field_table_markdown(
+              {"model", "model_predicted", "naive"},
+              {&row.model_mapfree, &row.model_predicted_mapfree, &row.naive_mapfree},
+              {&row.model_pose_auc, &row.model_predicted_pose_auc, &row.naive_pose_auc});
   }
   return md.str();
 }
 
 }  // namespace
+
+nlohmann::json relative_score_summary_json(const std::string& predictions,
+                                           RelativeConvention convention, TranslationMode mode,
+                                           const ResolvedPredictions& resolved,
+                                           const RelativeJoin& join, size_t ground_truth_pairs,
+                                           const RelativeScore& score,
+                                           const std::vector<std::string>& warnings) {
+  nlohmann::json json;
+  json["format"] = "relative";
+  json["convention"] = to_string(convention);
+  json["translation"] = to_string(mode);
+  json["translation_unit"] = translation_unit(mode);
+  json["predictions"] = predictions;
+  json["lines"] = resolved.relative.size() + resolved.invalid.size();
+  json["matched"] = join.predictions.size();
+  json["outside_sweep"] = join.outside;
+  json["missing"] = join.missing.size();
+  json["invalid"] = resolved.invalid.size();
+  json["invalid_lines"] = resolved.invalid;
+  json["ground_truth_pairs"] = ground_truth_pairs;
+  json["warnings"] = warnings;
+  nlohmann::json per_threshold = nlohmann::json::array();
+  for (const RelativeRow& row : score.rows) {
+    per_threshold.push_back(
+        {{"threshold", row.threshold},
+         {"predicted", row.predicted},
+         {"missing", row.pairs - row.predicted},
+         {"coverage", row.pairs ? static_cast<double>(row.predicted) / row.pairs : 0.0}});
+  }
+  json["coverage"] = per_threshold;
+  return json;
+}
+
+nlohmann::json absolute_score_summary_json(const std::string& predictions, size_t queries,
+                                           const ResolvedPredictions& resolved,
+                                           const std::vector<std::string>& warnings) {
+  nlohmann::json json;
+  json["format"] = "absolute";
+  json["predictions"] = predictions;
+  json["queries"] = queries;
+  json["matched"] = resolved.absolute.size();
+  json["missing"] = queries - resolved.absolute.size();
+  json["invalid"] = resolved.invalid.size();
+  json["invalid_lines"] = resolved.invalid;
+  json["warnings"] = warnings;
+  return json;
+}
+
+void write_score_summary(const std::string& dir, const nlohmann::json& summary) {
+  write_text_atomic(join_path(dir, "score.json"), summary.dump(1) + "\n");
+}
 
 nlohmann::json absolute_metrics_json(const AbsoluteMetrics& m,
                                      const std::vector<std::pair<double, double>>& within) {
@@ -343,6 +468,7 @@ nlohmann::json absolute_metrics_json(const AbsoluteMetrics& m,
   for (size_t i = 0; i < within.size() && i < m.within.size(); ++i) {
     j["within_" + within_key(within[i].first, within[i].second)] = number_json(m.within[i]);
   }
+  add_mapfree_json(m.mapfree, &j);
   return j;
 }
 
@@ -402,9 +528,9 @@ ReportFiles write_absolute_score_report(const std::string& dir, const AbsoluteSc
      << markdown_image("absolute errors vs threshold", errors_png);
   md << "## AUC over the thresholds\n\n| metric | predictions | naive | closest map frame |\n"
      << "|---|---:|---:|---:|\n";
-  for (size_t m = 0; m < score.auc_metrics.size(); ++m) {
-    md << "| " << score.auc_metrics[m] << " | " << metric_text(score.auc[m][0]) << " | "
-       << format_metric(score.auc[m][1]) << " | " << format_metric(score.auc[m][2]) << " |\n";
+  for (const AbsoluteAuc& a : score.auc) {
+    md << "| " << a.key << " | " << metric_text(a.model) << " | " << format_metric(a.naive) << " | "
+       << format_metric(a.closest_map_frame) << " |\n";
   }
   md << "\n## Every metric per threshold\n\n" << row_tables_markdown(score, options);
   md << "## Files\n\n- `metrics.json`, `metrics.csv`, `auc.csv`: the tables above\n"
@@ -450,7 +576,7 @@ ReportFiles write_relative_score_report(const std::string& dir, const RelativeSc
   writer.write("metrics.csv", relative_csv(score, defs));
   writer.write("auc.csv", relative_auc_csv(score));
   SweepFigures figures;
-  if (score.translation == TranslationError::kMetric) {
+  if (score.translation == TranslationMode::kMetric) {
     figures = draw_sweep_figures(writer, sweep_thresholds(predictions, naive, options.sweep), defs);
   }
   std::ostringstream md;
@@ -465,7 +591,7 @@ ReportFiles write_relative_score_report(const std::string& dir, const RelativeSc
         "scores only the predicted pairs (rpr eval's sweep on them); `naive` every pair\n\n";
   for (const std::string& w : info.warnings) md << "**Warning:** " << w << "\n\n";
   md << "## Overview\n\n" << relative_overview_markdown(score) << "\n";
-  if (score.translation == TranslationError::kMetric) {
+  if (score.translation == TranslationMode::kMetric) {
     md << "Figures: the predicted pairs only (model_predicted vs the naive model on them).\n\n"
        << markdown_image("translation errors vs threshold", figures.errors_translation)
        << markdown_image("rotation errors vs threshold", figures.errors_rotation)
@@ -479,6 +605,12 @@ ReportFiles write_relative_score_report(const std::string& dir, const RelativeSc
        << (defs[i].unit == "m" || defs[i].unit == "deg" ? " (" + defs[i].unit + ")" : "") << " | "
        << metric_text(a.model) << " | " << metric_text(a.model_predicted) << " | "
        << metric_text(a.naive) << " | " << a.points << " |\n";
+  }
+  for (size_t i = defs.size(); i < score.auc.size(); ++i) {
+    const RelativeAuc& a = score.auc[i];
+    md << "| `" << a.key << "` | " << metric_text(a.model) << " | "
+       << metric_text(a.model_predicted) << " | " << metric_text(a.naive) << " | " << a.points
+       << " |\n";
   }
   md << "\n## Every metric per threshold\n\n" << relative_tables_markdown(score, options, defs);
   md << "## Files\n\n- `metrics.json`, `metrics.csv`, `auc.csv`: the tables above\n"

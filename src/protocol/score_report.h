@@ -33,6 +33,22 @@ struct ScoreReportInfo {
   std::string pairs_source;  // the ground-truth pairs and how many were predicted
 };
 
+// score.json of a relative score: the file, its convention and translation mode, how many lines
+// were read, matched, outside the protocol, missing and invalid (with the invalid lines), the
+// ground-truth pair count, the warnings and the coverage per threshold.
+nlohmann::json relative_score_summary_json(const std::string& predictions,
+                                           RelativeConvention convention, TranslationMode mode,
+                                           const ResolvedPredictions& resolved,
+                                           const RelativeJoin& join, size_t ground_truth_pairs,
+                                           const RelativeScore& score,
+                                           const std::vector<std::string>& warnings);
+// score.json of an absolute score: the file, the query count, matched, missing, invalid.
+nlohmann::json absolute_score_summary_json(const std::string& predictions, size_t queries,
+                                           const ResolvedPredictions& resolved,
+                                           const std::vector<std::string>& warnings);
+// Writes dir/score.json atomically.
+void write_score_summary(const std::string& dir, const nlohmann::json& summary);
+
 // Every metric of one entry.
 nlohmann::json absolute_metrics_json(const AbsoluteMetrics& m,
                                      const std::vector<std::pair<double, double>>& within);

@@ -6,10 +6,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "data/pose_codec.h"
 #include "eval/eval_report.h"
 #include "eval/sweep_report.h"
 #include "test_util.h"
 #include "util/error.h"
+#include "util/npy.h"
 
 namespace rpr {
 namespace {
@@ -86,6 +88,27 @@ TEST(Predictions, ReadingOtherFilesFailsClearly) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+}
+
+// A header that claims more records than the file holds is refused before anything is
+// allocated, also when count * record size overflows 64 bits.
+TEST(Predictions, HeaderCountIsCheckedAgainstTheFileSizeFirst) {
+  test::TempDir dir;
+  std::vector<NpyField> fields = {{"anchor", "<u4"}, {"query", "<u4"}, {"score", "<f8"}};
+  for (const std::string prefix : {"", "model_", "naive_"}) {
+    for (const char* name : kPoseValueNames) fields.push_back({prefix + name, "<f8"});
+  }
+  for (const uint64_t count : {uint64_t{1} << 40, (uint64_t{1} << 62) + 1, ~uint64_t{0} / 2}) {
+    const std::string path = dir.file("forged.npy");
+    test::write_file(path, npy_header(fields, count) + std::string(184 * 3, '\0'));
+    try {
+      read_predictions_npy(path);
+      FAIL() << "expected InputError for count " << count;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("the file holds 552 data bytes"), std::string::npos)
+          << e.what();
+    }
   }
 }
 

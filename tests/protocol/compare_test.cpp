@@ -13,6 +13,7 @@
 
 #include "app/commands.h"
 #include "app/run_command.h"
+#include "protocol/protocol_record.h"
 #include "test_util.h"
 #include "util/error.h"
 #include "util/gnuplot.h"
@@ -449,6 +450,78 @@ TEST(CompareCommand, BadInputExitsOneAndWritesNothing) {
   EXPECT_EQ(forced.code, 0) << forced.err;
   EXPECT_THAT(forced.err, HasSubstr("--force: protocol field dataset.root"));
   EXPECT_THAT(read(out + "/compare.md"), HasSubstr("| dataset.root | '/data/7scenes/chess' |"));
+}
+
+}  // namespace
+}  // namespace rpr
+
+namespace rpr {
+namespace {
+
+// The protocol rpr eval / rpr score record (protocol/protocol_record.h) holds the depth-overlap
+// settings and the MASE reference, so rpr compare refuses to rank runs that differ in them.
+TEST(CompareProtocol, DepthOverlapSettingsAndMaseReferenceAreCompared) {
+  ProtocolRecord record;
+  record.dataset.root = "/data/7scenes/chess";
+  record.train_source = "TrainSplit.txt";
+  record.test_source = "TestSplit.txt";
+  record.thresholds = {0.1, 0.2, 0.3};
+  record.mining.method = OverlapMethod::kDepth;
+  ProtocolRecord other_depth = record;
+  other_depth.mining.depth.stride = 3;
+  ProtocolRecord other_mase = record;
+  other_mase.mase_reference = MaseReference::kEvaluated;
+  test::TempDir dir;
+  const auto run = [&](const std::string& name, const ProtocolRecord& r) {
+    json metrics = relative_metrics({0.5, 0.4, 0.3}, {0.3, 0.2, 0.1});
+    metrics["protocol"] = protocol_json(r);
+    return write_run(dir, name, metrics);
+  };
+  const std::string a = run("a", record), b = run("b", other_depth), c = run("c", other_mase);
+  const std::string depth = input_error([&] { load_comparison({a, b}, CompareOptions{}); });
+  EXPECT_THAT(depth, HasSubstr("overlap.depth.stride: 2 in a"));
+  EXPECT_THAT(depth, HasSubstr("3 in b"));
+  const std::string mase = input_error([&] { load_comparison({a, c}, CompareOptions{}); });
+  EXPECT_THAT(mase, HasSubstr("mase_reference: 'train' in a"));
+  EXPECT_THAT(mase, HasSubstr("'evaluated' in c"));
+  // The same protocol compares; absolute runs record their naive model as the reference.
+  EXPECT_NO_THROW(load_comparison({a, run("a2", record)}, CompareOptions{}));
+  ProtocolRecord absolute = record;
+  absolute.kind = "absolute";
+  EXPECT_EQ(protocol_json(absolute)["mase_reference"], "mean_map_pose");
+  // With the frustum method the depth settings do not enter the protocol.
+  record.mining.method = OverlapMethod::kFrustum;
+  EXPECT_FALSE(protocol_json(record)["overlap"].contains("depth"));
+}
+
+TEST(CompareRankBy, AnyMetricOfTheRowsRanksWithItsDirection) {
+  test::TempDir dir;
+  const auto run = [&](const std::string& name, const std::vector<double>& precision) {
+    json metrics = relative_metrics({0.5, 0.4, 0.3}, {0.3, 0.2, 0.1});
+    for (size_t i = 0; i < precision.size(); ++i) {
+      metrics["rows"][i]["model"]["precision_25cm_5deg"] = precision[i];
+      metrics["rows"][i]["naive"]["precision_25cm_5deg"] = 0.0;
+    }
+    metrics["auc"]["precision_25cm_5deg"] = {{"model", precision[0]}, {"naive", 0.0}};
+    return write_run(dir, name, metrics);
+  };
+  const std::string a = run("a", {0.2, 0.5, 0.9}), b = run("b", {0.3, 0.4, 0.9});
+  CompareOptions options;
+  options.rank_metric = "precision_25cm_5deg";
+  const Comparison c = load_comparison({a, b}, options);
+  // Higher precision is better: b leads at 0.1, a at 0.2, a tie at 0.3.
+  EXPECT_EQ(entry(c, "b").rank_ranked, (std::vector<int>{1, 2, 1}));
+  EXPECT_EQ(entry(c, "a").rank_ranked, (std::vector<int>{2, 1, 1}));
+  size_t flips = 0;
+  for (const RankFlip& f : c.flips) flips += f.metric == "precision_25cm_5deg";
+  EXPECT_EQ(flips, 1u);
+  EXPECT_THAT(compare_csv(c), HasSubstr("precision_25cm_5deg,rank_precision_25cm_5deg"));
+  // A metric the runs do not hold is an error naming the file and key.
+  options.rank_metric = "pose_auc_10deg";
+  EXPECT_THAT(input_error([&] {
+                load_comparison({a, b}, options);
+              }),
+              HasSubstr("rows[0].model.pose_auc_10deg"));
 }
 
 }  // namespace

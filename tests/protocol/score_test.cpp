@@ -8,10 +8,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "data/pose_file.h"
+#include "protocol/field_metrics.h"
 #include "test_util.h"
 #include "util/error.h"
 
@@ -292,7 +295,7 @@ Rigid3 turned_translation(const Rigid3& truth, double degrees) {
 
 // Every metric of two reports, compared.
 void expect_same_metrics(const MetricReport& a, const MetricReport& b, const MetricOptions& m,
-                         TranslationError mode, const std::string& what) {
+                         TranslationMode mode, const std::string& what) {
   EXPECT_EQ(a.count, b.count) << what;
   for (const MetricDefinition& d : relative_metric_definitions(m, mode)) {
     const double x = d.value(a), y = d.value(b);
@@ -324,7 +327,7 @@ TEST(ScoreRelative, DirectionModeScoresScaledTurnedAndNegatedTranslations) {
   const PairSet truth = truth_pairs(40);
   const NaivePrediction naive = test_naive();
   RelativeScoreOptions options;
-  options.translation = TranslationError::kDirection;
+  options.translation = TranslationMode::kDirection;
   const auto score = [&](const std::function<Rigid3(const Rigid3&, size_t)>& f) {
     return score_relative(
         join_relative(truth, predict(truth, f, [](size_t) { return true; }), naive), naive,
@@ -392,7 +395,7 @@ TEST(ScoreRelative, DirectionModeScoresScaledTurnedAndNegatedTranslations) {
 TEST(ScoreRelative, MissingPairsAreFailuresInModelAndLeftOutOfModelPredicted) {
   const PairSet truth = truth_pairs(60);
   const NaivePrediction naive = test_naive();
-  for (const TranslationError mode : {TranslationError::kMetric, TranslationError::kDirection}) {
+  for (const TranslationMode mode : {TranslationMode::kMetric, TranslationMode::kDirection}) {
     RelativeScoreOptions options;
     options.translation = mode;
     const std::string what = to_string(mode);
@@ -438,7 +441,7 @@ TEST(ScoreRelative, MissingPairsAreFailuresInModelAndLeftOutOfModelPredicted) {
       std::vector<double> e;
       for (const PairPrediction& p : half_join.predictions) {
         if (p.score < h.threshold) continue;
-        e.push_back(mode == TranslationError::kMetric
+        e.push_back(mode == TranslationMode::kMetric
                         ? (p.truth.translation - p.model.translation).norm()
                         : direction_error_deg(p.truth.translation, p.model.translation, 1e-6));
       }
@@ -477,7 +480,7 @@ TEST(ScoreRelative, ModelPredictedIsRprEvalsSweep) {
       EXPECT_EQ(score.rows[k].predicted, sweep.rows[k].pairs);
       if (sweep.rows[k].pairs == 0) continue;
       expect_same_metrics(score.rows[k].model_predicted, sweep.rows[k].model, options.sweep.metrics,
-                          TranslationError::kMetric, to_string(reference));
+                          TranslationMode::kMetric, to_string(reference));
     }
     for (size_t m = 0; m < sweep.auc.size(); ++m) {
       EXPECT_EQ(score.auc[m].key, sweep.auc[m].key);
@@ -492,7 +495,7 @@ TEST(ScoreRelative, DirectionModeNamesItsUnitsAndRefusesAbsoluteFiles) {
   const MetricOptions metrics;
   std::set<std::string> keys;
   for (const MetricDefinition& d :
-       relative_metric_definitions(metrics, TranslationError::kDirection)) {
+       relative_metric_definitions(metrics, TranslationMode::kDirection)) {
     keys.insert(d.key);
     if (d.key == "median_t_deg" || d.key == "mean_t_deg") {
       EXPECT_EQ(d.unit, "deg");
@@ -504,11 +507,11 @@ TEST(ScoreRelative, DirectionModeNamesItsUnitsAndRefusesAbsoluteFiles) {
     EXPECT_TRUE(keys.count(key)) << key;
   }
   EXPECT_FALSE(keys.count("median_t"));
-  EXPECT_EQ(translation_unit(TranslationError::kDirection), "deg");
-  EXPECT_EQ(parse_translation_error("direction"), TranslationError::kDirection);
-  EXPECT_THROW(parse_translation_error("scale"), ConfigError);
+  EXPECT_EQ(translation_unit(TranslationMode::kDirection), "deg");
+  EXPECT_EQ(parse_translation_mode("direction"), TranslationMode::kDirection);
+  EXPECT_THROW(parse_translation_mode("scale"), ConfigError);
   try {
-    check_translation_error(TranslationError::kDirection, PoseFileFormat::kAbsolute, "p.txt");
+    check_translation_mode(TranslationMode::kDirection, PoseFileFormat::kAbsolute, "p.txt");
     FAIL() << "direction mode accepted an absolute file";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("p.txt: --translation direction scores relative files"),
@@ -516,9 +519,111 @@ TEST(ScoreRelative, DirectionModeNamesItsUnitsAndRefusesAbsoluteFiles) {
         << e.what();
   }
   EXPECT_NO_THROW(
-      check_translation_error(TranslationError::kDirection, PoseFileFormat::kRelative, "p.txt"));
+      check_translation_mode(TranslationMode::kDirection, PoseFileFormat::kRelative, "p.txt"));
   EXPECT_NO_THROW(
-      check_translation_error(TranslationError::kMetric, PoseFileFormat::kAbsolute, "p.txt"));
+      check_translation_mode(TranslationMode::kMetric, PoseFileFormat::kAbsolute, "p.txt"));
+}
+
+}  // namespace
+}  // namespace rpr
+
+namespace rpr {
+namespace {
+
+TEST(ScoreAuc, MetricNamesAreAConstListAndUnknownNamesAreErrors) {
+  AbsoluteMetrics m;
+  m.median_t = 1;
+  m.mase_r = 4;
+  m.mapfree.precision_25cm_5deg = 0.25;
+  EXPECT_EQ(absolute_metric_value(m, "median_t"), 1.0);
+  EXPECT_EQ(absolute_metric_value(m, "precision_25cm_5deg"), 0.25);
+  // An unknown name used to fall back to mase_r (4 here) silently.
+  try {
+    absolute_metric_value(m, "median_x");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown absolute metric 'median_x'"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("mase_r"), std::string::npos) << e.what();
+  }
+  const std::vector<std::string>& keys = absolute_auc_metrics();
+  EXPECT_EQ(keys.front(), "median_t");
+  EXPECT_NE(std::find(keys.begin(), keys.end(), "auc_vcre_90px"), keys.end());
+  for (const std::string& key : keys) EXPECT_NO_THROW(absolute_metric_value(m, key)) << key;
+}
+
+// An absolute file with a confidence column (ties included) and missing queries, scored per
+// threshold; every map-free metric of the rows equals the numpy reference of the published
+// definitions on the same queries (tests/protocol/field_metrics_reference.py).
+TEST(ScoreMapFree, AbsoluteRowsEqualTheNumpyReference) {
+  if (std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "/usr/bin/python3 with numpy is not available";
+  }
+  const std::vector<Frame>& frames = data().test.frames;
+  std::string text = "# name qw qx qy qz tx ty tz confidence\n";
+  std::vector<nlohmann::json> queries(frames.size());
+  char line[512];
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const Rigid3& truth = frames[i].world_from_cam;
+    const Camera& k = frames[i].camera;
+    queries[i] = {
+        {"scene", 0},
+        {"estimated", false},
+        {"true_q_c2w",
+         {truth.rotation.w(), truth.rotation.x(), truth.rotation.y(), truth.rotation.z()}},
+        {"true_c", {truth.translation.x(), truth.translation.y(), truth.translation.z()}},
+        {"K", {k.fx, k.fy, k.cx, k.cy, k.width, k.height}}};
+    if (i % 4 == 3) continue;  // missing
+    const double deg = 0.5 + static_cast<double>(i % 17);
+    const Eigen::Vector3d axis =
+        Eigen::Vector3d(std::sin(0.3 * i), 1.0, std::cos(0.9 * i)).normalized();
+    const Rigid3 estimate(
+        truth.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(deg * M_PI / 180, axis)),
+        truth.translation + 0.02 * static_cast<double>(i % 13) * axis);
+    const Rigid3 w2c = estimate.inverse();
+    const Eigen::Vector4d q = w2c.quaternion_wxyz();
+    const double confidence = static_cast<double>((i * 7) % 5);  // ties
+    std::snprintf(line, sizeof(line), "%s %.17g %.17g %.17g %.17g %.17g %.17g %.17g %g\n",
+                  frames[i].name.c_str(), q[0], q[1], q[2], q[3], w2c.translation.x(),
+                  w2c.translation.y(), w2c.translation.z(), confidence);
+    text += line;
+    queries[i]["estimated"] = true;
+    queries[i]["est_q_w2c"] = {q[0], q[1], q[2], q[3]};
+    queries[i]["est_t_w2c"] = {w2c.translation.x(), w2c.translation.y(), w2c.translation.z()};
+    queries[i]["confidence"] = confidence;
+  }
+  const AbsoluteScore s = score_text(text);
+  nlohmann::json input = {{"mapfree", nlohmann::json::array()},
+                          {"pose_auc", nlohmann::json::array()}};
+  for (size_t r = 0; r < s.rows.size(); ++r) {
+    nlohmann::json kept = nlohmann::json::array();
+    for (const AbsoluteQuery& a : s.queries) {
+      if (a.overlap >= s.rows[r].threshold) kept.push_back(queries[a.query]);
+    }
+    if (kept.empty()) continue;
+    input["mapfree"].push_back({{"name", std::to_string(r)}, {"scenes", 1}, {"queries", kept}});
+  }
+  test::TempDir dir;
+  test::write_file(dir.file("in.json"), input.dump());
+  const std::string command = "/usr/bin/python3 " + test::source_dir() +
+                              "/tests/protocol/field_metrics_reference.py " + dir.file("in.json") +
+                              " " + dir.file("out.json");
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  std::ifstream in(dir.file("out.json"));
+  const nlohmann::json reference = nlohmann::json::parse(in)["mapfree"];
+  ASSERT_GE(reference.size(), 2u);
+  for (size_t r = 0; r < s.rows.size(); ++r) {
+    if (!reference.contains(std::to_string(r))) continue;
+    const nlohmann::json& expected = reference[std::to_string(r)];
+    for (const FieldMetricDefinition& d : mapfree_definitions()) {
+      const double got = mapfree_value(s.rows[r].model.mapfree, d.key);
+      ASSERT_FALSE(expected[d.key].is_null()) << d.key;
+      EXPECT_NEAR(got, expected[d.key].get<double>(), 1e-9) << "row " << r << " " << d.key;
+    }
+    // The predicted-only entry estimates every query it holds; the naive one has no confidence.
+    EXPECT_EQ(s.rows[r].model_predicted.mapfree.frames_estimated, 1.0);
+    EXPECT_TRUE(std::isnan(s.rows[r].naive.mapfree.auc_25cm_5deg));
+  }
+  EXPECT_NEAR(s.rows[0].model.mapfree.frames_estimated, 0.75, 0.01);
 }
 
 }  // namespace

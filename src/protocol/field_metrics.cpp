@@ -1,0 +1,250 @@
+#include "protocol/field_metrics.h"
+
+#include <algorithm>
+#include <iterator>
+#include <numeric>
+
+#include "metrics/metrics.h"
+#include "util/error.h"
+
+namespace rpr {
+
+namespace {
+
+// The benchmark's grid (reprojection.py, get_grid_multipleheight).
+constexpr double kGridStep = 0.3;
+constexpr int kGridX = 7, kGridY = 4, kGridZ = 7;
+constexpr double kGridZOffset = 1.8;
+
+Eigen::Vector2d project_clipped(const Eigen::Vector3d& point_in_cam, const Camera& camera) {
+  const double u = camera.fx * point_in_cam.x() / point_in_cam.z() + camera.cx;
+  const double v = camera.fy * point_in_cam.y() / point_in_cam.z() + camera.cy;
+  return {std::clamp(u, 0.0, static_cast<double>(camera.width)),
+          std::clamp(v, 0.0, static_cast<double>(camera.height))};
+}
+
+double direction_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+}
+
+[[noreturn]] void unknown_key(const std::string& key,
+                              const std::vector<FieldMetricDefinition>& defs) {
+  std::string valid;
+  for (const FieldMetricDefinition& d : defs) valid += (valid.empty() ? "" : ", ") + d.key;
+  throw InputError(str_cat("unknown metric '", key, "'; expected one of ", valid));
+}
+
+}  // namespace
+
+const std::vector<Eigen::Vector3d>& mapfree_virtual_points() {
+  static const std::vector<Eigen::Vector3d> points = [] {
+    std::vector<Eigen::Vector3d> out;
+    for (int iy = 0; iy < kGridY; ++iy) {
+      for (int ix = 0; ix < kGridX; ++ix) {
+        for (int iz = 0; iz < kGridZ; ++iz) {
+          out.emplace_back((ix - (kGridX - 1) / 2.0) * kGridStep,
+                           (iy - (kGridY - 1) / 2.0) * kGridStep, iz * kGridStep + kGridZOffset);
+        }
+      }
+    }
+    return out;
+  }();
+  return points;
+}
+
+double vcre_px(const Rigid3& true_world_from_cam, const Rigid3& est_world_from_cam,
+               const Camera& camera) {
+  // est_cam_from_true_cam maps a point of the true camera into the estimated camera.
+  const Rigid3 est_from_true = est_world_from_cam.inverse() * true_world_from_cam;
+  double sum = 0.0;
+  const std::vector<Eigen::Vector3d>& points = mapfree_virtual_points();
+  for (const Eigen::Vector3d& point : points) {
+    sum += (project_clipped(point, camera) - project_clipped(est_from_true * point, camera)).norm();
+  }
+  return sum / static_cast<double>(points.size());
+}
+
+double confidence_auc(const std::vector<double>& confidence, const std::vector<bool>& correct,
+                      size_t missing) {
+  if (confidence.size() != correct.size()) {
+    throw InputError(str_cat("confidence_auc: ", confidence.size(), " confidences but ",
+                             correct.size(), " outcomes"));
+  }
+  const size_t n = confidence.size();
+  if (n == 0) return 0.0;
+  for (const double c : confidence) {
+    if (std::isnan(c)) return NAN;
+  }
+  std::vector<size_t> order(n);
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return confidence[a] > confidence[b]; });
+  const double total = static_cast<double>(n + missing);
+  double auc = 0.0, previous_recall = 0.0;
+  size_t correct_so_far = 0;
+  for (size_t k = 0; k < n; ++k) {
+    correct_so_far += correct[order[k]] ? 1 : 0;
+    const bool group_end = k + 1 == n || confidence[order[k + 1]] != confidence[order[k]];
+    if (!group_end) continue;
+    const double recall = static_cast<double>(k + 1) / total;
+    const double precision = static_cast<double>(correct_so_far) / static_cast<double>(k + 1);
+    auc += (recall - previous_recall) * precision;
+    previous_recall = recall;
+  }
+  return auc;
+}
+
+MapFreeMetrics mapfree_metrics(const std::vector<FieldQuery>& queries, int scenes) {
+  MapFreeMetrics m;
+  m.queries = queries.size();
+  if (queries.empty()) return m;
+  std::vector<std::vector<double>> t(scenes), r(scenes), vcre(scenes);
+  std::vector<double> confidence;
+  std::vector<bool> pose_ok, vcre_ok;
+  size_t accepted_pose = 0, accepted_vcre = 0;
+  bool vcre_known = true;
+  for (const FieldQuery& q : queries) {
+    if (!q.estimated) continue;
+    vcre_known = vcre_known && !std::isnan(q.vcre);
+    if (q.scene < 0 || q.scene >= scenes) {
+      throw InputError(str_cat("mapfree_metrics: scene ", q.scene, " outside [0, ", scenes, ")"));
+    }
+    ++m.estimated;
+    t[q.scene].push_back(q.e_t);
+    r[q.scene].push_back(q.e_r);
+    vcre[q.scene].push_back(q.vcre);
+    const bool good_pose =
+        q.e_t < kMapFreeTranslationThreshold && q.e_r < kMapFreeRotationThreshold;
+    const bool good_vcre = q.vcre < kMapFreeVcreThreshold;
+    accepted_pose += good_pose ? 1 : 0;
+    accepted_vcre += good_vcre ? 1 : 0;
+    confidence.push_back(q.confidence);
+    pose_ok.push_back(good_pose);
+    vcre_ok.push_back(good_vcre);
+  }
+  const auto average_median = [](const std::vector<std::vector<double>>& per_scene) {
+    std::vector<double> medians;
+    for (const std::vector<double>& values : per_scene) {
+      if (!values.empty()) medians.push_back(median(values));
+    }
+    return mean(medians);
+  };
+  const double total = static_cast<double>(m.queries);
+  const size_t missing = m.queries - m.estimated;
+  m.avg_median_t = average_median(t);
+  m.avg_median_r = average_median(r);
+  m.precision_25cm_5deg = static_cast<double>(accepted_pose) / total;
+  m.auc_25cm_5deg = confidence_auc(confidence, pose_ok, missing);
+  if (vcre_known) {
+    m.median_vcre_px = average_median(vcre);
+    m.precision_vcre_90px = static_cast<double>(accepted_vcre) / total;
+    m.auc_vcre_90px = confidence_auc(confidence, vcre_ok, missing);
+  }
+  m.frames_estimated = static_cast<double>(m.estimated) / total;
+  return m;
+}
+
+std::vector<double> pose_auc(const std::vector<double>& errors_deg,
+                             const std::vector<double>& thresholds_deg) {
+  std::vector<double> out;
+  if (errors_deg.empty()) return std::vector<double>(thresholds_deg.size(), NAN);
+  std::vector<double> sorted = errors_deg;
+  std::sort(sorted.begin(), sorted.end());
+  const double n = static_cast<double>(sorted.size());
+  for (const double limit : thresholds_deg) {
+    double area = 0.0, e_prev = 0.0, r_prev = 0.0;
+    for (size_t k = 0; k < sorted.size() && sorted[k] < limit; ++k) {
+      const double recall = static_cast<double>(k + 1) / n;
+      area += 0.5 * (r_prev + recall) * (sorted[k] - e_prev);
+      e_prev = sorted[k];
+      r_prev = recall;
+    }
+    area += r_prev * (limit - e_prev);
+    out.push_back(area / limit);
+  }
+  return out;
+}
+
+double pose_auc_error_deg(const Rigid3& truth, const Rigid3& estimate, double epsilon) {
+  const Eigen::Vector3d& t = truth.translation;
+  if (!(t.norm() >= epsilon)) return NAN;
+  const Eigen::Vector3d& t_est = estimate.translation;
+  const double angle_t = t_est.norm() >= epsilon ? direction_angle_deg(t, t_est) : 180.0;
+  return std::max(angle_t, rotation_error_deg(truth, estimate));
+}
+
+FieldQuery field_query(const Rigid3& truth, const Rigid3* estimate, const Camera* camera,
+                       double confidence, int scene) {
+  FieldQuery q;
+  q.scene = scene;
+  if (!estimate) return q;
+  q.estimated = true;
+  q.e_t = translation_error(truth, *estimate);
+  q.e_r = rotation_error_deg(truth, *estimate);
+  q.vcre = camera ? vcre_px(truth, *estimate, *camera) : NAN;
+  q.confidence = confidence;
+  return q;
+}
+
+PoseAuc pose_auc_of(const std::vector<double>& errors_deg) {
+  PoseAuc out;
+  std::vector<double> kept;
+  for (const double e : errors_deg) {
+    if (std::isnan(e)) {
+      ++out.excluded;
+    } else {
+      kept.push_back(e);
+    }
+  }
+  const std::vector<double> thresholds(std::begin(kPoseAucThresholds),
+                                       std::end(kPoseAucThresholds));
+  const std::vector<double> aucs = pose_auc(kept, thresholds);
+  out.at_5deg = aucs[0];
+  out.at_10deg = aucs[1];
+  out.at_20deg = aucs[2];
+  return out;
+}
+
+const std::vector<FieldMetricDefinition>& mapfree_definitions() {
+  static const std::vector<FieldMetricDefinition> defs = {
+      {"avg_median_t", "map-free average median e_t (estimated queries)", "m", true},
+      {"avg_median_r", "map-free average median e_R (estimated queries)", "deg", true},
+      {"median_vcre_px", "map-free average median VCRE (estimated queries)", "px", true},
+      {"precision_25cm_5deg", "precision (e_t < 25 cm, e_R < 5 deg)", "fraction", false},
+      {"precision_vcre_90px", "precision (VCRE < 90 px)", "fraction", false},
+      {"auc_25cm_5deg", "AUC over confidence, (25 cm, 5 deg)", "fraction", false},
+      {"auc_vcre_90px", "AUC over confidence, VCRE < 90 px", "fraction", false},
+      {"frames_estimated", "fraction of frames estimated", "fraction", false},
+  };
+  return defs;
+}
+
+const std::vector<FieldMetricDefinition>& pose_auc_definitions() {
+  static const std::vector<FieldMetricDefinition> defs = {
+      {"pose_auc_5deg", "pose AUC @ 5 deg", "fraction", false},
+      {"pose_auc_10deg", "pose AUC @ 10 deg", "fraction", false},
+      {"pose_auc_20deg", "pose AUC @ 20 deg", "fraction", false},
+  };
+  return defs;
+}
+
+double mapfree_value(const MapFreeMetrics& m, const std::string& key) {
+  if (key == "avg_median_t") return m.avg_median_t;
+  if (key == "avg_median_r") return m.avg_median_r;
+  if (key == "median_vcre_px") return m.median_vcre_px;
+  if (key == "precision_25cm_5deg") return m.precision_25cm_5deg;
+  if (key == "precision_vcre_90px") return m.precision_vcre_90px;
+  if (key == "auc_25cm_5deg") return m.auc_25cm_5deg;
+  if (key == "auc_vcre_90px") return m.auc_vcre_90px;
+  if (key == "frames_estimated") return m.frames_estimated;
+  unknown_key(key, mapfree_definitions());
+}
+
+double pose_auc_value(const PoseAuc& a, const std::string& key) {
+  if (key == "pose_auc_5deg") return a.at_5deg;
+  if (key == "pose_auc_10deg") return a.at_10deg;
+  if (key == "pose_auc_20deg") return a.at_20deg;
+  unknown_key(key, pose_auc_definitions());
+}
+
+}  // namespace rpr
