@@ -10,6 +10,7 @@
 #include "util/error.h"
 #include "util/files.h"
 #include "util/npy.h"
+#include "util/text.h"
 
 namespace rpr {
 
@@ -242,8 +243,8 @@ void write_pairs_csv(const std::string& csv_path, const PairSet& set) {
   out << "anchor,query,anchor_name,query_name,score,qw,qx,qy,qz,tx,ty,tz\n";
   out.precision(9);
   for (const PairRecord& p : set.pairs) {
-    out << p.anchor << ',' << p.query << ',' << set.info.anchor_names[p.anchor] << ','
-        << set.info.query_names[p.query] << ',' << p.score << ',' << p.qw << ',' << p.qx << ','
+    out << p.anchor << ',' << p.query << ',' << csv_field(set.info.anchor_names[p.anchor]) << ','
+        << csv_field(set.info.query_names[p.query]) << ',' << p.score << ',' << p.qw << ',' << p.qx << ','
         << p.qy << ',' << p.qz << ',' << p.tx << ',' << p.ty << ',' << p.tz << '\n';
   }
   file.commit();

@@ -8,6 +8,7 @@
 #include "util/error.h"
 #include "util/files.h"
 #include "util/npy.h"
+#include "util/text.h"
 
 namespace rpr {
 
@@ -123,8 +124,9 @@ void write_predictions_csv(const std::string& path, const std::vector<PairPredic
   char buffer[64];
   for (const PairPrediction& p : predictions) {
     out << p.anchor << ',' << p.query << ','
-        << (p.anchor < anchor_names.size() ? anchor_names[p.anchor] : std::string()) << ','
-        << (p.query < query_names.size() ? query_names[p.query] : std::string());
+        << csv_field(p.anchor < anchor_names.size() ? anchor_names[p.anchor] : std::string())
+        << ','
+        << csv_field(p.query < query_names.size() ? query_names[p.query] : std::string());
     std::snprintf(buffer, sizeof(buffer), ",%.10g", p.score);
     out << buffer;
     for (const Rigid3* pose : {&p.truth, &p.model, &p.naive}) {

@@ -10,6 +10,7 @@
 #include "metrics/metrics.h"
 #include "metrics/sweep.h"
 #include "util/error.h"
+#include "util/text.h"
 #include "util/files.h"
 #include "util/gnuplot.h"
 

@@ -10,6 +10,7 @@
 #include "util/error.h"
 #include "util/files.h"
 #include "util/gnuplot.h"
+#include "util/text.h"
 
 namespace rpr {
 
@@ -301,16 +302,6 @@ std::vector<std::string> split_names(const std::vector<std::string>& names) {
     if (!n.empty() && n.back() == ',') out.push_back("");
   }
   return out;
-}
-
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
 }
 
 json metrics_json(const CompareMetrics& m) {

@@ -91,6 +91,15 @@ std::optional<size_t> FrameNameIndex::find(const std::string& name,
   return found.front();
 }
 
+uint32_t frame_index_u32(size_t index, const std::string& what) {
+  if (index > std::numeric_limits<uint32_t>::max()) {
+    throw InputError(str_cat(what, ": frame index ", index, " does not fit the 32-bit index of ",
+                             "pair and prediction files (at most ",
+                             std::numeric_limits<uint32_t>::max(), ")"));
+  }
+  return static_cast<uint32_t>(index);
+}
+
 RelativeConvention parse_relative_convention(const std::string& text) {
   if (text == "anchor_from_query") return RelativeConvention::kAnchorFromQuery;
   if (text == "query_from_anchor") return RelativeConvention::kQueryFromAnchor;
@@ -142,8 +151,8 @@ ResolvedPredictions resolve_predictions(const PoseFile& file, const std::vector<
                                    ") already predicted at ", it->second));
         }
         RelativePrediction p;
-        p.anchor = static_cast<uint32_t>(a);
-        p.query = static_cast<uint32_t>(q);
+        p.anchor = frame_index_u32(a, e.where + ": anchor");
+        p.query = frame_index_u32(q, e.where + ": query");
         p.anchor_from_query =
             convention == RelativeConvention::kAnchorFromQuery ? e.pose : e.pose.inverse();
         p.confidence = e.confidence;

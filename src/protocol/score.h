@@ -95,6 +95,10 @@ enum class RelativeConvention { kAnchorFromQuery, kQueryFromAnchor };
 RelativeConvention parse_relative_convention(const std::string& text);
 std::string to_string(RelativeConvention convention);
 
+// A frame index as the uint32 of pair and prediction files; throws InputError naming `what`
+// when it does not fit (more than 2^32 - 1 frames).
+uint32_t frame_index_u32(size_t index, const std::string& what);
+
 // A relative prediction resolved to (train anchor, test query), as anchor_from_query.
 struct RelativePrediction {
   uint32_t anchor = 0;

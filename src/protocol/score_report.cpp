@@ -485,8 +485,8 @@ void write_absolute_predictions_npy(const std::string& path, const AbsoluteScore
   std::vector<char> record(kRecord);
   for (const AbsoluteQuery& a : score.queries) {
     char* p = record.data();
-    const uint32_t query = static_cast<uint32_t>(a.query);
-    const uint32_t closest = static_cast<uint32_t>(a.closest_map);
+    const uint32_t query = frame_index_u32(a.query, path + ": query");
+    const uint32_t closest = frame_index_u32(a.closest_map, path + ": closest map frame");
     const uint8_t predicted = a.predicted ? 1 : 0;
     std::memcpy(p, &query, 4);
     std::memcpy(p + 4, &a.overlap, 8);

@@ -24,6 +24,10 @@ double parse_double_or_throw(std::string_view field, const std::string& where,
 // Removes leading and trailing whitespace (including '\r').
 std::string_view trim(std::string_view text);
 
+// A CSV field (RFC 4180) holding `text`: as is, or double-quoted with '"' doubled when it
+// holds a comma, a quote, a newline or a carriage return. Every CSV writer of names uses it.
+std::string csv_field(std::string_view text);
+
 // Reads a whole text file into lines; throws InputError naming the file when unreadable.
 std::vector<std::string> read_lines(const std::string& path);
 

@@ -12,6 +12,7 @@
 #include "test_util.h"
 #include "util/error.h"
 #include "util/npy.h"
+#include "util/text.h"
 
 namespace rpr {
 namespace {
@@ -126,6 +127,20 @@ TEST(Predictions, CsvHasOneRowPerPairWithNames) {
   int rows = 0;
   while (std::getline(in, line)) ++rows;
   EXPECT_EQ(rows, 3);
+}
+
+// Names holding a comma or a quote are CSV-quoted (RFC 4180), so the columns stay in place.
+TEST(Predictions, CsvNamesAreQuoted) {
+  test::TempDir dir;
+  const std::vector<PairPrediction> p = random_predictions(1, some_naive());
+  write_predictions_csv(dir.file("p.csv"), p, {"seq 1/a,0.png"}, {"say \"q\".png"});
+  std::ifstream in(dir.file("p.csv"));
+  std::string header, line;
+  std::getline(in, header);
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("0,0,\"seq 1/a,0.png\",\"say \"\"q\"\".png\",", 0), 0u) << line;
+  EXPECT_EQ(csv_field("plain name.png"), "plain name.png");
+  EXPECT_EQ(csv_field("a\nb"), "\"a\nb\"");
 }
 
 // The metrics of the report recomputed from the per-pair file by an independent implementation

@@ -530,6 +530,19 @@ TEST(ScoreRelative, DirectionModeNamesItsUnitsAndRefusesAbsoluteFiles) {
 namespace rpr {
 namespace {
 
+TEST(ScoreIndices, FrameIndicesBeyond32BitsAreErrorsNotWrapped) {
+  EXPECT_EQ(frame_index_u32(4294967295u, "x"), 4294967295u);
+  // Narrowed unchecked, 2^32 + 5 became frame 5.
+  try {
+    frame_index_u32(size_t{4294967296} + 5, "preds.txt:3: anchor");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("preds.txt:3: anchor: frame index 4294967301"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ScoreAuc, MetricNamesAreAConstListAndUnknownNamesAreErrors) {
   AbsoluteMetrics m;
   m.median_t = 1;
