@@ -244,8 +244,8 @@ void write_pairs_csv(const std::string& csv_path, const PairSet& set) {
   out.precision(9);
   for (const PairRecord& p : set.pairs) {
     out << p.anchor << ',' << p.query << ',' << csv_field(set.info.anchor_names[p.anchor]) << ','
-        << csv_field(set.info.query_names[p.query]) << ',' << p.score << ',' << p.qw << ',' << p.qx << ','
-        << p.qy << ',' << p.qz << ',' << p.tx << ',' << p.ty << ',' << p.tz << '\n';
+        << csv_field(set.info.query_names[p.query]) << ',' << p.score << ',' << p.qw << ',' << p.qx
+        << ',' << p.qy << ',' << p.qz << ',' << p.tx << ',' << p.ty << ',' << p.tz << '\n';
   }
   file.commit();
 }

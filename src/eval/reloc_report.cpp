@@ -10,9 +10,9 @@
 #include "metrics/metrics.h"
 #include "metrics/sweep.h"
 #include "util/error.h"
-#include "util/text.h"
 #include "util/files.h"
 #include "util/gnuplot.h"
+#include "util/text.h"
 
 namespace rpr {
 
@@ -117,10 +117,10 @@ std::string write_queries_csv(const std::string& dir, const RelocResult& result,
     std::string topk;
     for (size_t j = 0; j < q.anchors.size(); ++j)
       topk += (j ? " " : "") + std::to_string(q.anchors[j]);
-    out << q.query << ',' << (q.query < query_names.size() ? query_names[q.query] : "") << ','
-        << q.anchors.front() << ','
-        << (q.anchors.front() < map_names.size() ? map_names[q.anchors.front()] : "") << ','
-        << csv_number(q.similarity.front()) << ',' << csv_number(q.anchor_overlap) << ','
+    out << q.query << ',' << csv_field(q.query < query_names.size() ? query_names[q.query] : "")
+        << ',' << q.anchors.front() << ','
+        << csv_field(q.anchors.front() < map_names.size() ? map_names[q.anchors.front()] : "")
+        << ',' << csv_number(q.similarity.front()) << ',' << csv_number(q.anchor_overlap) << ','
         << csv_number(q.best_overlap) << ',' << topk << ',' << pose_csv(q.truth) << ','
         << pose_csv(q.retrieval) << ',' << pose_csv(q.top1) << ',' << pose_csv(q.fused) << ','
         << (result.has_naive ? pose_csv(q.naive) : std::string(",,,,,,"));

@@ -538,12 +538,16 @@ TEST_F(EvalCommandTest, ScoreOfEvalsOwnPredictionsGivesEvalsMetrics) {
   const auto expected = csv_rows(join_path(eval, "metrics.csv"));
   const auto got = csv_rows(join_path(out, "metrics.csv"));
   ASSERT_EQ((got.size() - 1) * 2, (expected.size() - 1) * 3);
-  ASSERT_EQ(got[0], expected[0]);  // same columns
+  // eval's columns first, then the field's metrics (protocol/field_metrics.h).
+  ASSERT_GE(got[0].size(), expected[0].size());
+  ASSERT_EQ(std::vector<std::string>(got[0].begin(), got[0].begin() + expected[0].size()),
+            expected[0]);
+  EXPECT_EQ(got[0].back(), "pose_auc_20deg");
   for (size_t row = 1; row < got.size(); ++row) {
     const size_t threshold = (row - 1) / 3, entry = (row - 1) % 3;
     const auto& want = expected[1 + 2 * threshold + (entry == 2 ? 1 : 0)];
     EXPECT_EQ(got[row][1], entry == 0 ? "model" : entry == 1 ? "model_predicted" : "naive");
-    for (size_t c = 0; c < got[row].size(); ++c) {
+    for (size_t c = 0; c < want.size(); ++c) {
       if (c == 1) continue;
       if (want[c].empty() || c < 1) {
         EXPECT_EQ(got[row][c], want[c]) << expected[0][c] << " row " << row;
