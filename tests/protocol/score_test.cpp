@@ -629,8 +629,11 @@ TEST(ScoreMapFree, AbsoluteRowsEqualTheNumpyReference) {
     const nlohmann::json& expected = reference[std::to_string(r)];
     for (const FieldMetricDefinition& d : mapfree_definitions()) {
       const double got = mapfree_value(s.rows[r].model.mapfree, d.key);
-      ASSERT_FALSE(expected[d.key].is_null()) << d.key;
-      EXPECT_NEAR(got, expected[d.key].get<double>(), 1e-9) << "row " << r << " " << d.key;
+      if (expected[d.key].is_null()) {
+        EXPECT_TRUE(std::isnan(got)) << "row " << r << " " << d.key;
+      } else {
+        EXPECT_NEAR(got, expected[d.key].get<double>(), 1e-9) << "row " << r << " " << d.key;
+      }
     }
     // The predicted-only entry estimates every query it holds; the naive one has no confidence.
     EXPECT_EQ(s.rows[r].model_predicted.mapfree.frames_estimated, 1.0);
