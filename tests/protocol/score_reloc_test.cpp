@@ -78,7 +78,7 @@ TEST(ScoreReloc, RelocPosesWithConfidenceMatchTheNumpyReference) {
                                "images:\n  eval: {width: 64, height: 48, resize_mode: none}\n"
                                "model:\n  backbone: {depth: 18, width: 8, stem: light}\n"
                                "  descriptor_dim: 16\n  decoder_hidden: [32]\n"
-                               "threads: 1\neval:\n  workers: 1\n"
+                               "validation: {mode: none}\nthreads: 1\neval:\n  workers: 1\n"
                                "  thresholds: [0.1, 0.3, 0.5]\n");
   const std::string reloc = dir.file("reloc");
   ASSERT_EQ(run(reloc_main, "reloc",
