@@ -8,6 +8,7 @@
 #include "util/error.h"
 #include "util/files.h"
 #include "util/npy.h"
+#include "util/text.h"
 
 namespace rpr {
 
@@ -75,7 +76,23 @@ std::vector<PairPrediction> read_predictions_npy(const std::string& path) {
     throw InputError(str_cat(path, ": not an rpr prediction array (dtype ", header.descr,
                              "; expected ", npy_descr(prediction_fields()), ")"));
   }
-  std::vector<PredictionRecord> records(header.shape[0]);
+  // The data the file holds, checked before anything is allocated: a forged header may claim
+  // any count, and count * record size may not fit in 64 bits.
+  const std::streampos data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streampos file_end = in.tellg();
+  in.seekg(data_start);
+  if (data_start < 0 || file_end < data_start || !in) {
+    throw InputError(str_cat(path, ": cannot determine the size of the prediction array"));
+  }
+  const uint64_t available = static_cast<uint64_t>(file_end - data_start);
+  const uint64_t count = header.shape[0];
+  if (count > available / sizeof(PredictionRecord)) {
+    throw InputError(str_cat(path, ": truncated: the header promises ", count, " records of ",
+                             sizeof(PredictionRecord), " bytes, the file holds ", available,
+                             " data bytes"));
+  }
+  std::vector<PredictionRecord> records(static_cast<size_t>(count));
   const std::streamsize bytes =
       static_cast<std::streamsize>(records.size() * sizeof(PredictionRecord));
   if (!in.read(reinterpret_cast<char*>(records.data()), bytes)) {
@@ -107,8 +124,9 @@ void write_predictions_csv(const std::string& path, const std::vector<PairPredic
   char buffer[64];
   for (const PairPrediction& p : predictions) {
     out << p.anchor << ',' << p.query << ','
-        << (p.anchor < anchor_names.size() ? anchor_names[p.anchor] : std::string()) << ','
-        << (p.query < query_names.size() ? query_names[p.query] : std::string());
+        << csv_field(p.anchor < anchor_names.size() ? anchor_names[p.anchor] : std::string())
+        << ','
+        << csv_field(p.query < query_names.size() ? query_names[p.query] : std::string());
     std::snprintf(buffer, sizeof(buffer), ",%.10g", p.score);
     out << buffer;
     for (const Rigid3* pose : {&p.truth, &p.model, &p.naive}) {

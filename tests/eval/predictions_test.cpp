@@ -6,10 +6,13 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "data/pose_codec.h"
 #include "eval/eval_report.h"
 #include "eval/sweep_report.h"
 #include "test_util.h"
 #include "util/error.h"
+#include "util/npy.h"
+#include "util/text.h"
 
 namespace rpr {
 namespace {
@@ -89,6 +92,27 @@ TEST(Predictions, ReadingOtherFilesFailsClearly) {
   }
 }
 
+// A header that claims more records than the file holds is refused before anything is
+// allocated, also when count * record size overflows 64 bits.
+TEST(Predictions, HeaderCountIsCheckedAgainstTheFileSizeFirst) {
+  test::TempDir dir;
+  std::vector<NpyField> fields = {{"anchor", "<u4"}, {"query", "<u4"}, {"score", "<f8"}};
+  for (const std::string prefix : {"", "model_", "naive_"}) {
+    for (const char* name : kPoseValueNames) fields.push_back({prefix + name, "<f8"});
+  }
+  for (const uint64_t count : {uint64_t{1} << 40, (uint64_t{1} << 62) + 1, ~uint64_t{0} / 2}) {
+    const std::string path = dir.file("forged.npy");
+    test::write_file(path, npy_header(fields, count) + std::string(184 * 3, '\0'));
+    try {
+      read_predictions_npy(path);
+      FAIL() << "expected InputError for count " << count;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("the file holds 552 data bytes"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(Predictions, CsvHasOneRowPerPairWithNames) {
   test::TempDir dir;
   const std::vector<PairPrediction> p = random_predictions(3, some_naive());
@@ -103,6 +127,20 @@ TEST(Predictions, CsvHasOneRowPerPairWithNames) {
   int rows = 0;
   while (std::getline(in, line)) ++rows;
   EXPECT_EQ(rows, 3);
+}
+
+// Names holding a comma or a quote are CSV-quoted (RFC 4180), so the columns stay in place.
+TEST(Predictions, CsvNamesAreQuoted) {
+  test::TempDir dir;
+  const std::vector<PairPrediction> p = random_predictions(1, some_naive());
+  write_predictions_csv(dir.file("p.csv"), p, {"seq 1/a,0.png"}, {"say \"q\".png"});
+  std::ifstream in(dir.file("p.csv"));
+  std::string header, line;
+  std::getline(in, header);
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("0,0,\"seq 1/a,0.png\",\"say \"\"q\"\".png\",", 0), 0u) << line;
+  EXPECT_EQ(csv_field("plain name.png"), "plain name.png");
+  EXPECT_EQ(csv_field("a\nb"), "\"a\nb\"");
 }
 
 // The metrics of the report recomputed from the per-pair file by an independent implementation
