@@ -10,6 +10,7 @@
 #include "util/error.h"
 #include "util/files.h"
 #include "util/npy.h"
+#include "util/text.h"
 
 namespace rpr {
 
@@ -65,8 +66,7 @@ void set_label(PairRecord* record, const Rigid3& anchor_from_query) {
 
 std::string pair_sidecar_path(const std::string& npy_path) {
   const std::string suffix = ".npy";
-  if (npy_path.size() > suffix.size() &&
-      npy_path.compare(npy_path.size() - suffix.size(), suffix.size(), suffix) == 0) {
+  if (npy_path.size() > suffix.size() && ends_with(npy_path, suffix)) {
     return npy_path.substr(0, npy_path.size() - suffix.size()) + ".json";
   }
   return npy_path + ".json";
@@ -101,11 +101,8 @@ void write_pair_set(const std::string& npy_path, const PairSet& set) {
   // previous pair or the new one (a crash between the two leaves a count mismatch that
   // read_pair_set reports).
   {
-    AtomicFile file(npy_path);
-    const std::string header = npy_header(pair_fields(), set.pairs.size());
-    file.stream().write(header.data(), static_cast<std::streamsize>(header.size()));
-    file.stream().write(reinterpret_cast<const char*>(set.pairs.data()),
-                        static_cast<std::streamsize>(set.pairs.size() * sizeof(PairRecord)));
+    NpyRecordWriter file(npy_path, pair_fields(), set.pairs.size());
+    file.write(set.pairs.data(), set.pairs.size() * sizeof(PairRecord));
     file.commit();
   }
   write_text_atomic(pair_sidecar_path(npy_path), sidecar.dump(1) + "\n");

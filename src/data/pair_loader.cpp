@@ -1,4 +1,5 @@
 #include "data/pair_loader.h"
+#include "util/constants.h"
 
 #include <algorithm>
 #include <atomic>
@@ -11,6 +12,7 @@
 #include <numeric>
 #include <thread>
 
+#include "util/constants.h"
 #include "util/error.h"
 
 namespace rpr {
@@ -100,10 +102,10 @@ struct CacheSlot {
 Rigid3 random_turn(uint64_t key, double max_deg) {
   Rng rng(key);
   const double z = rng.uniform(-1.0, 1.0);
-  const double phi = rng.uniform(0.0, 2.0 * M_PI);
+  const double phi = rng.uniform(0.0, 2.0 * kPi);
   const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
   const Eigen::Vector3d axis(r * std::cos(phi), r * std::sin(phi), z);
-  const double angle = rng.uniform(0.0, max_deg) * M_PI / 180.0;
+  const double angle = rng.uniform(0.0, max_deg) * kPi / 180.0;
   return Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)), Eigen::Vector3d::Zero());
 }
 

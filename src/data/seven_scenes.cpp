@@ -47,13 +47,11 @@ namespace {
 constexpr const char* kPoseSuffix = ".pose.txt";
 constexpr const char* kColourSuffix = ".color.png";
 
-bool ends_with(const std::string& text, const std::string& suffix) {
-  return text.size() > suffix.size() &&
-         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
-std::string strip(const std::string& text, const std::string& suffix) {
-  return text.substr(0, text.size() - suffix.size());
+// The name before `suffix` ("frame-000000" of "frame-000000.pose.txt"); empty when the name does
+// not end with it or is nothing but the suffix.
+std::string stem(const std::string& name, std::string_view suffix) {
+  if (name.size() <= suffix.size() || !ends_with(name, suffix)) return "";
+  return name.substr(0, name.size() - suffix.size());
 }
 
 // "sequence1" -> "seq-01"; also accepts "seq-01" and a bare number.
@@ -106,8 +104,10 @@ SplitFrames read_seven_scenes_split(const DatasetOptions& options, const std::st
     std::vector<std::string> colour_stems;
     for (const auto& item : fs::directory_iterator(sequence_path)) {
       const std::string file = item.path().filename().string();
-      if (ends_with(file, kPoseSuffix)) stems.push_back(strip(file, kPoseSuffix));
-      if (ends_with(file, kColourSuffix)) colour_stems.push_back(strip(file, kColourSuffix));
+      if (const std::string pose = stem(file, kPoseSuffix); !pose.empty()) stems.push_back(pose);
+      if (const std::string colour = stem(file, kColourSuffix); !colour.empty()) {
+        colour_stems.push_back(colour);
+      }
     }
     if (stems.empty()) {
       throw InputError(str_cat(where, ": sequence directory ", sequence_path,

@@ -4,18 +4,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "util/constants.h"
 #include "util/error.h"
 
 namespace rpr {
 
-namespace {
-constexpr double kRadToDeg = 180.0 / M_PI;
-constexpr double kDegToRad = M_PI / 180.0;
-}  // namespace
-
 double rotation_angle_deg(const Eigen::Quaterniond& rotation) {
   // atan2 is scale-free, so no normalisation is needed.
-  return 2.0 * std::atan2(rotation.vec().norm(), std::abs(rotation.w())) * kRadToDeg;
+  return 2.0 * std::atan2(rotation.vec().norm(), std::abs(rotation.w())) * kDegreesPerRadian;
 }
 
 double rotation_distance_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
@@ -25,7 +21,7 @@ double rotation_distance_deg(const Eigen::Quaterniond& a, const Eigen::Quaternio
   const Eigen::Vector4d u = a.coeffs().normalized();
   Eigen::Vector4d v = b.coeffs().normalized();
   if (u.dot(v) < 0) v = -v;
-  return 4.0 * std::atan2((u - v).norm(), (u + v).norm()) * kRadToDeg;
+  return 4.0 * std::atan2((u - v).norm(), (u + v).norm()) * kDegreesPerRadian;
 }
 
 Eigen::Quaterniond chordal_mean(const std::vector<Eigen::Quaterniond>& rotations) {
@@ -54,11 +50,11 @@ Eigen::Vector3d euler_angles_deg(const Eigen::Matrix3d& r) {
     // Gimbal lock: only roll - yaw (or roll + yaw) is defined; put it all in roll.
     roll = std::atan2(-r(1, 2), r(1, 1));
   }
-  return Eigen::Vector3d(roll, pitch, yaw) * kRadToDeg;
+  return Eigen::Vector3d(roll, pitch, yaw) * kDegreesPerRadian;
 }
 
 Eigen::Matrix3d rotation_from_euler_deg(const Eigen::Vector3d& rpy) {
-  const Eigen::Vector3d rad = rpy * kDegToRad;
+  const Eigen::Vector3d rad = rpy * kRadiansPerDegree;
   return (Eigen::AngleAxisd(rad[2], Eigen::Vector3d::UnitZ()) *
           Eigen::AngleAxisd(rad[1], Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rad[0], Eigen::Vector3d::UnitX()))

@@ -60,14 +60,6 @@ std::string html_escape(const std::string& text) {
   return out;
 }
 
-// The whole file, or false when it cannot be read.
-bool read_bytes(const std::string& path, std::string* bytes) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  bytes->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  return !in.bad();
-}
-
 // The MIME type of an image that browsers show from a data: URI and cmark's safe mode lets
 // through (png, jpeg, gif, webp), from the file's extension; "" for anything else.
 std::string image_mime(const std::string& path) {
@@ -145,13 +137,18 @@ std::string page_title(cmark_node* document) {
 std::string image_data_uri(const std::string& url, const std::string& base_dir, std::string* why) {
   const std::string mime = image_mime(url);
   const std::string path = !url.empty() && url[0] == '/' ? url : join_path(base_dir, url);
-  std::string bytes;
   if (mime.empty()) {
     *why = "not a PNG, JPEG, GIF or WebP file";
-  } else if (!is_file(path) || !read_bytes(path, &bytes)) {
+    return "";
+  }
+  if (!is_file(path)) {
     *why = "file not found";
-  } else {
-    return "data:" + mime + ";base64," + base64_encode(bytes);
+    return "";
+  }
+  try {
+    return "data:" + mime + ";base64," + base64_encode(read_file(path));
+  } catch (const InputError&) {
+    *why = "file not found";  // unreadable: left out like a missing file, the report is written
   }
   return "";
 }

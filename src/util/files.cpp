@@ -236,4 +236,34 @@ std::string join_path(const std::string& a, const std::string& b) {
   return a + "/" + b;
 }
 
+std::string normalise_path(const std::string& path) {
+  std::string text = fs::path(path).lexically_normal().string();
+  while (text.size() > 1 && text.back() == '/') text.pop_back();
+  return text.empty() ? "." : text;
+}
+
+std::string read_file(const std::string& path) {
+  // Opened with open(2) so that a directory (which ifstream opens on Linux) is refused, and so
+  // that the message carries the system's reason.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    throw InputError(str_cat(path, ": cannot be opened for reading (", std::strerror(errno), ")"));
+  }
+  std::string text;
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t n = ::read(fd, buffer, sizeof(buffer));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int error = errno;
+      ::close(fd);
+      throw InputError(str_cat(path, ": read error (", std::strerror(error), ")"));
+    }
+    if (n == 0) break;
+    text.append(buffer, static_cast<size_t>(n));
+  }
+  ::close(fd);
+  return text;
+}
+
 }  // namespace rpr

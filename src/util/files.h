@@ -82,4 +82,14 @@ void set_write_failure_after_bytes(int64_t bytes);
 // Joins two path components with one '/'.
 std::string join_path(const std::string& a, const std::string& b);
 
+// The path without "." / ".." components (lexically, std::filesystem::lexically_normal) and
+// without a trailing '/', so "runs/x/", "runs/./x" and "runs/x" compare equal; "" and "./" give
+// ".". Symbolic links are not resolved.
+std::string normalise_path(const std::string& path);
+
+// The whole file, byte for byte. Throws InputError "<path>: cannot be opened for reading
+// (<reason>)" when it is missing or unreadable (a directory included) and "<path>: read error
+// (<reason>)" when reading fails part-way; an empty file gives "".
+std::string read_file(const std::string& path);
+
 }  // namespace rpr

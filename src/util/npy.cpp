@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "util/error.h"
+#include "util/files.h"
 
 namespace rpr {
 
@@ -29,6 +30,42 @@ std::string npy_header(const std::vector<NpyField>& fields, uint64_t count) {
   header += static_cast<char>(length & 0xff);
   header += static_cast<char>(length >> 8);
   return header + dict;
+}
+
+size_t npy_record_size(const std::vector<NpyField>& fields) {
+  size_t bytes = 0;
+  for (const NpyField& field : fields) {
+    const size_t digits = field.dtype.find_first_of("0123456789");
+    if (digits == std::string::npos) {
+      throw std::logic_error(
+          str_cat("npy field '", field.name, "': dtype '", field.dtype, "' has no size"));
+    }
+    bytes += std::stoul(field.dtype.substr(digits));
+  }
+  return bytes;
+}
+
+NpyRecordWriter::NpyRecordWriter(const std::string& path, const std::vector<NpyField>& fields,
+                                 uint64_t count)
+    : file_(std::make_unique<AtomicFile>(path)), expected_bytes_(count * npy_record_size(fields)) {
+  const std::string header = npy_header(fields, count);
+  file_->stream().write(header.data(), static_cast<std::streamsize>(header.size()));
+}
+
+NpyRecordWriter::~NpyRecordWriter() = default;
+
+void NpyRecordWriter::write(const void* records, size_t bytes) {
+  file_->stream().write(static_cast<const char*>(records), static_cast<std::streamsize>(bytes));
+  written_bytes_ += bytes;
+}
+
+void NpyRecordWriter::commit() {
+  if (written_bytes_ != expected_bytes_) {
+    throw std::logic_error(str_cat(file_->path(), ": ", written_bytes_,
+                                   " bytes of records written, the header announces ",
+                                   expected_bytes_));
+  }
+  file_->commit();
 }
 
 namespace {

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <istream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,34 @@ std::string npy_header(const std::vector<NpyField>& fields, uint64_t count);
 
 // The descr string numpy writes for these fields: "[('a', '<u4'), ('b', '<f4')]".
 std::string npy_descr(const std::vector<NpyField>& fields);
+
+// The bytes of one packed record: the sum of the fields' sizes (the digits of "<u4", "<f8", ...).
+size_t npy_record_size(const std::vector<NpyField>& fields);
+
+class AtomicFile;
+
+// Writes a .npy file of `count` packed records atomically (util/files.h AtomicFile): the header
+// at construction, the records through write(), in order, then commit(), which checks that
+// exactly count * npy_record_size(fields) bytes came and renames the file into place. Without
+// commit() (an exception) the target is left as it was. The one way records become a .npy file.
+class NpyRecordWriter {
+ public:
+  NpyRecordWriter(const std::string& path, const std::vector<NpyField>& fields, uint64_t count);
+  ~NpyRecordWriter();
+  NpyRecordWriter(const NpyRecordWriter&) = delete;
+  NpyRecordWriter& operator=(const NpyRecordWriter&) = delete;
+
+  // The next `bytes` bytes of records (any whole or partial number of records).
+  void write(const void* records, size_t bytes);
+  // Throws std::logic_error when the byte count differs from the header's (a programming error),
+  // InputError naming the file when the write fails.
+  void commit();
+
+ private:
+  std::unique_ptr<AtomicFile> file_;
+  uint64_t expected_bytes_ = 0;
+  uint64_t written_bytes_ = 0;
+};
 
 struct NpyHeader {
   std::string descr;  // the 'descr' value as written

@@ -23,13 +23,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A path without "." / ".." components or a trailing '/', so "runs/x/" and "runs/x" lock alike.
-std::string normalised(const std::string& path) {
-  std::string text = fs::path(path).lexically_normal().string();
-  while (text.size() > 1 && text.back() == '/') text.pop_back();
-  return text.empty() ? "." : text;
-}
-
 std::string parent_of(const std::string& path) {
   const std::string parent = fs::path(path).parent_path().string();
   return parent.empty() ? "." : parent;
@@ -147,7 +140,7 @@ void OutputLock::release() {
 }
 
 OutputLock OutputLock::directory(const std::string& dir, const std::string& command) {
-  const std::string path = normalised(dir);
+  const std::string path = normalise_path(dir);
   const std::string existing = existing_ancestor(path);
   const std::string created = existing == path ? "" : path;
   ensure_directory(path);
@@ -155,7 +148,7 @@ OutputLock OutputLock::directory(const std::string& dir, const std::string& comm
 }
 
 OutputLock OutputLock::beside(const std::string& path, const std::string& command) {
-  const std::string target = normalised(path);
+  const std::string target = normalise_path(path);
   const std::string parent = parent_of(target);
   const std::string existing = existing_ancestor(parent);
   const std::string created = existing == parent ? "" : parent;

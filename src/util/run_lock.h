@@ -1,9 +1,13 @@
 #pragma once
 // Output locks: one rpr process at a time writes an output directory. The lock is a small file
 // held with flock(2): the kernel releases it when the holder exits in any way (kill -9
-// included), so a lock can never outlive its process. The file holds one line naming the holder,
-// "pid=1234 host=node1 since=2024-05-01 12:00:01 command=rpr train", which a refused command
-// quotes. A holder removes the file when it releases the lock (normal exit or an exception); a
+// included), so a lock can never outlive its process. The file names the holder in four
+// "key: value" lines (LockHolder::to_text), which a refused command quotes:
+//   pid: 1234
+//   host: node1
+//   since: 2024-05-01 12:00:01
+//   command: rpr train
+// A holder removes the file when it releases the lock (normal exit or an exception); a
 // killed holder leaves it behind, and the next command finds its flock free, takes it over and
 // reports the dead holder (OutputLock::stale()).
 //

@@ -71,6 +71,10 @@ double parse_double_or_throw(std::string_view field, const std::string& where,
   return value;
 }
 
+bool ends_with(std::string_view text, std::string_view suffix) {
+  return text.size() >= suffix.size() && text.substr(text.size() - suffix.size()) == suffix;
+}
+
 std::vector<std::string> read_lines(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(str_cat(path, ": cannot open file for reading"));

@@ -21,6 +21,9 @@ bool parse_double(std::string_view field, double* value);
 double parse_double_or_throw(std::string_view field, const std::string& where,
                              const std::string& what);
 
+// True when `text` ends with `suffix` (every text ends with "").
+bool ends_with(std::string_view text, std::string_view suffix);
+
 // Removes leading and trailing whitespace (including '\r').
 std::string_view trim(std::string_view text);
 

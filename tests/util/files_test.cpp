@@ -213,5 +213,55 @@ TEST(Progress, PlainLinesWhenNotATerminal) {
   EXPECT_EQ(Progress::format_duration(125), "2m05s");
 }
 
+TEST(ReadFile, WholeFileOrAnErrorNamingIt) {
+  test::TempDir dir;
+  const std::string bytes("a\0b\r\nlast", 10);
+  test::write_file(dir.file("x.bin"), bytes);
+  EXPECT_EQ(read_file(dir.file("x.bin")), bytes);
+  test::write_file(dir.file("empty"), "");
+  EXPECT_EQ(read_file(dir.file("empty")), "");
+  // Missing and unreadable (a directory) are errors that name the file, never "".
+  for (const std::string& path : {dir.file("missing.json"), dir.path()}) {
+    try {
+      read_file(path);
+      ADD_FAILURE() << path << ": no error";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path + ": ", 0), 0u) << e.what();
+    }
+  }
+}
+
+TEST(NormalisePath, DotsAndTrailingSlashesGo) {
+  EXPECT_EQ(normalise_path("runs/x/"), "runs/x");
+  EXPECT_EQ(normalise_path("runs/./x"), "runs/x");
+  EXPECT_EQ(normalise_path("runs/y/../x//"), "runs/x");
+  EXPECT_EQ(normalise_path("/"), "/");
+  EXPECT_EQ(normalise_path(""), ".");
+  EXPECT_EQ(normalise_path("./"), ".");
+  EXPECT_EQ(normalise_path("/a/b/"), "/a/b");
+}
+
+TEST(Npy, RecordWriterWritesHeaderAndRecordsAndChecksTheCount) {
+  test::TempDir dir;
+  const std::vector<NpyField> fields = {{"a", "<u4"}, {"b", "<f8"}, {"c", "<u1"}};
+  EXPECT_EQ(npy_record_size(fields), 13u);
+  char records[26];
+  for (int i = 0; i < 26; ++i) records[i] = static_cast<char>(i);
+  {
+    NpyRecordWriter writer(dir.file("ok.npy"), fields, 2);
+    writer.write(records, 10);
+    writer.write(records + 10, 16);
+    writer.commit();
+  }
+  EXPECT_EQ(read_all(dir.file("ok.npy")), npy_header(fields, 2) + std::string(records, 26));
+  // One record short of the header's count: refused, nothing written.
+  {
+    NpyRecordWriter writer(dir.file("short.npy"), fields, 2);
+    writer.write(records, 13);
+    EXPECT_THROW(writer.commit(), std::logic_error);
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.file("short.npy")));
+}
+
 }  // namespace
 }  // namespace rpr

@@ -52,5 +52,13 @@ TEST(Text, ReadLinesStripsCrlf) {
   EXPECT_THROW(read_lines(dir.file("missing.txt")), InputError);
 }
 
+TEST(Text, EndsWith) {
+  EXPECT_TRUE(ends_with("pose_x.txt", ".txt"));
+  EXPECT_TRUE(ends_with("a", ""));
+  EXPECT_TRUE(ends_with(".txt", ".txt"));
+  EXPECT_FALSE(ends_with("txt", ".txt"));
+  EXPECT_FALSE(ends_with("a.txt.gz", ".txt"));
+}
+
 }  // namespace
 }  // namespace rpr
