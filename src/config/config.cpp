@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -26,6 +27,33 @@ bool parse_index(const std::string& text, size_t* index) {
   }
   *index = value;
   return true;
+}
+
+// Throws ConfigError when a mapping in `node` (recursively) holds the same key twice: yaml-cpp
+// keeps both entries and answers lookups with the first, so the second would be ignored.
+void check_duplicate_keys(const YAML::Node& node, const std::string& prefix,
+                          const std::string& source) {
+  const auto line_of = [](const YAML::Node& n) { return n.Mark().line + 1; };
+  if (node.IsSequence()) {
+    for (size_t i = 0; i < node.size(); ++i) {
+      check_duplicate_keys(node[i], str_cat(prefix, prefix.empty() ? "" : ".", i), source);
+    }
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, YAML::Node> seen;
+  for (const auto& item : node) {
+    if (!item.first.IsScalar()) continue;  // reported as not a key name by Config::Impl::key_name
+    const std::string name = item.first.Scalar();
+    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    const auto [first, inserted] = seen.emplace(name, item.first);
+    if (!inserted) {
+      throw ConfigError(str_cat(source, ":", line_of(item.first), ": key '", key,
+                                "' is given twice in one mapping (lines ", line_of(first->second),
+                                " and ", line_of(item.first), "); keep one of them"));
+    }
+    check_duplicate_keys(item.second, key, source);
+  }
 }
 
 }  // namespace
@@ -57,14 +85,23 @@ struct Config::Impl {
   }
   YAML::Node find(const std::string& key) const { return find_in(root, key); }
 
-  // Sets "a.b.c" (creating maps on the way; a numeric part indexes a list, "datasets.1.root",
-  // extended with empty mappings up to that index).
-  static void set_path(YAML::Node node, const std::string& key, const YAML::Node& value) {
+  // Sets "a.b.c" (creating maps on the way; a numeric part indexes a list, "datasets.1.root":
+  // an element of the list, or a new one appended when the index equals the list's length).
+  // From the user (--set, `checked`), an index beyond that is a ConfigError naming `full_key`
+  // (the whole path); the resolved tree (keys read in list order) is extended with empty
+  // mappings up to the index.
+  static void set_path(YAML::Node node, const std::string& key, const YAML::Node& value,
+                       const std::string& full_key, bool checked) {
     const size_t dot = key.find('.');
     const std::string head = key.substr(0, dot);
     size_t index = 0;
     const bool indexed = node.IsSequence() && parse_index(head, &index);
     if (indexed) {
+      if (checked && index > node.size()) {
+        throw ConfigError(str_cat("key '", full_key, "': list index ", index, " is beyond the ",
+                                  node.size(), " element(s) of the list (expected 0 to ",
+                                  node.size(), ", the last to append one)"));
+      }
       while (node.size() <= index) node.push_back(YAML::Node(YAML::NodeType::Map));
     }
     if (dot == std::string::npos) {
@@ -87,7 +124,7 @@ struct Config::Impl {
         node[head] = fresh;
       }
     }
-    set_path(indexed ? node[index] : node[head], rest, value);
+    set_path(indexed ? node[index] : node[head], rest, value, full_key, checked);
   }
 
   // The name of a mapping key. YAML allows a mapping, a sequence or null as a key
@@ -157,6 +194,7 @@ Config Config::from_text(const std::string& yaml, const std::string& source) {
     YAML::Node node = YAML::Load(yaml);
     if (node.IsNull()) node = YAML::Node(YAML::NodeType::Map);
     if (!node.IsMap()) throw ConfigError(str_cat(source, ": expected a mapping at the top level"));
+    check_duplicate_keys(node, "", source);
     config.impl_->root = node;
   } catch (const YAML::Exception& e) {
     throw ConfigError(str_cat(source, ":", e.mark.line + 1, ": invalid YAML (", e.msg, ")"));
@@ -188,7 +226,8 @@ Config Config::load(const std::string& path, const std::vector<std::string>& ove
     } catch (const YAML::Exception& e) {
       throw ConfigError(str_cat("--set '", item, "': value is not valid YAML (", e.msg, ")"));
     }
-    Impl::set_path(config.impl_->root, key, value);
+    check_duplicate_keys(value, key, str_cat("--set '", item, "'"));
+    Impl::set_path(config.impl_->root, key, value, key, /*checked=*/true);
   }
   return config;
 }
@@ -335,7 +374,7 @@ void Config::read_value(const std::string& key, T* value) {
     if (!decode(node, &parsed)) impl_->type_error(key, node, KeyTraits<T>::kExpected);
     *value = parsed;
   }
-  Impl::set_path(impl_->resolved, key, to_node(*value));
+  Impl::set_path(impl_->resolved, key, to_node(*value), key, /*checked=*/false);
 }
 
 void Config::read(const std::string& key, double* value) { read_value(key, value); }
@@ -371,7 +410,7 @@ std::vector<std::string> Config::children(const std::string& section) const {
 }
 
 void Config::record(const std::string& key, const std::string& value) {
-  Impl::set_path(impl_->resolved, key, YAML::Node(value));
+  Impl::set_path(impl_->resolved, key, YAML::Node(value), key, /*checked=*/false);
 }
 
 void Config::check_keys() const {

@@ -100,5 +100,46 @@ TEST(Config, InvalidYamlNamesLine) {
   EXPECT_NE(e.find("invalid YAML"), std::string::npos) << e;
 }
 
+// A list index in --set appends at most one element: "datasets.999999999.root" once grew the
+// list to a billion empty mappings (memory exhaustion).
+TEST(Config, SetListIndexBeyondTheListIsAnErrorNamingTheKey) {
+  test::TempDir dir;
+  test::write_file(dir.file("c.yaml"), "datasets:\n  - root: /a\n");
+  try {
+    Config::load(dir.file("c.yaml"), {"datasets.999999999.root=x"});
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("key 'datasets.999999999.root'"), std::string::npos) << message;
+    EXPECT_NE(message.find("beyond the 1 element(s)"), std::string::npos) << message;
+  }
+  EXPECT_THROW(Config::load(dir.file("c.yaml"), {"datasets.2.root=x"}), ConfigError);
+  // Index 1 (the length) appends; index 0 replaces; a list made by --set starts at 0.
+  Config appended = Config::load(dir.file("c.yaml"), {"datasets.1.root=/b", "datasets.0.root=/c"});
+  EXPECT_TRUE(appended.has("datasets.1.root"));
+  EXPECT_FALSE(appended.has("datasets.2"));
+  EXPECT_THROW(Config::load("", {"generalize.scenes.3=x"}), ConfigError);
+}
+
+TEST(Config, KeyGivenTwiceInOneMappingNamesBothLines) {
+  const std::string top = config_error(std::string(kBase) + "overlap:\n  far: 4\noverlap:\n");
+  EXPECT_NE(top.find("c.yaml:8: key 'overlap' is given twice in one mapping (lines 6 and 8)"),
+            std::string::npos)
+      << top;
+  const std::string nested = config_error(std::string(kBase) + "overlap:\n  far: 4\n  far: 5\n");
+  EXPECT_NE(
+      nested.find("c.yaml:8: key 'overlap.far' is given twice in one mapping (lines 7 and 8)"),
+      std::string::npos)
+      << nested;
+  // Inside a list element, and in a --set value.
+  const std::string listed = config_error("datasets:\n  - root: /a\n    root: /b\n");
+  EXPECT_NE(listed.find("key 'datasets.0.root' is given twice"), std::string::npos) << listed;
+  const std::string set = config_error(kBase, {"overlap={far: 4, far: 5}"});
+  EXPECT_NE(set.find("--set 'overlap={far: 4, far: 5}'"), std::string::npos) << set;
+  EXPECT_NE(set.find("key 'overlap.far' is given twice"), std::string::npos) << set;
+  // The same name in two different mappings is fine.
+  EXPECT_EQ(config_error(std::string(kBase) + "overlap:\n  far: 4\n"), "");
+}
+
 }  // namespace
 }  // namespace rpr
