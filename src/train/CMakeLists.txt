@@ -1,7 +1,9 @@
 # The training layer: options, train/validation pairs, the trainer (checkpoints, resume) and
 # distributed data-parallel on c10d (ProcessGroupGloo, when the libgloo-dev headers exist).
 rpr_add_library(NAME rpr_train
-  SRCS distributed.cpp train_data.cpp train_options.cpp trainer.cpp
+  SRCS compute_policy.cpp csv_log.cpp distributed.cpp lr_schedule.cpp train_data.cpp train_options.cpp
+       train_setup.cpp
+       run_status.cpp trainer.cpp trainer_state.cpp
   PUBLIC_LINK rpr_model rpr_metrics rpr_data rpr_geometry rpr_util ${TORCH_LIBRARIES}
   PRIVATE_LINK spdlog::spdlog)
 target_precompile_headers(rpr_train PRIVATE <torch/torch.h>)

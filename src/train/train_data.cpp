@@ -24,6 +24,70 @@ PairSet with_pairs(const PairSet& like, std::vector<PairRecord> pairs) {
   return set;
 }
 
+// validation.mode sequences: the train sequences held out (validation.sequences, or the last
+// validation.holdout of them in order of first appearance); ConfigError / InputError naming the
+// key or `pair_file` when they cannot be.
+std::vector<std::string> held_out_sequences(const std::vector<Frame>& frames,
+                                            const ValidationOptions& validation,
+                                            const std::string& pair_file) {
+  std::vector<std::string> sequences;  // in order of first appearance
+  for (const Frame& frame : frames) {
+    if (std::find(sequences.begin(), sequences.end(), frame.sequence) == sequences.end()) {
+      sequences.push_back(frame.sequence);
+    }
+  }
+  if (sequences.size() < 2) {
+    throw InputError(str_cat(pair_file,
+                             ": validation.mode sequences needs at least two "
+                             "sequences in the train split (it has ",
+                             sequences.size(), "); use validation.mode fraction or none"));
+  }
+  std::vector<std::string> names = validation.sequences;
+  if (names.empty()) {
+    if (static_cast<size_t>(validation.holdout) >= sequences.size()) {
+      throw ConfigError(
+          str_cat("validation.holdout must be below the number of train "
+                  "sequences (",
+                  sequences.size(), ") (got ", validation.holdout, ")"));
+    }
+    names.assign(sequences.end() - validation.holdout, sequences.end());
+  }
+  std::string available;
+  for (const std::string& s : sequences) available += (available.empty() ? "" : ", ") + s;
+  for (const std::string& name : names) {
+    if (std::find(sequences.begin(), sequences.end(), name) == sequences.end()) {
+      throw ConfigError(str_cat("validation.sequences: '", name,
+                                "' is not a sequence of the train split (", available, ")"));
+    }
+  }
+  if (names.size() >= sequences.size()) {
+    throw ConfigError(str_cat("validation.sequences: holding out every train sequence (", available,
+                              ") leaves nothing to train on"));
+  }
+  return names;
+}
+
+// Pairs with neither frame in a held-out sequence train; a training anchor with a held-out query
+// validates; the rest (a held-out anchor) is dropped and counted.
+void hold_out_sequences(const std::vector<PairRecord>& pairs, const std::vector<Frame>& frames,
+                        const std::vector<std::string>& names, std::vector<PairRecord>* train,
+                        std::vector<PairRecord>* held, size_t* dropped) {
+  const std::set<std::string> held_out(names.begin(), names.end());
+  std::vector<uint8_t> is_held(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) is_held[i] = held_out.count(frames[i].sequence);
+  for (const PairRecord& record : pairs) {
+    const bool anchor_held = is_held[record.anchor] != 0;
+    const bool query_held = is_held[record.query] != 0;
+    if (!anchor_held && !query_held) {
+      train->push_back(record);
+    } else if (!anchor_held && query_held) {
+      held->push_back(record);
+    } else {
+      ++*dropped;
+    }
+  }
+}
+
 }  // namespace
 
 PairSet subsample_pairs(const PairSet& pairs, size_t max_pairs, uint64_t seed) {
@@ -75,55 +139,8 @@ TrainValidationPairs split_train_validation(const PairSet& pairs, const std::vec
   std::vector<PairRecord> train;
   std::vector<PairRecord> held;
   if (validation.mode == ValidationMode::kSequences) {
-    std::vector<std::string> sequences;  // in order of first appearance
-    for (const Frame& frame : frames) {
-      if (std::find(sequences.begin(), sequences.end(), frame.sequence) == sequences.end()) {
-        sequences.push_back(frame.sequence);
-      }
-    }
-    if (sequences.size() < 2) {
-      throw InputError(str_cat(pair_file,
-                               ": validation.mode sequences needs at least two "
-                               "sequences in the train split (it has ",
-                               sequences.size(), "); use validation.mode fraction or none"));
-    }
-    std::vector<std::string> names = validation.sequences;
-    if (names.empty()) {
-      if (static_cast<size_t>(validation.holdout) >= sequences.size()) {
-        throw ConfigError(
-            str_cat("validation.holdout must be below the number of train "
-                    "sequences (",
-                    sequences.size(), ") (got ", validation.holdout, ")"));
-      }
-      names.assign(sequences.end() - validation.holdout, sequences.end());
-    }
-    std::string available;
-    for (const std::string& s : sequences) available += (available.empty() ? "" : ", ") + s;
-    for (const std::string& name : names) {
-      if (std::find(sequences.begin(), sequences.end(), name) == sequences.end()) {
-        throw ConfigError(str_cat("validation.sequences: '", name,
-                                  "' is not a sequence of the train split (", available, ")"));
-      }
-    }
-    if (names.size() >= sequences.size()) {
-      throw ConfigError(str_cat("validation.sequences: holding out every train sequence (",
-                                available, ") leaves nothing to train on"));
-    }
-    const std::set<std::string> held_out(names.begin(), names.end());
-    std::vector<uint8_t> is_held(frames.size());
-    for (size_t i = 0; i < frames.size(); ++i) is_held[i] = held_out.count(frames[i].sequence);
-    for (const PairRecord& record : in_range) {
-      const bool anchor_held = is_held[record.anchor] != 0;
-      const bool query_held = is_held[record.query] != 0;
-      if (!anchor_held && !query_held) {
-        train.push_back(record);
-      } else if (!anchor_held && query_held) {
-        held.push_back(record);
-      } else {
-        ++out.dropped;
-      }
-    }
-    out.held_out = names;
+    out.held_out = held_out_sequences(frames, validation, pair_file);
+    hold_out_sequences(in_range, frames, out.held_out, &train, &held, &out.dropped);
   } else if (validation.mode == ValidationMode::kFraction) {
     for (size_t i = 0; i < in_range.size(); ++i) {
       Rng rng(mix_seed(seed, kFractionStream, in_range[i].anchor, in_range[i].query));

@@ -6,14 +6,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <limits>
 #include <optional>
-#include <sstream>
 
 #include "metrics/metrics.h"
 #include "model/checkpoint.h"
+#include "train/compute_policy.h"
+#include "train/csv_log.h"
+#include "train/lr_schedule.h"
 #include "train/train_data.h"
+#include "train/trainer_state.h"
 #include "util/blas_threads.h"
 #include "util/cpu_features.h"
 #include "util/error.h"
@@ -27,7 +29,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-constexpr int64_t kTrainerFormat = 1;
 constexpr const char* kStepHeader = "step,epoch,loss,loss_t,loss_q,alpha,beta,lr,pairs_per_s";
 constexpr const char* kSceneHeader = "epoch,step,scene,pairs,median_t,median_r,mase_t,mase_r";
 constexpr const char* kEpochHeader =
@@ -38,7 +39,8 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-std::string fmt(double value) {
+// A number as the CSV logs write it (printf %.6g).
+std::string csv_number(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.6g", value);
   return buffer;
@@ -55,65 +57,6 @@ NaivePrediction prediction_of(const NaiveModelImpl& naive) {
   return prediction;
 }
 
-// An append-only CSV log, flushed row by row; on resume the rows past the checkpoint's step are
-// dropped (they belong to the interrupted continuation).
-class CsvLog {
- public:
-  CsvLog(std::string path, std::string header)
-      : path_(std::move(path)), header_(std::move(header)) {}
-
-  // Fresh run: header only. Resume: keep the rows whose column `step_column` is <= max_step.
-  void open(bool resume, int64_t max_step, int step_column) {
-    std::string text = header_ + "\n";
-    if (resume && is_file(path_)) {
-      std::ifstream in(path_);
-      std::string line;
-      std::getline(in, line);  // header
-      while (std::getline(in, line)) {
-        if (line.empty()) continue;
-        std::stringstream fields(line);
-        std::string field;
-        for (int i = 0; i <= step_column && std::getline(fields, field, ','); ++i) {
-        }
-        long long step = 0;
-        if (parse_int64(field, &step) && step <= max_step) text += line + "\n";
-      }
-    }
-    write_text_atomic(path_, text);
-    out_.open(path_, std::ios::app);
-    if (!out_) throw InputError(str_cat(path_, ": cannot open for appending"));
-  }
-
-  void append(const std::string& row) {
-    out_ << row << "\n";
-    out_.flush();
-    if (!out_) throw InputError(str_cat(path_, ": write failed (disk full or not writable)"));
-  }
-
- private:
-  static bool parse_int64(const std::string& text, long long* value) {
-    char* end = nullptr;
-    *value = std::strtoll(text.c_str(), &end, 10);
-    return end != text.c_str();
-  }
-
-  std::string path_;
-  std::string header_;
-  std::ofstream out_;
-};
-
-// The trainer's own state, saved in every checkpoint.
-struct TrainerState {
-  int64_t step = 0;                                           // optimiser steps done
-  int64_t epoch = 0;                                          // current epoch (0-based)
-  int64_t batch = 0;                                          // next batch of the current epoch
-  double epoch_loss = 0, epoch_loss_t = 0, epoch_loss_q = 0;  // sums over the epoch's steps
-  int64_t epoch_steps = 0;
-  double epoch_seconds = 0;
-  double best_score = std::numeric_limits<double>::infinity();
-  int64_t best_epoch = 0;
-};
-
 class Trainer {
  public:
   Trainer(const TrainJob& job, const TrainControl& control) : job_(job), control_(control) {}
@@ -122,10 +65,18 @@ class Trainer {
 
  private:
   void setup();
+  void check_job();
+  void check_run_directory() const;
+  void build_models();
+  void build_optimizer();
+  void build_loaders();
+  void write_run_files();
   void resume_from(const std::string& path);
   void save_checkpoint(const std::string& path);
   void set_training(bool training);
   void step_once(const Batch& batch, bool want_stop, bool* stop);
+  void average_over_ranks(bool want_stop, double* loss, double* loss_t, double* loss_q, bool* stop);
+  void log_window(int64_t b, double lr);
   ValidationResult validate();
   void end_epoch(TrainSummary* summary);
   std::string path(const char* name) const { return join_path(job_.run_dir, name); }
@@ -140,6 +91,7 @@ class Trainer {
   std::unique_ptr<ScopedBlasThreads> blas_threads_;  // train.blas_threads, restored at the end
   Model model_;
   PoseLoss loss_{nullptr};
+  Model naive_model_;  // the naive model fit on the training labels (naive.pt)
   NaiveModel naive_{nullptr};
   NaivePrediction naive_prediction_;
   std::vector<torch::Tensor> params_;
@@ -166,6 +118,25 @@ class Trainer {
 };
 
 void Trainer::setup() {
+  check_job();
+  check_run_directory();
+  build_models();
+  build_optimizer();
+  build_loaders();
+  if (world_ > 1) group_ = std::make_unique<ProcessGroup>(job_.distributed);
+  if (control_.resume) resume_from(path(kLastCheckpointFile));
+  if (group_) {
+    // Every rank starts from rank 0's parameters and buffers.
+    torch::NoGradGuard no_grad;
+    std::vector<torch::Tensor> tensors = params_;
+    for (const torch::Tensor& b : model_.siamese->buffers()) tensors.push_back(b);
+    group_->broadcast(tensors, 0);
+  }
+  // Written once the checkpoint (on resume) was accepted, so a refused resume changes nothing.
+  if (is_writer()) write_run_files();
+}
+
+void Trainer::check_job() {
   if (job_.model.type != ModelType::kSiamese) {
     throw ConfigError(
         "model.type must be 'siamese' to train (the naive model is fit, not trained)");
@@ -186,7 +157,9 @@ void Trainer::setup() {
   spdlog::debug("subnormal floats: {}", flushes_subnormals() ? "flushed to zero (util/float_env.h)"
                                                              : "kept (slow on Intel CPUs)");
   hash_ = config_hash(job_.config_yaml);
+}
 
+void Trainer::check_run_directory() const {
   const std::string last = path(kLastCheckpointFile);
   if (!control_.resume && is_file(last)) {
     throw InputError(str_cat(job_.run_dir, ": the directory already holds a run (", last,
@@ -200,20 +173,22 @@ void Trainer::setup() {
     ensure_directory(job_.run_dir);
     ensure_directory(join_path(job_.run_dir, "checkpoints"));
   }
+}
 
+void Trainer::build_models() {
   // Model, loss, naive model, optimiser: all from the one seed.
   torch::manual_seed(job_.train.seed);
   model_ = build_model(job_.model);
   loss_ = PoseLoss(job_.loss);
   ModelOptions naive_options;
   naive_options.type = ModelType::kNaive;
-  Model naive = build_model(naive_options);
+  naive_model_ = build_model(naive_options);
   std::vector<Rigid3> labels = pair_labels(job_.train_pairs->pairs());
   if (job_.own_train_pairs > 0 && job_.own_train_pairs < labels.size()) {
     labels.resize(job_.own_train_pairs);  // not the repeats
   }
-  naive.naive->fit(labels);
-  naive_ = naive.naive;
+  naive_model_.naive->fit(labels);
+  naive_ = naive_model_.naive;
   naive_prediction_ = prediction_of(*naive_);
   for (const SceneRange& scene : job_.scenes) {
     Model own = build_model(naive_options);
@@ -237,14 +212,18 @@ void Trainer::setup() {
     torch::NoGradGuard no_grad;
     model_.siamese->set_decoder_bias(naive_->translation(), naive_->rotation());
   }
+}
 
+void Trainer::build_optimizer() {
   params_ = model_.siamese->parameters();
   for (const torch::Tensor& p : loss_->parameters()) params_.push_back(p);
   adam_ = std::make_unique<torch::optim::Adam>(
       params_, torch::optim::AdamOptions(job_.train.lr)
                    .weight_decay(job_.train.weight_decay)
                    .betas({job_.train.adam_beta1, job_.train.adam_beta2}));
+}
 
+void Trainer::build_loaders() {
   LoaderOptions loader = job_.loader;
   loader.seed = job_.train.seed;
   loader.rank = rank_;
@@ -279,33 +258,22 @@ void Trainer::setup() {
     validation.world_size = world_;
     validation_loader_ = std::make_unique<PairLoader>(job_.validation_pairs, validation);
   }
+}
 
-  if (world_ > 1) group_ = std::make_unique<ProcessGroup>(job_.distributed);
-  if (control_.resume) resume_from(last);
-  if (group_) {
-    // Every rank starts from rank 0's parameters and buffers.
-    torch::NoGradGuard no_grad;
-    std::vector<torch::Tensor> tensors = params_;
-    for (const torch::Tensor& b : model_.siamese->buffers()) tensors.push_back(b);
-    group_->broadcast(tensors, 0);
+void Trainer::write_run_files() {
+  write_text_atomic(path(kRunConfigFile), job_.config_yaml);
+  save_model(path(kNaiveCheckpointFile), naive_model_);
+  for (size_t i = 0; i < job_.scenes.size(); ++i) {
+    save_model(path(scene_naive_file(job_.scenes[i].name).c_str()), scene_naive_[i]);
   }
-
-  if (is_writer()) {
-    // Written once the checkpoint (on resume) was accepted, so a refused resume changes nothing.
-    write_text_atomic(path(kRunConfigFile), job_.config_yaml);
-    save_model(path(kNaiveCheckpointFile), naive);
-    for (size_t i = 0; i < job_.scenes.size(); ++i) {
-      save_model(path(scene_naive_file(job_.scenes[i].name).c_str()), scene_naive_[i]);
-    }
-    if (!job_.scenes.empty()) {
-      scene_log_ = std::make_unique<CsvLog>(path(kSceneLogFile), kSceneHeader);
-      scene_log_->open(control_.resume, state_.step, 1);
-    }
-    step_log_ = std::make_unique<CsvLog>(path(kStepLogFile), kStepHeader);
-    epoch_log_ = std::make_unique<CsvLog>(path(kEpochLogFile), kEpochHeader);
-    step_log_->open(control_.resume, state_.step, 0);
-    epoch_log_->open(control_.resume, state_.step, 1);
+  if (!job_.scenes.empty()) {
+    scene_log_ = std::make_unique<CsvLog>(path(kSceneLogFile), kSceneHeader);
+    scene_log_->open(control_.resume, state_.step, 1);
   }
+  step_log_ = std::make_unique<CsvLog>(path(kStepLogFile), kStepHeader);
+  epoch_log_ = std::make_unique<CsvLog>(path(kEpochLogFile), kEpochHeader);
+  step_log_->open(control_.resume, state_.step, 0);
+  epoch_log_->open(control_.resume, state_.step, 1);
 }
 
 void Trainer::save_checkpoint(const std::string& file) {
@@ -318,63 +286,32 @@ void Trainer::save_checkpoint(const std::string& file) {
   torch::serialize::OutputArchive optimizer_archive;
   adam_->save(optimizer_archive);
   archive.write("optimizer", optimizer_archive);
-  torch::serialize::OutputArchive trainer;
-  trainer.write("format", c10::IValue(kTrainerFormat));
-  trainer.write("step", c10::IValue(state_.step));
-  trainer.write("epoch", c10::IValue(state_.epoch));
-  trainer.write("batch", c10::IValue(state_.batch));
-  trainer.write("epoch_loss", c10::IValue(state_.epoch_loss));
-  trainer.write("epoch_loss_t", c10::IValue(state_.epoch_loss_t));
-  trainer.write("epoch_loss_q", c10::IValue(state_.epoch_loss_q));
-  trainer.write("epoch_steps", c10::IValue(state_.epoch_steps));
-  trainer.write("epoch_seconds", c10::IValue(state_.epoch_seconds));
-  trainer.write("best_score", c10::IValue(state_.best_score));
-  trainer.write("best_epoch", c10::IValue(state_.best_epoch));
-  trainer.write("steps_per_epoch", c10::IValue(steps_per_epoch_));
-  trainer.write("world_size", c10::IValue(static_cast<int64_t>(world_)));
-  trainer.write("config_hash", c10::IValue(hash_));
-  archive.write("trainer", trainer);
-  torch::serialize::OutputArchive rng;
-  {
-    at::Generator generator = at::detail::getDefaultCPUGenerator();
-    std::lock_guard<std::mutex> lock(generator.mutex());
-    rng.write("torch_cpu", generator.get_state(), /*is_buffer=*/true);
-  }
-  archive.write("rng", rng);
+  TrainerRunInfo run;
+  run.steps_per_epoch = steps_per_epoch_;
+  run.world_size = world_;
+  run.config_hash = hash_;
+  write_trainer_entry(archive, state_, run);
+  write_rng_entry(archive);
   save_archive(archive, file);
 }
 
 void Trainer::resume_from(const std::string& file) {
   torch::serialize::InputArchive archive = open_archive(file);
-  torch::serialize::InputArchive trainer;
-  if (!archive.try_read("trainer", trainer)) {
-    throw InputError(str_cat(file,
-                             ": not a training checkpoint (no 'trainer' entry; a model "
-                             "checkpoint such as naive.pt cannot be resumed)"));
-  }
-  auto read = [&](const char* key) {
-    c10::IValue value;
-    if (!trainer.try_read(key, value)) {
-      throw InputError(str_cat(file, ": training checkpoint lacks '", key, "'"));
-    }
-    return value;
-  };
-  const std::string stored_hash = read("config_hash").toStringRef();
-  if (stored_hash != hash_ && !control_.force) {
+  TrainerRunInfo stored;
+  const TrainerState state = read_trainer_entry(archive, file, &stored);
+  if (stored.config_hash != hash_ && !control_.force) {
     throw InputError(str_cat(file,
                              ": the checkpoint was written with another configuration "
                              "(hash ",
-                             stored_hash, ", now ", hash_,
+                             stored.config_hash, ", now ", hash_,
                              "); resuming with a changed configuration needs --force"));
   }
-  const int64_t stored_world = read("world_size").toInt();
-  if (stored_world != world_ && !control_.force) {
-    throw InputError(str_cat(file, ": the run was trained on ", stored_world,
+  if (stored.world_size != world_ && !control_.force) {
+    throw InputError(str_cat(file, ": the run was trained on ", stored.world_size,
                              " process(es), this one has ", world_,
                              " (the data order per step would differ); use --force to continue "
                              "anyway"));
   }
-  const int64_t stored_steps_per_epoch = read("steps_per_epoch").toInt();
   read_model_state(archive, model_, file);
   torch::serialize::InputArchive loss_archive;
   archive.read("loss", loss_archive);
@@ -387,28 +324,13 @@ void Trainer::resume_from(const std::string& file) {
     throw InputError(str_cat(file, ": the optimizer state does not match the model (",
                              e.what_without_backtrace(), ")"));
   }
-  state_.step = read("step").toInt();
-  state_.epoch = read("epoch").toInt();
-  state_.batch = read("batch").toInt();
-  state_.epoch_loss = read("epoch_loss").toDouble();
-  state_.epoch_loss_t = read("epoch_loss_t").toDouble();
-  state_.epoch_loss_q = read("epoch_loss_q").toDouble();
-  state_.epoch_steps = read("epoch_steps").toInt();
-  state_.epoch_seconds = read("epoch_seconds").toDouble();
-  state_.best_score = read("best_score").toDouble();
-  state_.best_epoch = read("best_epoch").toInt();
-  if (stored_steps_per_epoch != steps_per_epoch_ && state_.batch > 0) {
+  state_ = state;
+  if (stored.steps_per_epoch != steps_per_epoch_ && state_.batch > 0) {
     spdlog::warn(
         "{}: the epoch had {} steps, it now has {}; the current epoch continues at batch {}", file,
-        stored_steps_per_epoch, steps_per_epoch_, state_.batch);
+        stored.steps_per_epoch, steps_per_epoch_, state_.batch);
   }
-  torch::serialize::InputArchive rng;
-  torch::Tensor generator_state;
-  if (archive.try_read("rng", rng) && rng.try_read("torch_cpu", generator_state, true)) {
-    at::Generator generator = at::detail::getDefaultCPUGenerator();
-    std::lock_guard<std::mutex> lock(generator.mutex());
-    generator.set_state(generator_state);
-  }
+  read_rng_entry(archive, file, /*allow_missing=*/control_.force);
   saved_step_ = state_.step;
   if (is_writer()) {
     spdlog::info("resuming {} at step {} (epoch {}, batch {} of {})", job_.run_dir, state_.step,
@@ -430,12 +352,56 @@ void Trainer::set_training(bool training) {
 void Trainer::non_finite(double loss, double loss_t, double loss_q) const {
   const std::string last = path(kLastCheckpointFile);
   throw InputError(str_cat(
-      "step ", state_.step + 1, " (epoch ", state_.epoch + 1, "): the loss is not finite (L = ",
-      fmt(loss), ", L_t = ", fmt(loss_t), ", L_q = ", fmt(loss_q), "); training stopped. ",
+      "step ", state_.step + 1, " (epoch ", state_.epoch + 1,
+      "): the loss is not finite (L = ", csv_number(loss), ", L_t = ", csv_number(loss_t),
+      ", L_q = ", csv_number(loss_q), "); training stopped. ",
       saved_step_ >= 0 ? str_cat("The last good checkpoint is ", last, " (step ", saved_step_, ")")
                        : std::string("No checkpoint was written yet"),
       ". Lower train.lr, check the labels of the pair file, or resume with --resume ",
       job_.run_dir));
+}
+
+// Averages the gradients and the step's losses over the ranks and ORs their stop votes.
+void Trainer::average_over_ranks(bool want_stop, double* loss, double* loss_t, double* loss_q,
+                                 bool* stop) {
+  // One flat buffer: every gradient (zeros where this rank has none), then the three losses,
+  // the stop votes and, per parameter, the number of ranks that have a gradient for it.
+  const int64_t count = static_cast<int64_t>(params_.size());
+  std::vector<torch::Tensor> pieces;
+  pieces.reserve(params_.size() + 2);
+  std::vector<float> has_gradient(params_.size());
+  for (size_t i = 0; i < params_.size(); ++i) {
+    const torch::Tensor& p = params_[i];
+    has_gradient[i] = p.grad().defined() ? 1.0f : 0.0f;
+    pieces.push_back(p.grad().defined() ? p.grad().reshape({-1}) : torch::zeros({p.numel()}));
+  }
+  pieces.push_back(torch::tensor({static_cast<float>(*loss), static_cast<float>(*loss_t),
+                                  static_cast<float>(*loss_q), want_stop ? 1.0f : 0.0f}));
+  pieces.push_back(torch::from_blob(has_gradient.data(), {count}, torch::kFloat32));
+  torch::Tensor flat = torch::cat(pieces);
+  group_->all_reduce_sum(flat);
+  const float inv = 1.0f / static_cast<float>(world_);
+  int64_t offset = 0;
+  const float* ranks_with_gradient = flat.data_ptr<float>() + (flat.numel() - count);
+  for (size_t i = 0; i < params_.size(); ++i) {
+    torch::Tensor& p = params_[i];
+    const int64_t n = p.numel();
+    // No rank reached it: it keeps no gradient, as on one process.
+    if (ranks_with_gradient[i] > 0) {
+      torch::Tensor averaged = flat.narrow(0, offset, n).view(p.sizes()).mul_(inv);
+      if (p.grad().defined()) {
+        p.mutable_grad().copy_(averaged);
+      } else {
+        p.mutable_grad() = averaged.clone();
+      }
+    }
+    offset += n;
+  }
+  const torch::Tensor extras = flat.narrow(0, offset, 4);
+  *loss = extras[0].item<double>() * inv;
+  *loss_t = extras[1].item<double>() * inv;
+  *loss_q = extras[2].item<double>() * inv;
+  *stop = extras[3].item<double>() > 0;
 }
 
 void Trainer::step_once(const Batch& batch, bool want_stop, bool* stop) {
@@ -469,46 +435,7 @@ void Trainer::step_once(const Batch& batch, bool want_stop, bool* stop) {
   double loss_t = out.translation.item<double>();
   double loss_q = out.rotation.item<double>();
   *stop = want_stop;
-  if (group_) {
-    // One flat buffer: every gradient (zeros where this rank has none), then the three losses,
-    // the stop votes and, per parameter, the number of ranks that have a gradient for it.
-    const int64_t count = static_cast<int64_t>(params_.size());
-    std::vector<torch::Tensor> pieces;
-    pieces.reserve(params_.size() + 2);
-    std::vector<float> has_gradient(params_.size());
-    for (size_t i = 0; i < params_.size(); ++i) {
-      const torch::Tensor& p = params_[i];
-      has_gradient[i] = p.grad().defined() ? 1.0f : 0.0f;
-      pieces.push_back(p.grad().defined() ? p.grad().reshape({-1}) : torch::zeros({p.numel()}));
-    }
-    pieces.push_back(torch::tensor({static_cast<float>(loss), static_cast<float>(loss_t),
-                                    static_cast<float>(loss_q), want_stop ? 1.0f : 0.0f}));
-    pieces.push_back(torch::from_blob(has_gradient.data(), {count}, torch::kFloat32));
-    torch::Tensor flat = torch::cat(pieces);
-    group_->all_reduce_sum(flat);
-    const float inv = 1.0f / static_cast<float>(world_);
-    int64_t offset = 0;
-    const float* ranks_with_gradient = flat.data_ptr<float>() + (flat.numel() - count);
-    for (size_t i = 0; i < params_.size(); ++i) {
-      torch::Tensor& p = params_[i];
-      const int64_t n = p.numel();
-      // No rank reached it: it keeps no gradient, as on one process.
-      if (ranks_with_gradient[i] > 0) {
-        torch::Tensor averaged = flat.narrow(0, offset, n).view(p.sizes()).mul_(inv);
-        if (p.grad().defined()) {
-          p.mutable_grad().copy_(averaged);
-        } else {
-          p.mutable_grad() = averaged.clone();
-        }
-      }
-      offset += n;
-    }
-    const torch::Tensor extras = flat.narrow(0, offset, 4);
-    loss = extras[0].item<double>() * inv;
-    loss_t = extras[1].item<double>() * inv;
-    loss_q = extras[2].item<double>() * inv;
-    *stop = extras[3].item<double>() > 0;
-  }
+  if (group_) average_over_ranks(want_stop, &loss, &loss_t, &loss_q, stop);
   if (!std::isfinite(loss) || !std::isfinite(loss_t) || !std::isfinite(loss_q)) {
     non_finite(loss, loss_t, loss_q);
   }
@@ -526,28 +453,32 @@ void Trainer::step_once(const Batch& batch, bool want_stop, bool* stop) {
   ++window_steps_;
   if (control_.on_step) control_.on_step({state_.step, static_cast<int>(state_.epoch), loss});
 
-  if (state_.step % job_.train.log_every == 0 && window_steps_ > 0) {
-    const double seconds = seconds_since(window_start_);
-    const double rate = seconds > 0 ? window_steps_ * b * world_ / seconds : 0.0;
-    const double n = static_cast<double>(window_steps_);
-    const double alpha = loss_->alpha().item<double>();
-    const double beta = loss_->beta().item<double>();
-    if (is_writer()) {
-      step_log_->append(str_cat(state_.step, ",", state_.epoch + 1, ",", fmt(window_loss_ / n), ",",
-                                fmt(window_loss_t_ / n), ",", fmt(window_loss_q_ / n), ",",
-                                fmt(alpha), ",", fmt(beta), ",", fmt(lr), ",", fmt(rate)));
-      spdlog::info(
-          "epoch {}/{} step {}/{}: loss {:.4f} (L_t {:.4f} m, L_q {:.4f}, alpha {:.3f}, "
-          "beta {:.3f}), lr {:.3g}, {:.1f} pairs/s, ETA {}",
-          state_.epoch + 1, job_.train.epochs, state_.step, total_steps_, window_loss_ / n,
-          window_loss_t_ / n, window_loss_q_ / n, alpha, beta, lr, rate,
-          Progress::format_duration(rate > 0 ? (total_steps_ - state_.step) * b * world_ / rate
-                                             : NAN));
-    }
-    window_loss_ = window_loss_t_ = window_loss_q_ = 0;
-    window_steps_ = 0;
-    window_start_ = Clock::now();
+  if (state_.step % job_.train.log_every == 0 && window_steps_ > 0) log_window(b, lr);
+}
+
+// Writes the step log row (and log line) of the window of steps that ends here, and restarts it.
+void Trainer::log_window(int64_t b, double lr) {
+  const double seconds = seconds_since(window_start_);
+  const double rate = seconds > 0 ? window_steps_ * b * world_ / seconds : 0.0;
+  const double n = static_cast<double>(window_steps_);
+  const double alpha = loss_->alpha().item<double>();
+  const double beta = loss_->beta().item<double>();
+  if (is_writer()) {
+    step_log_->append(str_cat(state_.step, ",", state_.epoch + 1, ",", csv_number(window_loss_ / n),
+                              ",", csv_number(window_loss_t_ / n), ",",
+                              csv_number(window_loss_q_ / n), ",", csv_number(alpha), ",",
+                              csv_number(beta), ",", csv_number(lr), ",", csv_number(rate)));
+    spdlog::info(
+        "epoch {}/{} step {}/{}: loss {:.4f} (L_t {:.4f} m, L_q {:.4f}, alpha {:.3f}, "
+        "beta {:.3f}), lr {:.3g}, {:.1f} pairs/s, ETA {}",
+        state_.epoch + 1, job_.train.epochs, state_.step, total_steps_, window_loss_ / n,
+        window_loss_t_ / n, window_loss_q_ / n, alpha, beta, lr, rate,
+        Progress::format_duration(rate > 0 ? (total_steps_ - state_.step) * b * world_ / rate
+                                           : NAN));
   }
+  window_loss_ = window_loss_t_ = window_loss_q_ = 0;
+  window_steps_ = 0;
+  window_start_ = Clock::now();
 }
 
 ValidationResult Trainer::validate() {
@@ -654,13 +585,15 @@ void Trainer::end_epoch(TrainSummary* summary) {
   if (is_writer()) {
     const ValidationResult& v = record.validation;
     epoch_log_->append(str_cat(
-        record.epoch, ",", record.step, ",", fmt(record.loss), ",", fmt(record.loss_t), ",",
-        fmt(record.loss_q), ",", fmt(record.alpha), ",", fmt(record.beta), ",", fmt(record.lr), ",",
+        record.epoch, ",", record.step, ",", csv_number(record.loss), ",",
+        csv_number(record.loss_t), ",", csv_number(record.loss_q), ",", csv_number(record.alpha),
+        ",", csv_number(record.beta), ",", csv_number(record.lr), ",",
         record.validated
-            ? str_cat(v.pairs, ",", fmt(v.median_t), ",", fmt(v.median_r), ",", fmt(v.mase_t), ",",
-                      fmt(v.mase_r), ",", fmt(v.mase_t_l2), ",", fmt(v.mase_r_l2))
+            ? str_cat(v.pairs, ",", csv_number(v.median_t), ",", csv_number(v.median_r), ",",
+                      csv_number(v.mase_t), ",", csv_number(v.mase_r), ",", csv_number(v.mase_t_l2),
+                      ",", csv_number(v.mase_r_l2))
             : std::string(",,,,,,"),
-        ",", fmt(record.seconds)));
+        ",", csv_number(record.seconds)));
     if (record.validated && scene_log_) {
       for (const ValidationResult::Scene& row : v.scenes) {
         if (row.pairs == 0) {  // no held-out query paired with its training frames: no numbers
@@ -669,8 +602,8 @@ void Trainer::end_epoch(TrainSummary* summary) {
           continue;
         }
         scene_log_->append(str_cat(record.epoch, ",", record.step, ",", row.name, ",", row.pairs,
-                                   ",", fmt(row.median_t), ",", fmt(row.median_r), ",",
-                                   fmt(row.mase_t), ",", fmt(row.mase_r)));
+                                   ",", csv_number(row.median_t), ",", csv_number(row.median_r),
+                                   ",", csv_number(row.mase_t), ",", csv_number(row.mase_r)));
         spdlog::info(
             "  scene {}: {} validation pairs, median {:.3f} m, {:.2f} deg, MASE t {:.3f}, "
             "MASE R {:.3f} (vs its own naive model)",
@@ -769,82 +702,6 @@ TrainSummary Trainer::run() {
 }  // namespace
 
 std::string scene_naive_file(const std::string& scene) { return "naive_" + scene + ".pt"; }
-
-std::string config_hash(const std::string& config_yaml) {
-  uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : config_yaml) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
-  char buffer[17];
-  std::snprintf(buffer, sizeof(buffer), "%016llx", static_cast<unsigned long long>(h));
-  return buffer;
-}
-
-torch::ScalarType backbone_dtype_for(TrainPrecision precision) {
-  const CpuBf16 cpu = cpu_bf16();
-  switch (precision) {
-    case TrainPrecision::kFloat32:
-      return torch::kFloat;
-    case TrainPrecision::kAuto:
-      return cpu.native ? torch::kBFloat16 : torch::kFloat;
-    case TrainPrecision::kBFloat16:
-      if (!cpu.native) {
-        throw ConfigError(
-            str_cat("train.precision: bf16 needs a CPU with bfloat16 instructions "
-                    "(AVX512_BF16 or AMX-BF16); this one has ",
-                    cpu.detail, ". Use fp32, or auto (bf16 only where it is fast)"));
-      }
-      return torch::kBFloat16;
-  }
-  return torch::kFloat;
-}
-
-bool use_channels_last(ChannelsLast setting, int backbone_width) {
-  if (backbone_width % 8 != 0) return false;
-  switch (setting) {
-    case ChannelsLast::kOff:
-      return false;
-    case ChannelsLast::kOn:
-      return true;
-    case ChannelsLast::kAuto:
-      return cpu_avx512();
-  }
-  return false;
-}
-
-void to_channels_last(torch::nn::Module& module) {
-  torch::NoGradGuard no_grad;
-  for (torch::Tensor& p : module.parameters()) {
-    if (p.dim() == 4) p.set_data(p.data().contiguous(torch::MemoryFormat::ChannelsLast));
-  }
-}
-
-torch::Tensor pairs_channels_last(const torch::Tensor& pairs) {
-  return pairs.permute({0, 1, 3, 4, 2}).contiguous().permute({0, 1, 4, 2, 3});
-}
-
-double scheduled_lr(const TrainOptions& options, int64_t step, int epoch, int64_t total_steps) {
-  double factor = 1.0;
-  switch (options.schedule) {
-    case LrSchedule::kConstant:
-      break;
-    case LrSchedule::kStep:
-      factor = std::pow(options.step_gamma, epoch / options.step_epochs);
-      break;
-    case LrSchedule::kCosine: {
-      const double span =
-          static_cast<double>(std::max<int64_t>(1, total_steps - options.warmup_steps));
-      const double progress =
-          std::clamp(static_cast<double>(step - options.warmup_steps) / span, 0.0, 1.0);
-      factor = options.min_lr_factor +
-               (1.0 - options.min_lr_factor) * 0.5 * (1.0 + std::cos(std::acos(-1.0) * progress));
-      break;
-    }
-  }
-  if (step < options.warmup_steps) factor *= static_cast<double>(step + 1) / options.warmup_steps;
-  return options.lr * factor;
-}
 
 TrainSummary train(const TrainJob& job, const TrainControl& control) {
   Trainer trainer(job, control);

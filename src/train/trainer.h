@@ -20,8 +20,10 @@
 //   checkpoints/epoch_NNNN.pt  with keep_epoch_checkpoints
 // A checkpoint is a torch archive that load_model() (model/model.h) reads as a model, with the
 // trainer's entries beside the model's: "loss" (alpha, beta), "optimizer" (Adam's state),
-// "trainer" (step, epoch, next batch of the epoch, epoch sums, best score, config hash) and
-// "rng" (torch's CPU generator state). The pair order and the augmentation derive from
+// "trainer" (format version, step, epoch, next batch of the epoch, epoch sums, best score, config
+// hash) and "rng" (torch's CPU generator state); train/trainer_state.h reads and writes them. A
+// checkpoint of another format is refused; one without "rng" is refused by --resume (it cannot
+// continue exactly) unless --force, which warns. The pair order and the augmentation derive from
 // (seed, epoch, pair index) alone, so the loader position (epoch, batch) restores them.
 //
 // Exact resume: with TrainOptions::deterministic (one thread), a run interrupted at any step and
@@ -45,9 +47,12 @@
 #include "data/pair_loader.h"
 #include "model/loss.h"
 #include "model/model.h"
+#include "train/compute_policy.h"  // the CPU compute policy (precision, channels-last)
 #include "train/distributed.h"
+#include "train/lr_schedule.h"  // scheduled_lr
 #include "train/train_data.h"
 #include "train/train_options.h"
+#include "train/trainer_state.h"  // the checkpoint's trainer entries, config_hash
 
 namespace rpr {
 
@@ -137,30 +142,6 @@ struct TrainSummary {
 // loss (the message names the step and the last good checkpoint, which is left as it was), and
 // DistributedError when another rank fails.
 TrainSummary train(const TrainJob& job, const TrainControl& control = {});
-
-// FNV-1a hash of the configuration text, as 16 hex digits (stored in checkpoints).
-std::string config_hash(const std::string& config_yaml);
-
-// Whether train.channels_last puts a backbone of `backbone_width` in NHWC on this CPU: "auto"
-// where it has AVX-512 (util/cpu_features.h). Widths not divisible by 8 stay NCHW whatever the
-// setting: oneDNN's NHWC kernels in libtorch 1.13 write out of bounds for convolutions with fewer
-// output channels than one AVX2 vector (8 floats), seen as heap corruption with the light stem at
-// width 4 on one thread (AMD EPYC, AVX2).
-bool use_channels_last(ChannelsLast setting, int backbone_width);
-// Puts the 4-D parameters (convolution weights) of `module` into channels-last (NHWC) memory
-// order, in place.
-void to_channels_last(torch::nn::Module& module);
-
-// The backbone's compute type for train.precision on this CPU (util/cpu_features.h): float for
-// fp32, and for auto without bfloat16 instructions; throws ConfigError for bf16 without them.
-torch::ScalarType backbone_dtype_for(TrainPrecision precision);
-// Image pairs [B, 2, 3, H, W] with the channel innermost in memory, so that the model's
-// [2B, 3, H, W] view of them is channels-last.
-torch::Tensor pairs_channels_last(const torch::Tensor& pairs);
-
-// The learning rate of step `step` (0-based) in epoch `epoch` (0-based) of a run of
-// `total_steps` steps (TrainOptions schedule and warm-up).
-double scheduled_lr(const TrainOptions& options, int64_t step, int epoch, int64_t total_steps);
 
 // The run directory's file names.
 inline constexpr const char* kRunConfigFile = "config.yaml";
