@@ -89,19 +89,11 @@ int run_eval(const EvalFlags& flags) {
         "has every pair)",
         result.predictions.size(), options.csv_max_pairs);
   }
-  EvalReportInfo info;
+  EvalReportInfo info = eval_report_info(result, model, flags.checkpoint, pairs.pairs.size());
   info.scene = setup.dataset.scene_name();
   info.config = flags.common.config_path;
-  info.checkpoint = flags.checkpoint;
-  info.model = model_options_json(model.options);
   info.naive_source = naive_source;
   info.pairs_source = pairs_source;
-  info.total_pairs = pairs.pairs.size();
-  info.skipped_pairs = result.skipped_pairs;
-  info.missing_images = result.missing_images;
-  info.images = result.images;
-  info.descriptor_seconds = result.descriptor_seconds;
-  info.decode_seconds = result.decode_seconds;
   info.plots = options.plots;
   info.protocol = protocol_json("relative", setup, train, test, options.eval.sweep.thresholds);
   const ReportFiles files = write_eval_report(flags.out_dir, result.sweep, options.eval.sweep,

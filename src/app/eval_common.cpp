@@ -17,17 +17,6 @@
 
 namespace rpr {
 
-Model load_checked_model(const std::string& checkpoint, bool configured_from_config,
-                         const ModelOptions& configured) {
-  if (checkpoint.empty()) throw ConfigError("--checkpoint FILE is required");
-  Model model = load_model(checkpoint);
-  // A naive checkpoint has no architecture to disagree with (it is evaluated like any model).
-  if (configured_from_config && model.siamese) {
-    check_model_matches(configured, model.options, checkpoint);
-  }
-  return model;
-}
-
 PairSet training_pairs(const TrainConfig& setup, const SplitFrames& train, bool progress) {
   PairSet pairs;
   std::string source = setup.pairs_file;
@@ -115,8 +104,10 @@ std::vector<std::string> run_scenes(const std::string& run_dir) {
       names.push_back(scene.dataset.scene_name());
     }
     return names;
-  } catch (const std::exception&) {
+  } catch (const ConfigError&) {
     return {};  // not a config rpr train reads (an older or hand-made run): unknown
+  } catch (const InputError&) {
+    return {};  // unreadable: unknown as well
   }
 }
 
@@ -194,37 +185,6 @@ std::vector<Frame> frames_with_images(const SplitFrames& split, bool skip,
     kept.push_back(split.frames[i]);
   }
   return kept;
-}
-
-EvalCallbacks progress_callbacks(bool enabled) {
-  EvalCallbacks callbacks;
-  if (!enabled) return callbacks;
-  auto bar = std::make_shared<std::unique_ptr<Progress>>();
-  callbacks.begin = [bar](const std::string& stage, uint64_t total) {
-    *bar = std::make_unique<Progress>(stage, total, true);
-  };
-  callbacks.advance = [bar](uint64_t done) {
-    if (*bar) (*bar)->add(done);
-  };
-  callbacks.end = [bar] {
-    if (*bar) (*bar)->finish();
-    bar->reset();
-  };
-  return callbacks;
-}
-
-void log_split_warnings(const SplitFrames& split) {
-  constexpr size_t kMaxShown = 10;
-  for (size_t i = 0; i < split.warnings.size() && i < kMaxShown; ++i) {
-    spdlog::warn("{}", split.warnings[i]);
-  }
-  if (split.warnings.size() > kMaxShown) {
-    spdlog::warn("... and {} more warnings in {}", split.warnings.size() - kMaxShown, split.source);
-  }
-}
-
-void log_report_warnings(const std::vector<std::string>& warnings) {
-  for (const std::string& w : warnings) spdlog::warn("{}", w);
 }
 
 }  // namespace rpr

@@ -10,16 +10,11 @@
 #include "config/config.h"
 #include "config/train_options_io.h"
 #include "data/dataset.h"
+#include "inference/driver_support.h"  // load_checked_model, progress bars, warning logs
 #include "inference/evaluate.h"
 #include "model/model.h"
 
 namespace rpr {
-
-// Loads the checkpoint; when the config has a model section (`configured_from_config`) and the
-// checkpoint is a Siamese model, throws InputError naming the checkpoint and both architectures
-// if they differ.
-Model load_checked_model(const std::string& checkpoint, bool configured_from_config,
-                         const ModelOptions& configured);
 
 // The training pairs of the train split as rpr train selects them (train.pairs or mined with
 // the overlap settings, cut to train.min/max_overlap, validation held out).
@@ -56,14 +51,5 @@ Model resolve_naive(const std::string& explicit_path, const std::string& checkpo
 // ("<split> <name>").
 std::vector<Frame> frames_with_images(const SplitFrames& split, bool skip,
                                       std::vector<std::string>* missing);
-
-// Progress bars for the evaluation stages (no-ops when disabled).
-EvalCallbacks progress_callbacks(bool enabled);
-
-// Logs a split's reader warnings (at most 10, then a count).
-void log_split_warnings(const SplitFrames& split);
-
-// Logs a report's figure warnings and prints where the report is.
-void log_report_warnings(const std::vector<std::string>& warnings);
 
 }  // namespace rpr

@@ -8,31 +8,19 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
 #include "app/cli.h"
 #include "app/command_keys.h"
 #include "app/commands.h"
-#include "app/eval_common.h"
 #include "config/config.h"
 #include "config/options_io.h"
 #include "config/train_options_io.h"
-#include "data/pair_loader.h"
-#include "data/pair_mining.h"
-#include "eval/eval_report.h"
-#include "eval/generalize.h"
 #include "eval/generalize_report.h"
-#include "eval/predictions.h"
-#include "inference/evaluate.h"
-#include "synth/synth.h"
-#include "train/train_data.h"
-#include "train/trainer.h"
+#include "inference/generalize_run.h"
 #include "util/error.h"
 #include "util/files.h"
-#include "util/progress.h"
 
 namespace rpr {
 
@@ -42,16 +30,6 @@ struct GeneralizeFlags {
   CommonFlags common;
   std::string out_dir = "runs/generalize";
   bool no_plots = false;
-};
-
-struct Scene {
-  std::string name;
-  DatasetOptions dataset;
-  SplitFrames train;
-  SplitFrames test;
-  PairSet test_pairs;             // test x train, overlap >= the lowest threshold
-  TrainValidationPairs training;  // train x train, as rpr train divides them
-  Model naive;                    // fit on training.train
 };
 
 // The synth section as its own YAML file (synth.yaml of the scene), so that a scene made with
@@ -65,104 +43,11 @@ std::string synth_yaml(const Config& config, int seed) {
   return out.str();
 }
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// Renders the synthetic scene `dir` (or reuses it when made with the same settings).
-void make_synthetic_scene(const SynthOptions& base, int seed, const std::string& yaml,
-                          const std::string& dir, bool progress) {
-  const std::string marker = join_path(dir, "synth.yaml");
-  if (is_file(marker) && read_text(marker) == yaml) {
-    spdlog::info("reusing synthetic scene {} (seed {})", dir, seed);
-    return;
-  }
-  SynthOptions options = base;
-  options.seed = static_cast<uint64_t>(seed);
-  SynthOutputOptions output;
-  output.out_dir = dir;
-  output.force = true;
-  output.config_yaml = yaml;
-  Progress bar(str_cat("rendering scene seed ", seed),
-               static_cast<uint64_t>(options.sequences) * options.frames_per_sequence, progress);
-  write_synth_scene(options, output, [&] { bar.add(1); });
-  bar.finish();
-}
-
-// The model of a row, trained on one scene or on several (leave_one_out, train_on_all_but:
-// their training pairs combined as rpr train combines a datasets list); a model already in
-// run_dir is reused.
-std::string train_row_model(const TrainConfig& s, const std::vector<const Scene*>& trained,
-                            const std::string& run_dir, const std::string& config_yaml,
-                            bool progress) {
-  std::string names;
-  for (const Scene* scene : trained) names += (names.empty() ? "'" : "', '") + scene->name;
-  names += "'";
-  const std::string last = join_path(run_dir, kLastCheckpointFile);
-  const std::string best = join_path(run_dir, kBestCheckpointFile);
-  if (is_file(last)) {
-    spdlog::info("reusing the model trained on {} in {} (delete it to train again)", names,
-                 run_dir);
-    return is_file(best) ? best : last;
-  }
-  std::vector<ScenePairs> pairs;
-  pairs.reserve(trained.size());
-  for (const Scene* scene : trained) {
-    pairs.push_back({scene->name, scene->train.frames, scene->training});
-  }
-  const CombinedScenes combined = combine_scenes(pairs, s.selection, s.train.seed);
-  const bool one = trained.size() == 1;
-  TrainJob job = make_train_job(
-      s, combined.split, combined.frames, run_dir,
-      config_yaml + "# generalize: trained on " + (one ? trained.front()->dataset.root : names) +
-          "\n",
-      one ? trained.front()->name + " train x train pairs" : "train x train pairs of " + names);
-  if (!one) job.scenes = combined.scenes;
-  job.own_train_pairs = combined.own_train_pairs;
-  spdlog::info("training on {}: {} training pairs, {} validation pairs, {} epochs", names,
-               job.train_pairs->size(), job.validation_pairs ? job.validation_pairs->size() : 0,
-               s.train.epochs);
-  TrainControl control;
-  control.progress = progress;
-  const TrainSummary summary = train(job, control);
-  return summary.best_checkpoint.empty() ? summary.last_checkpoint : summary.best_checkpoint;
-}
-
-// Everything rpr generalize reads before it starts: the options, the scenes and the rows.
-struct GeneralizePlan {
-  GeneralizeOptions options;
-  EvalRunOptions eval;
-  TrainConfig settings;                  // rpr train's settings, the dataset aside
-  std::vector<DatasetOptions> datasets;  // the real scenes, then (after make_scenes) the synthetic
-  std::vector<int> seeds;                // synthetic scenes
-  SynthOptions synth;
-  std::string scene_dir;
-  std::vector<std::string> names;  // every scene
-  std::vector<std::string> rows;   // the models: a scene's name (one_scene) or all_but_<...>
-  std::vector<std::vector<std::string>> row_scenes;  // the scenes each row's model trains on
-  std::string config_yaml;
-};
-
-GeneralizePlan read_plan(Config& config, const GeneralizeFlags& flags) {
-  GeneralizePlan plan;
-  GeneralizeOptions& options = plan.options;
-  options = read_generalize_options(config);
-  EvalRunOptions& eval = plan.eval;
-  eval = read_eval_run_options(config);
-  if (flags.no_plots) eval.plots = false;
-  // rpr train's settings, the dataset aside (the scenes replace it).
-  const TrainConfig& settings = plan.settings;
-  plan.settings = read_train_settings(config, DatasetFormat::kSevenScenes);
-  if (!settings.pairs_file.empty()) {
-    throw ConfigError(
-        "train.pairs: rpr generalize mines each scene's own training pairs; remove the key");
-  }
-
-  // The scenes: the dataset section, generalize.scenes, then the synthetic ones.
-  std::vector<DatasetOptions>& datasets = plan.datasets;
+// The scenes of the plan: the dataset section, generalize.scenes, then the synthetic ones
+// (plan.datasets, plan.seeds and every scene's name in plan.names).
+void plan_scenes(Config& config, const GeneralizeFlags& flags, GeneralizePlan* plan) {
+  const GeneralizeOptions& options = plan->options;
+  std::vector<DatasetOptions>& datasets = plan->datasets;
   if (config.has("dataset")) datasets.push_back(read_dataset_options(config));
   for (const std::string& root : options.scene_roots) {
     DatasetOptions d;
@@ -177,14 +62,14 @@ GeneralizePlan read_plan(Config& config, const GeneralizeFlags& flags) {
                 : datasets.empty()           ? 3
                                              : 0;
   }
-  std::vector<int>& seeds = plan.seeds;
+  std::vector<int>& seeds = plan->seeds;
   seeds = options.synth_seeds;
   for (int i = static_cast<int>(seeds.size()); i < synthetic; ++i) seeds.push_back(i + 1);
   seeds.resize(synthetic);
-  plan.synth = read_synth_options(config);
-  plan.scene_dir =
+  plan->synth = read_synth_options(config);
+  plan->scene_dir =
       options.scene_dir.empty() ? join_path(flags.out_dir, "scenes") : options.scene_dir;
-  std::vector<std::string>& names = plan.names;
+  std::vector<std::string>& names = plan->names;
   for (const DatasetOptions& d : datasets) names.push_back(d.scene_name());
   for (int seed : seeds) names.push_back(str_cat("synth_s", seed));
   if (names.empty())
@@ -195,264 +80,55 @@ GeneralizePlan read_plan(Config& config, const GeneralizeFlags& flags) {
     throw ConfigError(
         "generalize: two scenes have the same name (dataset.name / directory names must differ)");
   }
-  std::string scene_list;
-  for (const std::string& n : names) scene_list += (scene_list.empty() ? "" : ", ") + n;
-  const auto known = [&](const std::string& key, const std::string& name) {
-    if (std::find(names.begin(), names.end(), name) == names.end()) {
-      throw ConfigError(
-          str_cat("generalize.", key, ": unknown scene '", name, "' (scenes: ", scene_list, ")"));
-    }
-  };
-  // The rows: a model per scene (one_scene), or models trained on several scenes.
-  std::vector<std::string>& rows = plan.rows;
-  std::vector<std::vector<std::string>>& row_scenes = plan.row_scenes;
-  const auto all_but = [&](const std::vector<std::string>& left_out) {
-    std::vector<std::string> kept;
-    std::string label = "all_but";
-    for (const std::string& n : names) {
-      if (std::find(left_out.begin(), left_out.end(), n) == left_out.end()) kept.push_back(n);
-    }
-    for (const std::string& n : left_out) label += "_" + n;
-    rows.push_back(label);
-    row_scenes.push_back(kept);
-  };
-  if (options.mode == "leave_one_out") {
-    if (names.size() < 2) {
-      throw ConfigError("generalize.mode leave_one_out needs at least 2 scenes (got " +
-                        std::to_string(names.size()) + ")");
-    }
-    for (const std::string& n : names) all_but({n});
-  } else if (options.mode == "train_on_all_but") {
-    for (const std::string& n : options.held_out) known("held_out", n);
-    if (std::set<std::string>(options.held_out.begin(), options.held_out.end()).size() >=
-        names.size()) {
-      throw ConfigError("generalize.held_out leaves no scene to train on (scenes: " + scene_list +
-                        ")");
-    }
-    all_but(options.held_out);
-  } else {
-    rows = options.train_scenes;
-    if (rows.empty()) {
-      for (const std::string& name : names) {
-        if (config.has("generalize.checkpoints." + name)) rows.push_back(name);
-      }
-      if (rows.empty() && !config.has("generalize.models")) rows.push_back(names.front());
-    }
-    for (const std::string& row : rows) {
-      known("train_scenes", row);
-      row_scenes.push_back({row});
-    }
+}
+
+// The rows of the plan (inference/generalize_run.h), with the checkpoints the config gives.
+void plan_rows(Config& config, GeneralizePlan* plan) {
+  std::vector<std::string> with_checkpoint;
+  for (const std::string& name : plan->names) {
+    if (config.has("generalize.checkpoints." + name)) with_checkpoint.push_back(name);
   }
-  std::vector<std::string> checkpoint_names = names;
-  checkpoint_names.insert(checkpoint_names.end(), rows.begin(), rows.end());
-  read_generalize_checkpoints(config, checkpoint_names, &options);
-  // Extra rows: models trained elsewhere, on none of the scenes.
-  for (const auto& [name, path] : options.models) {
-    rows.push_back(name);
-    row_scenes.emplace_back();
-    options.checkpoints[name] = path;
+  GeneralizeRows rows = plan_generalize_rows(plan->names, plan->options, with_checkpoint,
+                                             config.has("generalize.models"));
+  plan->rows = std::move(rows.rows);
+  plan->row_scenes = std::move(rows.row_scenes);
+  std::vector<std::string> checkpoint_names = plan->names;
+  checkpoint_names.insert(checkpoint_names.end(), plan->rows.begin(), plan->rows.end());
+  read_generalize_checkpoints(config, checkpoint_names, &plan->options);
+  add_model_rows(plan);
+}
+
+GeneralizePlan read_plan(Config& config, const GeneralizeFlags& flags) {
+  GeneralizePlan plan;
+  plan.options = read_generalize_options(config);
+  plan.eval = read_eval_run_options(config);
+  if (flags.no_plots) plan.eval.plots = false;
+  // rpr train's settings, the dataset aside (the scenes replace it).
+  plan.settings = read_train_settings(config, DatasetFormat::kSevenScenes);
+  if (!plan.settings.pairs_file.empty()) {
+    throw ConfigError(
+        "train.pairs: rpr generalize mines each scene's own training pairs; remove the key");
   }
-  for (const std::string& row : rows) {
-    if (!options.checkpoints.count(row) && !options.train) {
-      throw ConfigError(str_cat("generalize: no checkpoint for '", row,
-                                "' (generalize.checkpoints.", row,
-                                ") and generalize.train is false"));
-    }
-  }
+  plan_scenes(config, flags, &plan);
+  plan_rows(config, &plan);
   GeneralizeResult check;
-  check.sweep = eval.eval.sweep;
-  check.threshold = options.threshold;
+  check.sweep = plan.eval.eval.sweep;
+  check.threshold = plan.options.threshold;
   check.threshold_index();  // fails early when the threshold is not in the sweep
   config.check_keys();
   plan.config_yaml = config.resolved_yaml();
-
   return plan;
 }
 
-// Renders (or reuses) the synthetic scenes, then per scene: splits, test x train pairs,
-// training pairs and the naive model.
-std::vector<Scene> make_scenes(GeneralizePlan& plan, Config& config, bool progress) {
-  const TrainConfig& settings = plan.settings;
-  const EvalRunOptions& eval = plan.eval;
-  std::vector<DatasetOptions>& datasets = plan.datasets;
-  const std::vector<std::string>& names = plan.names;
-  const size_t real_scenes = datasets.size();
-  for (size_t i = 0; i < plan.seeds.size(); ++i) {
-    const std::string& name = names[real_scenes + i];
-    const std::string dir = join_path(plan.scene_dir, name);
-    make_synthetic_scene(plan.synth, plan.seeds[i], synth_yaml(config, plan.seeds[i]), dir,
-                         progress);
-    DatasetOptions d;
-    d.format = DatasetFormat::kSevenScenes;
-    d.root = dir;
-    d.name = name;
-    datasets.push_back(d);
-  }
-
-  // Per scene: splits, test x train pairs, training pairs and the naive model.
-  std::vector<Scene> scenes(datasets.size());
-  for (size_t i = 0; i < datasets.size(); ++i) {
-    Scene& s = scenes[i];
-    s.name = names[i];
-    s.dataset = datasets[i];
-    s.train = read_split(s.dataset, "train");
-    log_split_warnings(s.train);
-    s.test = read_split(s.dataset, "test");
-    log_split_warnings(s.test);
-    PairMiningOptions mining = settings.mining;
-    if (s.dataset.format == DatasetFormat::kCambridge) {
-      mining.overlap = read_overlap_options(config, DatasetFormat::kCambridge);
-    }
-    PairMiningStats stats;
-    std::vector<PairRecord> records =
-        mine_pairs(s.train.frames, s.train.frames, true, mining, &stats);
-    PairSet train_pairs =
-        make_pair_set(s.dataset, s.train, s.train, mining, std::move(records), stats);
-    if (train_pairs.pairs.empty()) {
-      throw InputError(str_cat("scene '", s.name, "': no train x train pair has overlap in [",
-                               mining.min_score, ", ", mining.max_score, "]"));
-    }
-    s.training = split_train_validation(train_pairs, s.train.frames, settings.selection,
-                                        settings.validation, settings.train.seed, s.name);
-    s.naive = fit_naive_model(pair_labels(s.training.train));
-    PairMiningOptions test_mining = mining;
-    test_mining.min_score = eval.eval.sweep.thresholds.front();
-    test_mining.max_score = 1.0;
-    records = mine_pairs(s.train.frames, s.test.frames, false, test_mining, &stats);
-    s.test_pairs =
-        make_pair_set(s.dataset, s.train, s.test, test_mining, std::move(records), stats);
-    spdlog::info("scene '{}': {} train / {} test frames, {} training pairs, {} test x train pairs",
-                 s.name, s.train.frames.size(), s.test.frames.size(), s.training.train.pairs.size(),
-                 s.test_pairs.pairs.size());
-  }
-  return scenes;
-}
-
-// The model of each row: the given checkpoint, or trained on the row's scene.
-void train_rows(const GeneralizePlan& plan, const std::vector<Scene>& scenes,
-                const std::string& out_dir, bool progress, GeneralizeResult* result) {
-  const auto scene_index = [&](const std::string& name) {
-    return static_cast<size_t>(std::find(plan.names.begin(), plan.names.end(), name) -
-                               plan.names.begin());
-  };
-  for (size_t r = 0; r < plan.rows.size(); ++r) {
-    const std::string& row = plan.rows[r];
-    std::string checkpoint;
-    if (plan.options.checkpoints.count(row)) {
-      checkpoint = plan.options.checkpoints.at(row);
-    } else {
-      std::vector<const Scene*> trained;
-      for (const std::string& name : plan.row_scenes[r]) {
-        trained.push_back(&scenes[scene_index(name)]);
-      }
-      checkpoint = train_row_model(plan.settings, trained, join_path(out_dir, "train_" + row),
-                                   plan.config_yaml, progress);
-    }
-    result->trained.push_back(row);
-    result->checkpoints.push_back(checkpoint);
-  }
-  result->scenes = plan.names;
-}
-
-// Every row's model on every scene (a cell each, with its own eval report under cells/).
-// Returns the loaded models.
-std::vector<Model> evaluate_cells(const GeneralizePlan& plan, std::vector<Scene>& scenes,
-                                  const GeneralizeFlags& flags, bool has_model_section,
-                                  GeneralizeResult* result_out) {
-  GeneralizeResult& result = *result_out;
-  const TrainConfig& settings = plan.settings;
-  const EvalRunOptions& eval = plan.eval;
-  const std::vector<std::string>& rows = plan.rows;
-  const bool progress = !flags.common.quiet;
-  std::vector<Model> models;
-  for (size_t r = 0; r < rows.size(); ++r) {
-    // A model trained elsewhere (generalize.models) has its own architecture.
-    Model model = load_checked_model(result.checkpoints[r],
-                                     has_model_section && !plan.options.models.count(rows[r]),
-                                     settings.model);
-    if (!model.siamese) {
-      throw InputError(str_cat(result.checkpoints[r],
-                               ": a naive checkpoint; generalize needs the "
-                               "Siamese model of scene '",
-                               rows[r], "'"));
-    }
-    models.push_back(model);
-    std::vector<GeneralizeCell> cells;
-    for (Scene& s : scenes) {
-      GeneralizeCell cell;
-      cell.train_scene = rows[r];
-      cell.eval_scene = s.name;
-      if (s.test_pairs.pairs.empty()) {
-        spdlog::warn("scene '{}' has no test x train pair with overlap >= {}: its column is n/a",
-                     s.name, eval.eval.sweep.thresholds.front());
-        cell.sweep = sweep_thresholds({}, naive_prediction(s.naive), eval.eval.sweep);
-        cells.push_back(cell);
-        continue;
-      }
-      spdlog::info("evaluating the model of '{}' on '{}' ({} pairs)", rows[r], s.name,
-                   s.test_pairs.pairs.size());
-      const RelativeEvaluation evaluation =
-          evaluate_relative(models.back(), s.naive, s.test_pairs, s.train.frames, s.test.frames,
-                            settings.validation_images, eval.eval, progress_callbacks(progress));
-      cell.sweep = evaluation.sweep;
-      const std::string cell_dir =
-          join_path(join_path(flags.out_dir, "cells"), rows[r] + "_on_" + s.name);
-      ensure_directory(cell_dir);
-      write_predictions_npy(join_path(cell_dir, "predictions.npy"), evaluation.predictions);
-      EvalReportInfo info;
-      info.scene = s.name;
-      info.config = flags.common.config_path;
-      info.checkpoint = result.checkpoints[r];
-      info.model = model_options_json(models.back().options);
-      info.naive_source = str_cat("fit on the ", s.training.train.pairs.size(),
-                                  " training pairs of '", s.name, "'");
-      info.pairs_source = "mined test x train pairs";
-      info.total_pairs = s.test_pairs.pairs.size();
-      info.skipped_pairs = evaluation.skipped_pairs;
-      info.missing_images = evaluation.missing_images;
-      info.images = evaluation.images;
-      info.descriptor_seconds = evaluation.descriptor_seconds;
-      info.decode_seconds = evaluation.decode_seconds;
-      info.plots = eval.plots;
-      log_report_warnings(write_eval_report(cell_dir, evaluation.sweep, eval.eval.sweep,
-                                            evaluation.predictions, evaluation.naive, info)
-                              .warnings);
-      cells.push_back(cell);
-    }
-    result.cells.push_back(cells);
-  }
-
-  return models;
-}
-
-// The descriptor similarity between the scenes' sampled images (the first row's model).
-void scene_similarity(const GeneralizePlan& plan, const std::vector<Scene>& scenes,
-                      std::vector<Model>& models, GeneralizeResult* result_out) {
-  GeneralizeResult& result = *result_out;
-  const TrainConfig& settings = plan.settings;
-  const EvalRunOptions& eval = plan.eval;
-  const std::vector<std::string>& rows = plan.rows;
-  const GeneralizeOptions& options = plan.options;
-  result.similarity_model = rows.front();
-  result.similarity_samples = static_cast<size_t>(options.similarity_samples);
-  std::vector<DescriptorMatrix> descriptors;
-  for (const Scene& s : scenes) {
-    std::vector<Frame> all = s.train.frames;
-    all.insert(all.end(), s.test.frames.begin(), s.test.frames.end());
-    std::vector<Frame> with_images;
-    for (size_t i = 0; i < all.size(); ++i) {
-      if (!all[i].image_path.empty() && is_file(all[i].image_path)) with_images.push_back(all[i]);
-    }
-    std::vector<Frame> sample;
-    for (size_t i : even_sample(with_images.size(), result.similarity_samples))
-      sample.push_back(with_images[i]);
-    descriptors.push_back(compute_descriptors(models.front(), sample, settings.validation_images,
-                                              eval.eval.inference));
-  }
-  result.similarity.assign(scenes.size(), std::vector<SimilarityStats>(scenes.size()));
-  for (size_t a = 0; a < scenes.size(); ++a) {
-    for (size_t b = 0; b < scenes.size(); ++b) {
-      result.similarity[a][b] = descriptor_similarity(descriptors[a], descriptors[b], a == b);
+// What the pipeline takes from the configuration besides the plan: each synthetic scene's
+// synth.yaml and the Cambridge overlap settings (read after the resolved config.yaml is made, as
+// they were when the pipeline read them itself).
+void read_scene_settings(Config& config, GeneralizePlan* plan) {
+  for (int seed : plan->seeds) plan->synth_yamls.push_back(synth_yaml(config, seed));
+  for (const DatasetOptions& d : plan->datasets) {
+    if (d.format == DatasetFormat::kCambridge) {
+      plan->cambridge_overlap = read_overlap_options(config, DatasetFormat::kCambridge);
+      break;
     }
   }
 }
@@ -460,23 +136,20 @@ void scene_similarity(const GeneralizePlan& plan, const std::vector<Scene>& scen
 int run_generalize(const GeneralizeFlags& flags) {
   setup_logging(flags.common);
   Config config = Config::load(flags.common.config_path, flags.common.overrides);
-  const bool progress = !flags.common.quiet;
   GeneralizePlan plan = read_plan(config, flags);
+  read_scene_settings(config, &plan);
   const OutputLock lock = lock_output_dir(flags.out_dir, "rpr generalize");
   ensure_directory(flags.out_dir);
   write_text_atomic(join_path(flags.out_dir, "config.yaml"), plan.config_yaml);
-  std::vector<Scene> scenes = make_scenes(plan, config, progress);
-  GeneralizeResult result;
-  result.sweep = plan.eval.eval.sweep;
-  result.threshold = plan.options.threshold;
-  train_rows(plan, scenes, flags.out_dir, progress, &result);
-  std::vector<Model> models = evaluate_cells(plan, scenes, flags, config.has("model"), &result);
-  scene_similarity(plan, scenes, models, &result);
-  const ReportFiles files =
-      write_generalize_report(flags.out_dir, result, flags.common.config_path, plan.eval.plots);
-  log_report_warnings(files.warnings);
+  GeneralizeRunOptions run;
+  run.out_dir = flags.out_dir;
+  run.config_path = flags.common.config_path;
+  run.progress = !flags.common.quiet;
+  run.model_from_config = config.has("model");
+  const GeneralizeOutput output = run_generalization(plan, run);
   std::printf("%s\ngeneralization written to %s\n  report: %s\n",
-              generalize_markdown(result).c_str(), flags.out_dir.c_str(), files.markdown.c_str());
+              generalize_markdown(output.result).c_str(), flags.out_dir.c_str(),
+              output.files.markdown.c_str());
   return kExitOk;
 }
 

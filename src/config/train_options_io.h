@@ -13,6 +13,7 @@
 #include "model/model.h"
 #include "train/train_data.h"
 #include "train/train_options.h"
+#include "train/train_setup.h"  // TrainConfig, SceneSetup, make_train_job
 #include "train/trainer.h"
 
 namespace rpr {
@@ -36,32 +37,6 @@ ValidationOptions read_validation_options(Config& config);
 // train.{min_overlap, max_overlap, max_pairs, scene_weighting}.
 PairSelectionOptions read_pair_selection_options(Config& config);
 
-// One scene of a run: its dataset and how its pairs are mined.
-struct SceneSetup {
-  DatasetOptions dataset;
-  PairMiningOptions mining;
-};
-
-// Everything `rpr train` reads.
-struct TrainConfig {
-  std::vector<SceneSetup> scenes;      // the dataset section, or each element of datasets (its
-                                       // overlap section over the top-level one); at least one
-  DatasetOptions dataset;              // the first scene's (what eval, reloc and score evaluate)
-  PairMiningOptions mining;            // overlap.*; its score range follows train.min/max_overlap
-                                       // unless pairs.min_score / pairs.max_score are set
-  std::string pairs_file;              // train.pairs: a pair file of the train split to use
-                                       // instead of mining; empty: mine
-  PairSelectionOptions selection;      // train.min_overlap, ...
-  ValidationOptions validation;        // validation.*
-  ImageTransformOptions train_images;  // images.train.*
-  ImageTransformOptions validation_images;  // images.eval.*
-  LoaderOptions loader;                     // loader.*
-  PairDatasetOptions samples;               // loader.swap_probability, cache, ...
-  ModelOptions model;                       // model.*
-  LossOptions loss;                         // loss.*
-  TrainOptions train;                       // train.*, seed, threads
-  double distributed_timeout_s = 300.0;     // distributed.timeout_s: collective timeout, > 0
-};
 // With several scenes (datasets), scenes holds each and dataset / mining the first's; both
 // dataset and datasets set is a ConfigError, unless dataset_overrides_list (rpr eval, reloc,
 // score: a run trained on a list is evaluated on the scene given by dataset.*, the list is
@@ -70,13 +45,5 @@ TrainConfig read_train_config(Config& config, bool dataset_overrides_list = fals
 // Everything read_train_config reads except the dataset section (left at its defaults with
 // `format`, which picks the overlap defaults): for commands whose scenes come from elsewhere.
 TrainConfig read_train_settings(Config& config, DatasetFormat format);
-
-// The trainer's job for `setup` on the divided pairs of the train split `frames`: model, loss,
-// optimiser and loader settings, the training pairs with the training transform, the validation
-// pairs (if any) with the evaluation transform and no pair swap. `pair_source` names the pairs
-// in messages. The caller sets the distributed options.
-TrainJob make_train_job(const TrainConfig& setup, const TrainValidationPairs& split,
-                        const std::vector<Frame>& frames, const std::string& run_dir,
-                        const std::string& config_yaml, const std::string& pair_source);
 
 }  // namespace rpr

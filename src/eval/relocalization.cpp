@@ -160,11 +160,10 @@ void RelocOptions::check() const {
   }
 }
 
-RelocResult relocalize_queries(const std::vector<Frame>& map, const std::vector<Frame>& queries,
-                               const Neighbours& neighbours, const RelativePosePredictor& model,
-                               const RelativePosePredictor& naive, const RelocOptions& options) {
-  options.check();
-  const size_t n = queries.size();
+namespace {
+
+// Throws InputError unless `neighbours` holds k >= 1 map indices (< map_size) per query.
+void check_neighbours(const Neighbours& neighbours, size_t map_size, size_t n) {
   const int k = neighbours.k;
   if (k < 1 || neighbours.index.size() != n * static_cast<size_t>(k) ||
       neighbours.similarity.size() != neighbours.index.size()) {
@@ -172,11 +171,51 @@ RelocResult relocalize_queries(const std::vector<Frame>& map, const std::vector<
                              " entries (k = ", k, ") do not match ", n, " queries"));
   }
   for (int index : neighbours.index) {
-    if (index < 0 || static_cast<size_t>(index) >= map.size()) {
+    if (index < 0 || static_cast<size_t>(index) >= map_size) {
       throw InputError(str_cat("relocalization: neighbour index ", index, " outside the map of ",
-                               map.size(), " frames"));
+                               map_size, " frames"));
     }
   }
+}
+
+// The error summaries of each estimate and the anchors' overlap statistics, from the queries.
+void summarize_queries(const RelocOptions& options, RelocResult* result) {
+  const size_t n = result->queries.size();
+  const auto summary = [&](Rigid3 RelocQuery::*estimate) {
+    std::vector<double> e_t(n), e_r(n);
+    for (size_t q = 0; q < n; ++q) {
+      const RelocQuery& r = result->queries[q];
+      e_t[q] = translation_error(r.truth, r.*estimate);
+      e_r[q] = rotation_error_deg(r.truth, r.*estimate);
+    }
+    return summarize_errors(e_t, e_r, options.thresholds);
+  };
+  result->retrieval = summary(&RelocQuery::retrieval);
+  result->top1 = summary(&RelocQuery::top1);
+  result->fused = summary(&RelocQuery::fused);
+  if (result->has_naive) result->naive = summary(&RelocQuery::naive);
+  std::vector<double> anchor_overlaps, best_overlaps;
+  size_t overlapping = 0;
+  for (const RelocQuery& r : result->queries) {
+    anchor_overlaps.push_back(r.anchor_overlap);
+    if (std::isfinite(r.best_overlap)) best_overlaps.push_back(r.best_overlap);
+    overlapping += r.anchor_overlap > 0;
+  }
+  result->median_anchor_overlap = median(anchor_overlaps);
+  result->mean_anchor_overlap = mean(anchor_overlaps);
+  result->overlapping_fraction = n ? static_cast<double>(overlapping) / n : NAN;
+  result->median_best_overlap = median(best_overlaps);
+}
+
+}  // namespace
+
+RelocResult relocalize_queries(const std::vector<Frame>& map, const std::vector<Frame>& queries,
+                               const Neighbours& neighbours, const RelativePosePredictor& model,
+                               const RelativePosePredictor& naive, const RelocOptions& options) {
+  options.check();
+  const size_t n = queries.size();
+  const int k = neighbours.k;
+  check_neighbours(neighbours, map.size(), n);
   RelocResult result;
   result.k = k;
   result.has_naive = static_cast<bool>(naive);
@@ -240,30 +279,7 @@ RelocResult relocalize_queries(const std::vector<Frame>& map, const std::vector<
       }
     }
   });
-  const auto summary = [&](Rigid3 RelocQuery::*estimate) {
-    std::vector<double> e_t(n), e_r(n);
-    for (size_t q = 0; q < n; ++q) {
-      const RelocQuery& r = result.queries[q];
-      e_t[q] = translation_error(r.truth, r.*estimate);
-      e_r[q] = rotation_error_deg(r.truth, r.*estimate);
-    }
-    return summarize_errors(e_t, e_r, options.thresholds);
-  };
-  result.retrieval = summary(&RelocQuery::retrieval);
-  result.top1 = summary(&RelocQuery::top1);
-  result.fused = summary(&RelocQuery::fused);
-  if (naive) result.naive = summary(&RelocQuery::naive);
-  std::vector<double> anchor_overlaps, best_overlaps;
-  size_t overlapping = 0;
-  for (const RelocQuery& r : result.queries) {
-    anchor_overlaps.push_back(r.anchor_overlap);
-    if (std::isfinite(r.best_overlap)) best_overlaps.push_back(r.best_overlap);
-    overlapping += r.anchor_overlap > 0;
-  }
-  result.median_anchor_overlap = median(anchor_overlaps);
-  result.mean_anchor_overlap = mean(anchor_overlaps);
-  result.overlapping_fraction = n ? static_cast<double>(overlapping) / n : NAN;
-  result.median_best_overlap = median(best_overlaps);
+  summarize_queries(options, &result);
   return result;
 }
 

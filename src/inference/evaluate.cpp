@@ -4,6 +4,7 @@
 #include <unordered_map>
 
 #include "data/pair_loader.h"
+#include "data/pose_codec.h"
 #include "eval/predictions.h"
 #include "geometry/rotation.h"
 #include "util/blas_threads.h"
@@ -30,11 +31,10 @@ void end(const EvalCallbacks& callbacks) {
 }
 
 // The canonical pose of row i of a prediction's translation [B, 3] and rotation [B, 4] tensors.
+// A zero or non-finite quaternion has no rotation: InputError (data/pose_codec.h), as training's
+// validation refuses it, never a made-up pose with garbage errors.
 Rigid3 pose_of(const float* translation, const float* rotation, int64_t i) {
-  const float* t = translation + 3 * i;
-  const float* q = rotation + 4 * i;
-  return canonical_pose(
-      Rigid3(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), Eigen::Vector3d(t[0], t[1], t[2])));
+  return canonical_pose(decode_pose(translation + 3 * i, rotation + 4 * i));
 }
 
 // Pairs per correlation-decoder call (decode_pairs).
@@ -137,8 +137,13 @@ std::vector<Rigid3> decode_one_way(Model& model, const DescriptorMatrix& anchor_
     const float* q_data = q.data_ptr<float>();
     parallel_for(static_cast<size_t>(t.size(0)), options.threads, 4096,
                  [&](size_t b, size_t e, int) {
-                   for (size_t i = b; i < e; ++i)
-                     out[start + i] = pose_of(t_data, q_data, static_cast<int64_t>(i));
+                   for (size_t i = b; i < e; ++i) try {
+                       out[start + i] = pose_of(t_data, q_data, static_cast<int64_t>(i));
+                     } catch (const InputError& e) {
+                       throw InputError(str_cat("pair ", start + i, " (anchor ", anchors[start + i],
+                                                ", query ", queries[start + i],
+                                                "): the model's prediction: ", e.what()));
+                     }
                  });
   };
   if (model.siamese->correlation()) {
@@ -178,6 +183,61 @@ std::vector<Rigid3> decode_one_way(Model& model, const DescriptorMatrix& anchor_
   }
   end(callbacks);
   return out;
+}
+
+// The pairs to evaluate: those whose frames have images (every pair for a model that needs
+// none). Used frames without an image are listed in result->missing_images and their pairs
+// counted in result->skipped_pairs when `skip_missing`; otherwise an InputError lists them.
+// Throws InputError when no pair is left.
+std::vector<PairRecord> pairs_with_images(const PairSet& pairs, const std::vector<Frame>& anchors,
+                                          const std::vector<Frame>& queries, bool needs_images,
+                                          bool skip_missing, RelativeEvaluation* result) {
+  std::vector<bool> anchor_used(anchors.size(), false), query_used(queries.size(), false);
+  std::vector<bool> anchor_missing(anchors.size(), false), query_missing(queries.size(), false);
+  for (const PairRecord& p : pairs.pairs) {
+    anchor_used[p.anchor] = true;
+    query_used[p.query] = true;
+  }
+  if (needs_images) {
+    for (size_t i : frames_without_images(anchors)) {
+      if (!anchor_used[i]) continue;
+      anchor_missing[i] = true;
+      result->missing_images.push_back("anchor " + anchors[i].name);
+    }
+    for (size_t i : frames_without_images(queries)) {
+      if (!query_used[i]) continue;
+      query_missing[i] = true;
+      result->missing_images.push_back("query " + queries[i].name);
+    }
+  }
+  if (!result->missing_images.empty() && !skip_missing) {
+    std::string list;
+    constexpr size_t kShown = 10;
+    for (size_t i = 0; i < result->missing_images.size() && i < kShown; ++i) {
+      list += (i ? ", " : "") + result->missing_images[i];
+    }
+    if (result->missing_images.size() > kShown) {
+      list += str_cat(" and ", result->missing_images.size() - kShown, " more");
+    }
+    throw InputError(str_cat(result->missing_images.size(),
+                             " frames of the evaluation pairs have no colour image on disk: ", list,
+                             "; set eval.skip_missing_images: true to skip their pairs"));
+  }
+  std::vector<PairRecord> kept;
+  kept.reserve(pairs.pairs.size());
+  for (const PairRecord& p : pairs.pairs) {
+    if (anchor_missing[p.anchor] || query_missing[p.query]) {
+      ++result->skipped_pairs;
+      continue;
+    }
+    kept.push_back(p);
+  }
+  if (kept.empty()) {
+    throw InputError(str_cat("no evaluation pair is left (", pairs.pairs.size(), " pairs, ",
+                             result->skipped_pairs, " skipped for missing images)"));
+  }
+
+  return kept;
 }
 
 }  // namespace
@@ -259,53 +319,12 @@ RelativeEvaluation evaluate_relative(Model& model, Model& naive, const PairSet& 
   }
   RelativeEvaluation result;
   const bool needs_images = static_cast<bool>(model.siamese);
+  const std::vector<PairRecord> kept = pairs_with_images(pairs, anchors, queries, needs_images,
+                                                         options.skip_missing_images, &result);
   std::vector<bool> anchor_used(anchors.size(), false), query_used(queries.size(), false);
-  std::vector<bool> anchor_missing(anchors.size(), false), query_missing(queries.size(), false);
-  for (const PairRecord& p : pairs.pairs) {
+  for (const PairRecord& p : kept) {
     anchor_used[p.anchor] = true;
     query_used[p.query] = true;
-  }
-  if (needs_images) {
-    for (size_t i : frames_without_images(anchors)) {
-      if (!anchor_used[i]) continue;
-      anchor_missing[i] = true;
-      result.missing_images.push_back("anchor " + anchors[i].name);
-    }
-    for (size_t i : frames_without_images(queries)) {
-      if (!query_used[i]) continue;
-      query_missing[i] = true;
-      result.missing_images.push_back("query " + queries[i].name);
-    }
-  }
-  if (!result.missing_images.empty() && !options.skip_missing_images) {
-    std::string list;
-    constexpr size_t kShown = 10;
-    for (size_t i = 0; i < result.missing_images.size() && i < kShown; ++i) {
-      list += (i ? ", " : "") + result.missing_images[i];
-    }
-    if (result.missing_images.size() > kShown) {
-      list += str_cat(" and ", result.missing_images.size() - kShown, " more");
-    }
-    throw InputError(str_cat(result.missing_images.size(),
-                             " frames of the evaluation pairs have no colour image on disk: ", list,
-                             "; set eval.skip_missing_images: true to skip their pairs"));
-  }
-  std::vector<PairRecord> kept;
-  kept.reserve(pairs.pairs.size());
-  std::fill(anchor_used.begin(), anchor_used.end(), false);
-  std::fill(query_used.begin(), query_used.end(), false);
-  for (const PairRecord& p : pairs.pairs) {
-    if (anchor_missing[p.anchor] || query_missing[p.query]) {
-      ++result.skipped_pairs;
-      continue;
-    }
-    kept.push_back(p);
-    anchor_used[p.anchor] = true;
-    query_used[p.query] = true;
-  }
-  if (kept.empty()) {
-    throw InputError(str_cat("no evaluation pair is left (", pairs.pairs.size(), " pairs, ",
-                             result.skipped_pairs, " skipped for missing images)"));
   }
 
   const UsedFrames used_anchors = used_frames(anchors, anchor_used);

@@ -408,6 +408,33 @@ TEST_F(EvalCommandTest, GeneralizeOneSceneRowTrainsAsRprTrainDoes) {
   }
 }
 
+// A row's model is reused only from a finished run of the same configuration: one trained with
+// other settings is trained again (it was once reused silently, whatever its config hash).
+TEST_F(EvalCommandTest, GeneralizeRetrainsARowModelOfAnotherConfiguration) {
+  const std::string config = fixture->dir.file("reuse.yaml");
+  test::write_file(config, training_config_text() +
+                               "generalize:\n  synthetic_scenes: 0\n  similarity_samples: 4\n");
+  const std::string out = fixture->dir.file("reuse");
+  const auto generalize = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args = {"generalize", "--quiet", "--config",  config,
+                                     "--out",      out,       "--no-plots"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const test::CommandResult r = run_full(generalize_main, args);
+    EXPECT_EQ(r.code, 0) << r.err;
+  };
+  const std::string run_config = join_path(out, "train_scene/config.yaml");
+  const std::string last = join_path(out, "train_scene/checkpoints/last.pt");
+  generalize({});
+  ASSERT_TRUE(is_file(last));
+  EXPECT_EQ(read(run_config).find("0.000375"), std::string::npos);
+  generalize({"--set", "train.lr=0.000375"});
+  EXPECT_NE(read(run_config).find("0.000375"), std::string::npos) << read(run_config);
+  // The same configuration again: the finished run is reused, not trained a third time.
+  const auto written = std::filesystem::last_write_time(last);
+  generalize({"--set", "train.lr=0.000375"});
+  EXPECT_EQ(std::filesystem::last_write_time(last), written);
+}
+
 TEST_F(EvalCommandTest, GeneralizeLeaveOneOutNeverTrainsOnTheSceneItEvaluates) {
   const std::string out = fixture->dir.file("loo");
   const std::string config = fixture->dir.file("loo.yaml");

@@ -319,5 +319,38 @@ TEST_F(EvaluateTest, RelocalizationChecksKAndTheMap) {
                InputError);
 }
 
+// A rotation head that outputs zeros has no rotation: rpr eval refuses it with the pair it met,
+// as training's validation does, instead of scoring a made-up pose.
+TEST(DecodePairs, ZeroPredictedQuaternionIsAnErrorNamingThePair) {
+  torch::manual_seed(3);
+  ModelOptions options;
+  options.siamese.backbone.width = 8;
+  options.siamese.backbone.stem = StemType::kLight;
+  options.siamese.descriptor_dim = 16;
+  options.siamese.decoder_hidden = {32};
+  Model model = build_model(options);
+  {
+    torch::NoGradGuard no_grad;
+    for (auto& item : model.siamese->named_parameters()) {
+      if (item.key().find("rotation.") != std::string::npos) item.value().zero_();
+    }
+  }
+  const int64_t dim = model.siamese->code_dim();
+  DescriptorMatrix codes = DescriptorMatrix::Random(3, dim);
+  InferenceOptions inference;
+  inference.threads = 1;
+  try {
+    decode_pairs(model, codes, codes, {0, 1, 2}, {1, 2, 0}, inference);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("pair 0 (anchor 0, query 1): the model's prediction: quaternion (0, 0, "
+                           "0, 0)"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("cannot be normalised"), std::string::npos) << message;
+  }
+}
+
 }  // namespace
 }  // namespace rpr
