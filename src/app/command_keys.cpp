@@ -11,6 +11,7 @@
 #include "config/config.h"
 #include "config/config_keys.h"
 #include "config/options_io.h"
+#include "data/pair_calibrate.h"
 #include "util/error.h"
 #include "util/text.h"
 #ifdef RPR_WITH_TRAIN
@@ -123,6 +124,7 @@ void read_all_sections(Config& config) {
   std::string split;
   config.read("pairs.anchor_split", &split);
   config.read("pairs.query_split", &split);
+  read_calibration_options(config);
   read_synth_options(config);
   read_eval_run_options(config);
   read_reloc_run_options(config, dataset.format);

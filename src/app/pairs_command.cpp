@@ -4,22 +4,30 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
 
 #include "app/cli.h"
 #include "app/command_keys.h"
 #include "app/commands.h"
 #include "config/config.h"
+#include "config/config_keys.h"
 #include "config/options_io.h"
+#include "data/pair_calibrate.h"
 #include "data/pair_compare.h"
 #include "data/pair_mining.h"
 #include "data/pair_plots.h"
 #include "data/pair_stats.h"
+#include "eval/calibration_report.h"
 #include "util/error.h"
 #include "util/files.h"
 #include "util/progress.h"
+#include "util/text.h"
 
 namespace rpr {
 
@@ -122,6 +130,7 @@ int run_mine(const MineFlags& flags) {
 struct StatsFlags {
   std::vector<std::string> files;
   std::string out_dir;
+  std::string target;  // a diameter table (data/pair_calibrate.h): ratios at its thresholds
   std::vector<double> thresholds = default_thresholds();
   bool quiet = false;
   bool plot = false;
@@ -134,12 +143,15 @@ int run_stats(const StatsFlags& flags) {
     }
   }
   if (flags.plot && flags.out_dir.empty()) throw ConfigError("--plot needs --out DIR");
+  std::optional<DiameterTable> target;
+  if (!flags.target.empty()) target = read_diameter_table(flags.target);
+  const std::vector<double>& thresholds = target ? target->thresholds : flags.thresholds;
   std::vector<PairStats> stats;
   std::vector<std::string> splits;
   std::vector<std::string> methods;
   for (const std::string& file : flags.files) {
     const PairSet set = read_pair_set(file);
-    stats.push_back(compute_pair_stats(set, flags.thresholds));
+    stats.push_back(compute_pair_stats(set, thresholds));
     splits.push_back(set.info.anchor_split + " x " + set.info.query_split);
     methods.push_back(set.info.method);
   }
@@ -153,6 +165,8 @@ int run_stats(const StatsFlags& flags) {
   const std::string bins_md = bins_markdown(stats);
   const std::string diameter_md = diameter_markdown(stats);
   std::printf("Pairs per overlap bin\n\n%s\n%s", bins_md.c_str(), diameter_md.c_str());
+  const std::string ratio_md = target ? target_ratio_markdown(stats, *target) : "";
+  if (target) std::printf("\n%s", ratio_md.c_str());
   if (!flags.out_dir.empty()) {
     const OutputLock lock = lock_output_dir(flags.out_dir, "rpr pairs stats");
     ensure_directory(flags.out_dir);
@@ -160,6 +174,11 @@ int run_stats(const StatsFlags& flags) {
     write_text_atomic(join_path(flags.out_dir, "pair_bins.md"), bins_md);
     write_text_atomic(join_path(flags.out_dir, "subspace_diameter.csv"), diameter_csv(stats));
     write_text_atomic(join_path(flags.out_dir, "subspace_diameter.md"), diameter_md);
+    if (target) {
+      write_text_atomic(join_path(flags.out_dir, "target_ratio.csv"),
+                        target_ratio_csv(stats, *target));
+      write_text_atomic(join_path(flags.out_dir, "target_ratio.md"), ratio_md);
+    }
     std::printf("\nstatistics written to %s (pair_bins.{csv,md}, subspace_diameter.{csv,md})\n",
                 flags.out_dir.c_str());
     if (flags.plot) {
@@ -241,6 +260,209 @@ int run_csv(const CsvFlags& flags) {
   return kExitOk;
 }
 
+struct CalibrateFlags {
+  CommonFlags common;
+  std::string target;
+  std::vector<std::string> searches;
+  std::string out_dir = "runs/calibrate";
+  bool no_plot = false;
+};
+
+// One --search argument: "[dataset:]key=v1,v2,..." (key with or without "overlap.").
+struct Search {
+  std::string dataset;  // empty: every dataset of the table
+  std::string key;      // "overlap.far"
+  std::vector<std::string> values;
+};
+
+// The keys a search may vary: the frustum scorer's overlap keys.
+std::vector<std::string> searchable_keys() {
+  std::vector<std::string> keys;
+  for (const ConfigKey& key : config_keys()) {
+    const std::string name(key.key);
+    if (name.rfind("overlap.", 0) != 0 || name == "overlap.method" ||
+        name.rfind("overlap.depth.", 0) == 0) {
+      continue;
+    }
+    keys.push_back(name);
+  }
+  return keys;
+}
+
+Search parse_search(const std::string& text) {
+  const std::string where = "--search '" + text + "'";
+  Search search;
+  std::string rest = text;
+  const size_t colon = rest.find(':');
+  if (colon != std::string::npos && colon < rest.find('=')) {
+    search.dataset = rest.substr(0, colon);
+    rest = rest.substr(colon + 1);
+    if (search.dataset != "7scenes" && search.dataset != "cambridge") {
+      throw ConfigError(
+          str_cat(where, ": dataset prefix '", search.dataset, "' is not 7scenes or cambridge"));
+    }
+  }
+  const size_t equals = rest.find('=');
+  if (equals == std::string::npos) {
+    throw ConfigError(str_cat(where, ": expected [dataset:]key=v1,v2,..."));
+  }
+  search.key = rest.substr(0, equals);
+  if (search.key.rfind("overlap.", 0) != 0) search.key = "overlap." + search.key;
+  const std::vector<std::string> keys = searchable_keys();
+  if (std::find(keys.begin(), keys.end(), search.key) == keys.end()) {
+    std::string list;
+    for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k;
+    throw ConfigError(str_cat(where, ": '", rest.substr(0, equals),
+                              "' is not an overlap key of the frustum scorer; searchable: ", list));
+  }
+  std::string value;
+  std::istringstream values(rest.substr(equals + 1));
+  while (std::getline(values, value, ',')) {
+    value = std::string(trim(value));
+    if (value.empty()) throw ConfigError(str_cat(where, ": an empty value in the list"));
+    search.values.push_back(value);
+  }
+  if (search.values.empty()) throw ConfigError(str_cat(where, ": no values to search"));
+  return search;
+}
+
+// The searches that apply to `dataset`: every general one, a dataset's own replacing a general
+// one of the same key. Two searches of one key for one dataset are an error.
+std::vector<Search> dataset_searches(const std::vector<Search>& searches,
+                                     const std::string& dataset) {
+  std::vector<Search> chosen;
+  for (const bool own : {false, true}) {
+    for (const Search& search : searches) {
+      if (own ? search.dataset != dataset : !search.dataset.empty()) continue;
+      auto same = std::find_if(chosen.begin(), chosen.end(),
+                               [&](const Search& s) { return s.key == search.key; });
+      if (same != chosen.end() && same->dataset == search.dataset) {
+        throw ConfigError(str_cat("--search: ", search.key, " is searched twice",
+                                  own ? " for " + dataset : std::string()));
+      }
+      if (same != chosen.end()) {
+        *same = search;
+      } else {
+        chosen.push_back(search);
+      }
+    }
+  }
+  return chosen;
+}
+
+// The cartesian product of the searches (the first varies slowest), each setting resolved by
+// the overlap reader over the base config and the dataset's defaults.
+std::vector<CalibrationSetting> search_settings(const CalibrateFlags& flags,
+                                                const std::vector<Search>& searches,
+                                                const std::string& dataset) {
+  size_t count = 1;
+  for (const Search& search : searches) count *= search.values.size();
+  std::vector<CalibrationSetting> settings;
+  for (size_t index = 0; index < count; ++index) {
+    CalibrationSetting setting;
+    std::vector<std::string> overrides = flags.common.overrides;
+    size_t rest = index;
+    for (size_t k = searches.size(); k-- > 0;) {
+      const Search& search = searches[k];
+      const std::string& value = search.values[rest % search.values.size()];
+      rest /= search.values.size();
+      setting.values.insert(setting.values.begin(), {search.key, value});
+    }
+    for (const auto& [key, value] : setting.values) overrides.push_back(key + "=" + value);
+    Config config = Config::load(flags.common.config_path, overrides);
+    try {
+      setting.overlap = read_overlap_options(config, calibration_format(dataset));
+    } catch (const ConfigError& e) {
+      std::string values;
+      for (const std::string& o : overrides) values += " " + o;
+      throw ConfigError(str_cat(e.what(), " (searched setting for ", dataset, ":", values, ")"));
+    }
+    settings.push_back(std::move(setting));
+  }
+  return settings;
+}
+
+int run_calibrate(const CalibrateFlags& flags) {
+  setup_logging(flags.common);
+  if (flags.searches.empty()) {
+    throw ConfigError(
+        "rpr pairs calibrate: give at least one --search key=v1,v2,... (for example "
+        "--search far=3,4,5)");
+  }
+  std::vector<Search> searches;
+  for (const std::string& text : flags.searches) searches.push_back(parse_search(text));
+  Config config = Config::load(flags.common.config_path, flags.common.overrides);
+  CalibrationRun run;
+  run.options = read_calibration_options(config);
+  read_overlap_options(config, DatasetFormat::kPoseList);  // the base overlap keys, checked
+  config.check_keys();
+  run.config_path = flags.common.config_path;
+  run.searches = flags.searches;
+  run.table = read_diameter_table(flags.target);
+  const std::vector<std::string> datasets = run.table.datasets();
+  for (const Search& search : searches) {
+    if (!search.dataset.empty() &&
+        std::find(datasets.begin(), datasets.end(), search.dataset) == datasets.end()) {
+      throw ConfigError(str_cat("--search '", search.dataset, ":", search.key, "=...': the table ",
+                                flags.target, " has no ", search.dataset, " scene"));
+    }
+  }
+  std::vector<std::pair<std::string, std::vector<CalibrationSetting>>> settings;
+  for (const std::string& dataset : datasets) {
+    const std::vector<Search> chosen = dataset_searches(searches, dataset);
+    if (chosen.empty()) {
+      throw ConfigError(str_cat("--search: nothing to search for the ", dataset,
+                                " scenes of the table (every --search names another dataset)"));
+    }
+    settings.emplace_back(dataset, search_settings(flags, chosen, dataset));
+  }
+  const OutputLock lock = lock_output_dir(flags.out_dir, "rpr pairs calibrate");
+  run.scenes = load_calibration_scenes(run.table, run.options);
+  size_t runs = 0;
+  for (const auto& [dataset, list] : settings) {
+    size_t scenes = 0;
+    for (const CalibrationScene& scene : run.scenes) scenes += scene.dataset == dataset;
+    spdlog::info("{}: {} settings x {} scenes", dataset, list.size(), scenes);
+    runs += list.size() * scenes;
+  }
+  for (const CalibrationScene& scene : run.scenes) {
+    if (scene.stride > 1) {
+      spdlog::info(
+          "{}: {} of {} train frames as anchors (every {}th, pairs.calibrate.max_frames {}), "
+          "each paired with every frame",
+          scene.scene, scene.anchors(), scene.frames.size(), scene.stride, run.options.max_frames);
+    }
+  }
+  const auto start = std::chrono::steady_clock::now();
+  Progress progress("mining settings x scenes", runs, !flags.common.quiet);
+  run.families = calibrate(run.table, run.scenes, settings, run.options,
+                           [&](size_t, size_t) { progress.add(1); });
+  progress.finish();
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const ReportFiles files = write_calibration_report(flags.out_dir, run, !flags.no_plot);
+  write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
+  for (const FamilyCalibration& family : run.families) {
+    std::printf("%s\n", best_ratio_markdown(run, family).c_str());
+    const SettingResult& best = family.results.front();
+    std::printf("%s: best of %zu settings: worst factor %.3f (at %s), mean |log r| %.3f -> %s\n",
+                family.dataset.c_str(), family.settings.size(), best.worst_factor,
+                best.worst_cell.c_str(), best.mean_abs_log,
+                join_path(flags.out_dir, "best_" + family.dataset + ".yaml").c_str());
+    if (!family.best_on_all_frames.empty()) {
+      std::printf(
+          "%s: anchors subsampled (pairs.calibrate.max_frames %d); with every frame as an "
+          "anchor the best setting's diameters differ by at most %.2f%%\n",
+          family.dataset.c_str(), run.options.max_frames, 100.0 * family.subsample_max_change);
+    }
+  }
+  for (const std::string& warning : files.warnings) spdlog::warn("{}", warning);
+  std::printf(
+      "calibration written to %s (calibration.csv, ranking.csv, report.md, report.html) "
+      "in %.1f s\n",
+      flags.out_dir.c_str(), run.seconds);
+  return kExitOk;
+}
+
 }  // namespace
 
 int pairs_main(int argc, char** argv) {
@@ -267,6 +489,11 @@ int pairs_main(int argc, char** argv) {
   stats_cmd->add_option("-o,--out", stats.out_dir, "Write CSV and Markdown tables here");
   stats_cmd->add_option("--thresholds", stats.thresholds, "Overlap thresholds")->delimiter(',');
   stats_cmd->add_flag("--plot", stats.plot, "Also draw overlap_histogram.png into --out (gnuplot)");
+  stats_cmd
+      ->add_option("--target", stats.target,
+                   "A diameter table (dataset,scene,tau_<t>,...): also print rpr / target per "
+                   "scene at its thresholds (written as target_ratio.{csv,md} with --out)")
+      ->check(CLI::ExistingFile);
 
   CompareFlags compare;
   CLI::App* compare_cmd = app.add_subcommand(
@@ -297,12 +524,31 @@ int pairs_main(int argc, char** argv) {
   csv_cmd->add_option("-o,--out", csv.out, "Output CSV")->required();
   csv_cmd->add_option("--max-rows", csv.max_rows, "Refuse larger files")->capture_default_str();
 
+  CalibrateFlags calibrate;
+  CLI::App* calibrate_cmd = app.add_subcommand(
+      "calibrate",
+      "Search overlap settings for the subspace diameters of a published table (dataset,scene,"
+      "tau_<t>,... in metres): mines every table scene's train poses (pairs.calibrate.root) for "
+      "each setting, ranks settings per dataset by the worst factor max(r, 1/r) of r = rpr / "
+      "target, writes calibration.csv, ranking.csv, a report and best_<dataset>.yaml");
+  add_common_flags(*calibrate_cmd, &calibrate.common);
+  calibrate_cmd->add_option("--target", calibrate.target, "Target diameter table (CSV)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  calibrate_cmd->add_option("--search", calibrate.searches,
+                            "[7scenes:|cambridge:]key=v1,v2,... an overlap key and its values "
+                            "(repeatable; the settings are their product)");
+  calibrate_cmd->add_option("-o,--out", calibrate.out_dir, "Output directory")
+      ->capture_default_str();
+  calibrate_cmd->add_flag("--no-plot", calibrate.no_plot, "Skip the diameter figures");
+
   app.require_subcommand(0, 1);
   return parse_and_run(app, argc, argv, [&] {
     if (stats_cmd->parsed()) return run_stats(stats);
     if (compare_cmd->parsed()) return run_compare(compare);
     if (filter_cmd->parsed()) return run_filter(filter);
     if (csv_cmd->parsed()) return run_csv(csv);
+    if (calibrate_cmd->parsed()) return run_calibrate(calibrate);
     return run_mine(mine);
   });
 }

@@ -74,6 +74,11 @@ const std::vector<ConfigKey> kKeys = {
     {"overlap.grid_u", kInt, "sample points across the image width"},
     {"overlap.grid_v", kInt, "sample points across the image height"},
     {"overlap.grid_depth", kInt, "sample depths between near and far"},
+    {"overlap.depth_spacing", kStr,
+     "depth | volume: grid depths evenly spaced in depth, or in frustum volume (more far away)"},
+    {"overlap.near_plane", kStr,
+     "distance | focal: the near plane at overlap.near, or at the focal plane z = 1 m (near "
+     "unused)"},
     {"overlap.max_rotation_deg", kNum,
      "degrees (<= 180): pairs whose viewing directions differ by more score 0"},
     {"overlap.symmetric", kStr, "none | mean | min: how the two directions are combined"},
@@ -88,6 +93,12 @@ const std::vector<ConfigKey> kKeys = {
     {"pairs.max_score", kNum, "keep pairs with overlap <= this"},
     {"pairs.anchor_split", kStr, "rpr pairs: the split of the anchors (train | test)"},
     {"pairs.query_split", kStr, "rpr pairs: the split of the queries (train | test)"},
+    {"pairs.calibrate.root", kStr,
+     "rpr pairs calibrate: pose data holding 7scenes/<scene>/pgt_dslam and cambridge/<Scene>"},
+    {"pairs.calibrate.max_frames", kInt,
+     "rpr pairs calibrate: frames kept per scene (every k-th; 0: all)"},
+    {"pairs.calibrate.check_full", kBool,
+     "rpr pairs calibrate: re-mine the best setting on all frames to measure the subsample"},
 
     // synth
     {"synth.format", kStr, "7scenes | cambridge: the layout written"},

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "data/pair_calibrate.h"
 #include "util/error.h"
 
 namespace rpr {
@@ -54,11 +55,17 @@ void read_overlap_section(Config& config, const std::string& section, PairMining
   config.read(p + "grid_u", &options.frustum.grid_u);
   config.read(p + "grid_v", &options.frustum.grid_v);
   config.read(p + "grid_depth", &options.frustum.grid_depth);
+  std::string depth_spacing = to_string(options.frustum.depth_spacing);
+  config.read(p + "depth_spacing", &depth_spacing);
+  std::string near_plane = to_string(options.frustum.near_plane);
+  config.read(p + "near_plane", &near_plane);
   config.read(p + "max_rotation_deg", &options.max_rotation_deg);
   std::string symmetric = to_string(options.symmetry);
   config.read(p + "symmetric", &symmetric);
   check_section(section, [&] {
     mining->method = parse_overlap_method(method);
+    options.frustum.depth_spacing = parse_depth_spacing(depth_spacing);
+    options.frustum.near_plane = parse_near_plane(near_plane);
     options.symmetry = parse_overlap_symmetry(symmetric);
     options.check();
   });
@@ -97,6 +104,16 @@ PairMiningOptions read_pair_mining_options(Config& config, DatasetFormat format)
     const std::string message = e.what();
     throw ConfigError(message.rfind("threads", 0) == 0 ? message : "pairs." + message);
   }
+  return options;
+}
+
+CalibrationOptions read_calibration_options(Config& config) {
+  CalibrationOptions options;
+  config.read("pairs.calibrate.root", &options.root);
+  config.read("pairs.calibrate.max_frames", &options.max_frames);
+  config.read("pairs.calibrate.check_full", &options.check_full);
+  options.threads = read_threads(config, options.threads);
+  check_section("pairs.calibrate", [&] { options.check(); });
   return options;
 }
 

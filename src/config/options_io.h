@@ -25,10 +25,10 @@ int read_threads(Config& config, int fallback);
 // OverlapOptions::outdoor() for Cambridge, OverlapOptions::indoor() otherwise.
 OverlapOptions default_overlap_options(DatasetFormat format);
 
-// <section>.{method (frustum | depth), near, far, grid_u, grid_v, grid_depth, max_rotation_deg,
-// symmetric} and, for the depth scorer, <section>.depth.{downsample, stride, abs_tolerance,
-// rel_tolerance, focal}, each over the value already in *mining (its default). Section
-// "overlap", or "datasets.<i>.overlap" over the top-level values.
+// <section>.{method (frustum | depth), near, far, grid_u, grid_v, grid_depth, depth_spacing,
+// near_plane, max_rotation_deg, symmetric} and, for the depth scorer, <section>.depth.{downsample,
+// stride, abs_tolerance, rel_tolerance, focal}, each over the value already in *mining (its
+// default). Section "overlap", or "datasets.<i>.overlap" over the top-level values.
 void read_overlap_section(Config& config, const std::string& section, PairMiningOptions* mining);
 
 // The overlap section over the format's defaults (default_overlap_options).
@@ -36,6 +36,11 @@ OverlapOptions read_overlap_options(Config& config, DatasetFormat format);
 
 // pairs.{min_score, max_score}, the overlap section and the top-level threads key.
 PairMiningOptions read_pair_mining_options(Config& config, DatasetFormat format);
+
+// pairs.calibrate.{root, max_frames, check_full} and the top-level threads key (the struct is
+// in data/pair_calibrate.h).
+struct CalibrationOptions;
+CalibrationOptions read_calibration_options(Config& config);
 
 // <section>.{width, height, resize_mode, resize, resize_width, resize_height, crop, scale_min,
 // scale_max, brightness, contrast, saturation, hue, grayscale, normalize, mean, std}, e.g.

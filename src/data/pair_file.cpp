@@ -35,6 +35,8 @@ json overlap_to_json(const std::string& method, const OverlapOptions& o) {
               {"grid_u", o.frustum.grid_u},
               {"grid_v", o.frustum.grid_v},
               {"grid_depth", o.frustum.grid_depth},
+              {"depth_spacing", to_string(o.frustum.depth_spacing)},
+              {"near_plane", to_string(o.frustum.near_plane)},
               {"max_rotation_deg", o.max_rotation_deg},
               {"symmetric", to_string(o.symmetry)}};
 }
@@ -147,6 +149,9 @@ PairSet read_pair_set(const std::string& npy_path) {
     info.overlap.frustum.grid_u = o.at("grid_u").get<int>();
     info.overlap.frustum.grid_v = o.at("grid_v").get<int>();
     info.overlap.frustum.grid_depth = o.at("grid_depth").get<int>();
+    // Files written before the two grid variants existed used their defaults.
+    info.overlap.frustum.depth_spacing = parse_depth_spacing(o.value("depth_spacing", "depth"));
+    info.overlap.frustum.near_plane = parse_near_plane(o.value("near_plane", "distance"));
     info.overlap.max_rotation_deg = o.at("max_rotation_deg").get<double>();
     info.overlap.symmetry = parse_overlap_symmetry(o.at("symmetric").get<std::string>());
     if (info.method == "depth") {

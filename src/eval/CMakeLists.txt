@@ -3,7 +3,7 @@
 # reports. Torch-free.
 rpr_add_library(NAME rpr_eval
   SRCS retrieval.cpp predictions.cpp relocalization.cpp generalize.cpp sweep_report.cpp
-       eval_report.cpp reloc_report.cpp generalize_report.cpp eval_options.cpp
+       eval_report.cpp reloc_report.cpp generalize_report.cpp eval_options.cpp calibration_report.cpp
   PUBLIC_LINK rpr_metrics rpr_report rpr_data rpr_geometry rpr_util
   PRIVATE_LINK nlohmann_json::nlohmann_json)
 if(RPR_WITH_FAISS)

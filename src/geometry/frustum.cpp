@@ -8,11 +8,36 @@
 
 namespace rpr {
 
+DepthSpacing parse_depth_spacing(const std::string& text) {
+  if (text == "depth") return DepthSpacing::kDepth;
+  if (text == "volume") return DepthSpacing::kVolume;
+  throw ConfigError(str_cat("depth_spacing must be depth or volume (got '", text, "')"));
+}
+
+std::string to_string(DepthSpacing spacing) {
+  return spacing == DepthSpacing::kVolume ? "volume" : "depth";
+}
+
+NearPlane parse_near_plane(const std::string& text) {
+  if (text == "distance") return NearPlane::kDistance;
+  if (text == "focal") return NearPlane::kFocal;
+  throw ConfigError(str_cat("near_plane must be distance or focal (got '", text, "')"));
+}
+
+std::string to_string(NearPlane near_plane) {
+  return near_plane == NearPlane::kFocal ? "focal" : "distance";
+}
+
 void FrustumOptions::check() const {
   if (!(std::isfinite(near) && near > 0)) {
     throw ConfigError(str_cat("near must be > 0 (got ", near, ")"));
   }
-  if (!(std::isfinite(far) && far > near)) {
+  if (near_plane == NearPlane::kFocal) {
+    if (!(std::isfinite(far) && far > kFocalPlaneDepth)) {
+      throw ConfigError(str_cat("far must be > ", kFocalPlaneDepth,
+                                " m, the focal plane of near_plane focal (got far=", far, ")"));
+    }
+  } else if (!(std::isfinite(far) && far > near)) {
     throw ConfigError(str_cat("far must be > near (got far=", far, ", near=", near, ")"));
   }
   if (grid_u < 1) throw ConfigError(str_cat("grid_u must be >= 1 (got ", grid_u, ")"));
@@ -102,15 +127,25 @@ inline Vec4 vec_floor(Vec4 x) {
   return t > x ? t - 1.0 : t;
 }
 
+}  // namespace
+
 std::vector<double> grid_depths(const FrustumOptions& options) {
   std::vector<double> depths(options.grid_depth);
-  const double step = (options.far - options.near) / (options.grid_depth - 1);
-  for (int k = 0; k < options.grid_depth; ++k) depths[k] = options.near + k * step;
-  depths.back() = options.far;
+  const double near = options.near_depth();
+  const double far = options.far;
+  const int last = options.grid_depth - 1;
+  if (options.depth_spacing == DepthSpacing::kVolume) {
+    const double near_cubed = near * near * near;
+    const double step = (far * far * far - near_cubed) / last;
+    for (int k = 0; k < last; ++k) depths[k] = std::cbrt(near_cubed + k * step);
+  } else {
+    const double step = (far - near) / last;
+    for (int k = 0; k < last; ++k) depths[k] = near + k * step;
+  }
+  depths.front() = near;
+  depths.back() = far;
   return depths;
 }
-
-}  // namespace
 
 std::vector<Eigen::Vector3d> frustum_grid(const Camera& camera, const FrustumOptions& options) {
   std::vector<Eigen::Vector3d> points;
@@ -142,21 +177,23 @@ std::vector<Eigen::Vector3d> frustum_corners(const Camera& camera, double near, 
 FrustumOverlap::FrustumOverlap(const OverlapOptions& options)
     : options_(options), cos_half_limit_(std::cos(options.max_rotation_deg * M_PI / 360.0)) {
   options_.check();
+  for (double depth : grid_depths(options_.frustum)) inverse_depths_.push_back(1.0 / depth);
 }
 
 PreparedCamera FrustumOverlap::prepare(const Camera& camera, const Rigid3& world_from_cam) const {
   const FrustumOptions& f = options_.frustum;
   PreparedCamera p;
-  const FrustumPlanes planes = frustum_planes(camera, f.near, f.far);
+  const double near = f.near_depth();
+  const FrustumPlanes planes = frustum_planes(camera, near, f.far);
   p.world_from_cam_rotation = world_from_cam.rotation_matrix();
   p.centre = world_from_cam.translation;
   p.rotation = world_from_cam.rotation;
   // Plane n . x_cam + o >= 0 with x_cam = R^T (x_world - c):  (R n) . x_world + (o - (R n) . c).
   p.world_normals = planes.normals * p.world_from_cam_rotation.transpose();
   p.world_offsets = planes.offsets - p.world_normals * p.centre;
-  const Eigen::Vector3d centre_in_cam(0, 0, 0.5 * (f.near + f.far));
+  const Eigen::Vector3d centre_in_cam(0, 0, 0.5 * (near + f.far));
   double radius = 0.0;
-  for (const Eigen::Vector3d& corner : frustum_corners(camera, f.near, f.far)) {
+  for (const Eigen::Vector3d& corner : frustum_corners(camera, near, f.far)) {
     radius = std::max(radius, (corner - centre_in_cam).norm());
   }
   p.sphere_centre = world_from_cam * centre_in_cam;
@@ -213,16 +250,13 @@ int FrustumOverlap::count_inside(const PreparedCamera& a, const PreparedCamera& 
   // The rows j run in lanes of a 4-wide vector (GCC/Clang vector extensions: SSE2, AVX or
   // NEON code from the same source); lanes beyond nv are masked out when counting.
   const Vec4 lane_j = {0.0, 1.0, 2.0, 3.0};
-  const double step = (f.far - f.near) / (f.grid_depth - 1);
   const int blocks = (nv + 3) / 4;
   const Vec4 zero = splat(0.0);
   const Vec4 last_column = splat(nu - 1.0);
   const Vec4 minus_one = splat(-1.0);
   const Vec4 columns = splat(static_cast<double>(nu));
   int count = 0;
-  for (int k = 0; k < f.grid_depth; ++k) {
-    const double depth = k + 1 == f.grid_depth ? f.far : f.near + k * step;
-    const double inv_depth = 1.0 / depth;
+  for (const double inv_depth : inverse_depths_) {
     double u[6];
     for (int p = 0; p < 6; ++p) u[p] = (r[p] * inv_depth + e[p]) * inv_s[p];
     for (int block = 0; block < blocks; ++block) {
@@ -278,7 +312,8 @@ double overlap_pointwise(const Camera& camera_a, const Rigid3& world_from_a, con
                          const Rigid3& world_from_b, const OverlapOptions& options) {
   auto directed = [&](const Camera& ca, const Rigid3& wa, const Camera& cb, const Rigid3& wb) {
     if (angular_distance_deg(wa, wb) > options.max_rotation_deg) return 0.0;
-    const FrustumPlanes planes = frustum_planes(ca, options.frustum.near, options.frustum.far);
+    const FrustumPlanes planes =
+        frustum_planes(ca, options.frustum.near_depth(), options.frustum.far);
     const Rigid3 a_from_b = wa.inverse() * wb;
     const std::vector<Eigen::Vector3d> grid = frustum_grid(cb, options.frustum);
     int inside = 0;

@@ -9,9 +9,20 @@
 // Type b (grid), exact placement:
 //   u_i = (i + 0.5) * width  / grid_u,  i = 0 .. grid_u - 1   (pixel-cell centres)
 //   v_j = (j + 0.5) * height / grid_v,  j = 0 .. grid_v - 1
-//   d_k = near + k * (far - near) / (grid_depth - 1),  k = 0 .. grid_depth - 1  (both ends)
+//   d_k, k = 0 .. grid_depth - 1, from n = near_depth() to f = far, both ends included:
+//     depth spacing (uniform in depth):   d_k = n + k (f - n) / (grid_depth - 1)
+//     volume spacing (uniform in volume): d_k = cbrt(n^3 + k (f^3 - n^3) / (grid_depth - 1))
 //   point_in_cam(i, j, k) = d_k * ((u_i - cx) / fx, (v_j - cy) / fy, 1)
 // i.e. d_k is the z coordinate (depth along the optical axis), not the distance along the ray.
+// The frustum's volume between n and z is (z^3 - n^3) W H / (3 fx fy), so volume spacing puts
+// the same frustum volume between consecutive depths: the grid's points are spread evenly over
+// the frustum's volume (more of them far away) instead of evenly over its depth.
+//
+// The near plane is z = near (near_plane distance), or the focal plane (near_plane focal): the
+// plane z = 1 of the normalised camera coordinates K^-1 (u, v, 1), where the paper's type-b grid
+// starts ("from the focal plane up to the maximum viewable distance"). Poses are in metres, so
+// the focal plane is z = kFocalPlaneDepth = 1 m for every camera, whatever its focal length in
+// pixels; `near` is not used then.
 //
 // overlap(a, b) = (number of b's grid points, mapped to world by world_from_b, inside a's
 // type-a frustum) / (grid_u * grid_v * grid_depth), and 0 when the relative rotation angle of
@@ -28,21 +39,43 @@
 namespace rpr {
 
 inline constexpr double kPlaneEpsilon = 1e-9;
+// The focal plane z = 1 of normalised camera coordinates, in metres (near_plane focal).
+inline constexpr double kFocalPlaneDepth = 1.0;
+
+// How the grid's depths are spaced between the near and the far plane (see above).
+enum class DepthSpacing { kDepth, kVolume };
+// Where the near plane is: z = near, or the focal plane z = kFocalPlaneDepth.
+enum class NearPlane { kDistance, kFocal };
+
+// "depth" / "volume", "distance" / "focal"; throw ConfigError otherwise.
+DepthSpacing parse_depth_spacing(const std::string& text);
+std::string to_string(DepthSpacing spacing);
+NearPlane parse_near_plane(const std::string& text);
+std::string to_string(NearPlane near_plane);
 
 struct FrustumOptions {
   double near = 0.1;    // near distance n in metres (z in the camera frame), > 0
-  double far = 3.0;     // far distance f in metres, > near
+  double far = 3.0;     // far distance f in metres, > the near plane's depth
   int grid_u = 16;      // grid cells across the image width (nu), >= 1
   int grid_v = 12;      // grid cells across the image height (nv), >= 1
   int grid_depth = 16;  // depths in [near, far], both ends included (nd), >= 2
+  DepthSpacing depth_spacing = DepthSpacing::kDepth;  // depths uniform in depth or in volume
+  NearPlane near_plane = NearPlane::kDistance;        // near plane at z = near or z = 1 m
+
+  // The near plane's depth: `near`, or kFocalPlaneDepth for near_plane focal.
+  double near_depth() const { return near_plane == NearPlane::kFocal ? kFocalPlaneDepth : near; }
 
   // Throws ConfigError naming the field (e.g. "far must be > near (got far=1, near=2)").
   void check() const;
   bool operator==(const FrustumOptions& o) const {
     return near == o.near && far == o.far && grid_u == o.grid_u && grid_v == o.grid_v &&
-           grid_depth == o.grid_depth;
+           grid_depth == o.grid_depth && depth_spacing == o.depth_spacing &&
+           near_plane == o.near_plane;
   }
 };
+
+// The grid's depths d_0 < ... < d_{grid_depth - 1} (d_0 = near_depth(), the last = far).
+std::vector<double> grid_depths(const FrustumOptions& options);
 
 enum class OverlapSymmetry { kNone, kMean, kMin };
 
@@ -65,7 +98,8 @@ struct OverlapOptions {
 };
 
 // Type a: the six planes of a camera's frustum in the camera frame, as unit normals n and
-// offsets o with n . x + o >= 0 inside. Rows: near, far, left, right, top, bottom.
+// offsets o with n . x + o >= 0 inside. Rows: near, far, left, right, top, bottom. `near` is
+// the near plane's depth (FrustumOptions::near_depth()).
 struct FrustumPlanes {
   Eigen::Matrix<double, 6, 3> normals;
   Eigen::Matrix<double, 6, 1> offsets;
@@ -129,6 +163,7 @@ class FrustumOverlap {
  private:
   OverlapOptions options_;
   double cos_half_limit_;
+  std::vector<double> inverse_depths_;  // 1 / d_k of grid_depths(options_.frustum)
 };
 
 // Reference implementation: every grid point of b tested against a's planes one by one

@@ -1,5 +1,5 @@
 set(app_tests cli_test.cpp synth_command_test.cpp pairs_depth_test.cpp output_lock_test.cpp
-              fuzz_regressions_test.cpp)
+              fuzz_regressions_test.cpp pairs_calibrate_test.cpp)
 if(RPR_WITH_TORCH)
   list(APPEND app_tests eval_command_test.cpp)
 endif()

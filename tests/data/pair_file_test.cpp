@@ -54,6 +54,33 @@ TEST(PairFile, RoundTrip) {
   EXPECT_EQ(back.info.overlap.symmetry, OverlapSymmetry::kMean);
 }
 
+TEST(PairFile, GridVariantsAreStoredAndOldSidecarsReadAsDefaults) {
+  TempDir dir;
+  PairSet set = sample_set();
+  set.info.overlap.frustum.depth_spacing = DepthSpacing::kVolume;
+  set.info.overlap.frustum.near_plane = NearPlane::kFocal;
+  write_pair_set(dir.file("pairs.npy"), set);
+  std::ifstream side(dir.file("pairs.json"));
+  const std::string text((std::istreambuf_iterator<char>(side)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"depth_spacing\": \"volume\""), std::string::npos) << text;
+  EXPECT_NE(text.find("\"near_plane\": \"focal\""), std::string::npos) << text;
+  const PairSet back = read_pair_set(dir.file("pairs.npy"));
+  EXPECT_EQ(back.info.overlap.frustum.depth_spacing, DepthSpacing::kVolume);
+  EXPECT_EQ(back.info.overlap.frustum.near_plane, NearPlane::kFocal);
+  // A sidecar written before the variants existed (no such entries) reads as depth / distance.
+  std::string old = text;
+  for (const std::string entry :
+       {"  \"depth_spacing\": \"volume\",\n", "  \"near_plane\": \"focal\",\n"}) {
+    const size_t at = old.find(entry);
+    ASSERT_NE(at, std::string::npos) << entry << " in " << old;
+    old.erase(at, entry.size());
+  }
+  test::write_file(dir.file("pairs.json"), old);
+  const PairSet legacy = read_pair_set(dir.file("pairs.npy"));
+  EXPECT_EQ(legacy.info.overlap.frustum.depth_spacing, DepthSpacing::kDepth);
+  EXPECT_EQ(legacy.info.overlap.frustum.near_plane, NearPlane::kDistance);
+}
+
 TEST(PairFile, LabelCanonicalSign) {
   PairRecord p;
   const Rigid3 t = Rigid3::from_wxyz(-0.5, 0.5, 0.5, 0.5, {1, 2, 3});

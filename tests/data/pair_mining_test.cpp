@@ -76,6 +76,37 @@ TEST(PairMining, EqualsBruteForceOverAllPairs) {
   }
 }
 
+TEST(PairMining, GridVariantsEqualBruteForce) {
+  // The culling spheres follow the near plane of each variant: no overlapping pair is lost.
+  const std::vector<Frame> frames = corridor(80, 12.0);
+  PairMiningOptions options;
+  options.overlap.frustum.far = 5.0;
+  options.overlap.frustum.depth_spacing = DepthSpacing::kVolume;
+  options.overlap.frustum.near_plane = NearPlane::kFocal;
+  options.overlap.symmetry = OverlapSymmetry::kMin;
+  const std::vector<PairRecord> pairs = mine_pairs(frames, frames, true, options, nullptr);
+  std::map<std::pair<uint32_t, uint32_t>, float> mined;
+  for (const PairRecord& p : pairs) mined[{p.anchor, p.query}] = p.score;
+  size_t expected_pairs = 0;
+  for (uint32_t a = 0; a < frames.size(); ++a) {
+    for (uint32_t q = 0; q < frames.size(); ++q) {
+      if (a == q) continue;
+      const double expected =
+          overlap_pointwise(frames[a].camera, frames[a].world_from_cam, frames[q].camera,
+                            frames[q].world_from_cam, options.overlap);
+      if (expected == 0) {
+        EXPECT_EQ(mined.count({a, q}), 0u) << a << " " << q;
+        continue;
+      }
+      ++expected_pairs;
+      ASSERT_EQ(mined.count({a, q}), 1u) << a << " " << q;
+      EXPECT_FLOAT_EQ(mined.at({a, q}), static_cast<float>(expected));
+    }
+  }
+  EXPECT_EQ(pairs.size(), expected_pairs);
+  EXPECT_GT(expected_pairs, 300u);
+}
+
 TEST(PairMining, ThreadCountDoesNotChangeResult) {
   const std::vector<Frame> frames = corridor(200, 20.0);
   PairMiningOptions one;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 
 #include "test_util.h"
 #include "util/error.h"
@@ -16,12 +18,12 @@ using test::random_pose;
 // frustum.cpp: grid points at pixel-cell centres and evenly spaced depths, and "inside a" decided
 // by projecting into a's image (0 <= u <= W, 0 <= v <= H) and checking near <= z <= far.
 int independent_count(const Camera& ca, const Rigid3& world_from_a, const Camera& cb,
-                      const Rigid3& world_from_b, double near, double far, int nu, int nv, int nd) {
+                      const Rigid3& world_from_b, double near, double far, int nu, int nv,
+                      const std::vector<double>& depths) {
   const Eigen::Matrix3d ra = world_from_a.rotation_matrix();
   const Eigen::Matrix3d rb = world_from_b.rotation_matrix();
   int count = 0;
-  for (int k = 0; k < nd; ++k) {
-    const double d = near + (far - near) * k / (nd - 1);
+  for (const double d : depths) {
     for (int j = 0; j < nv; ++j) {
       for (int i = 0; i < nu; ++i) {
         const double u = (i + 0.5) * cb.width / nu;
@@ -38,6 +40,37 @@ int independent_count(const Camera& ca, const Rigid3& world_from_a, const Camera
     }
   }
   return count;
+}
+
+std::vector<double> even_depths(double near, double far, int nd) {
+  std::vector<double> depths;
+  for (int k = 0; k < nd; ++k) depths.push_back(near + (far - near) * k / (nd - 1));
+  return depths;
+}
+
+// The frustum's volume between z = near and z = depth by Simpson's rule on its cross-section
+// area A(z) = (W z / fx) (H z / fy), exact for this quadratic (the prismatoid formula).
+double slice_volume(const Camera& c, double near, double depth) {
+  auto area = [&](double z) { return (c.width * z / c.fx) * (c.height * z / c.fy); };
+  return (depth - near) / 6.0 * (area(near) + 4.0 * area(0.5 * (near + depth)) + area(depth));
+}
+
+// Volume spacing from its definition: d_k is where the frustum's volume from the near plane
+// reaches k / (nd - 1) of the whole, found by bisection.
+std::vector<double> equal_volume_depths(const Camera& c, double near, double far, int nd) {
+  const double total = slice_volume(c, near, far);
+  std::vector<double> depths;
+  for (int k = 0; k < nd; ++k) {
+    const double target = total * k / (nd - 1);
+    double lo = near;
+    double hi = far;
+    for (int iteration = 0; iteration < 200; ++iteration) {
+      const double mid = 0.5 * (lo + hi);
+      (slice_volume(c, near, mid) < target ? lo : hi) = mid;
+    }
+    depths.push_back(0.5 * (lo + hi));
+  }
+  return depths;
 }
 
 double fast_overlap(const OverlapOptions& options, const Camera& ca, const Rigid3& wa,
@@ -104,6 +137,196 @@ TEST(FrustumGrid, PlacementIsCellCentresAndInclusiveDepths) {
   EXPECT_NEAR(grid[11].y(), 0.4, 1e-15);
 }
 
+TEST(FrustumGrid, VolumeSpacingPutsEqualFrustumVolumeBetweenDepths) {
+  const Camera camera{600, 580, 300, 250, 620, 500};
+  FrustumOptions f;
+  f.near = 0.3;
+  f.far = 7.5;
+  f.grid_depth = 9;
+  f.depth_spacing = DepthSpacing::kVolume;
+  const std::vector<double> depths = grid_depths(f);
+  const std::vector<double> expected = equal_volume_depths(camera, f.near, f.far, f.grid_depth);
+  ASSERT_EQ(depths.size(), expected.size());
+  for (size_t k = 0; k < depths.size(); ++k) EXPECT_NEAR(depths[k], expected[k], 1e-9) << k;
+  EXPECT_EQ(depths.front(), 0.3);
+  EXPECT_EQ(depths.back(), 7.5);
+  // More points far away: the gaps between consecutive depths shrink.
+  for (size_t k = 2; k < depths.size(); ++k) {
+    EXPECT_LT(depths[k] - depths[k - 1], depths[k - 1] - depths[k - 2]) << k;
+  }
+  // The grid's points sit at those depths, slice by slice.
+  f.grid_u = 3;
+  f.grid_v = 2;
+  const auto grid = frustum_grid(camera, f);
+  ASSERT_EQ(grid.size(), 54u);
+  for (int k = 0; k < 9; ++k) EXPECT_NEAR(grid[6 * k + 5].z(), expected[k], 1e-9) << k;
+  // Depth spacing (the default) is even.
+  f.depth_spacing = DepthSpacing::kDepth;
+  const std::vector<double> even = grid_depths(f);
+  for (int k = 0; k < 9; ++k) EXPECT_NEAR(even[k], 0.3 + 0.9 * k, 1e-12) << k;
+}
+
+TEST(FrustumGrid, FocalNearPlaneIsOneMetre) {
+  const Camera camera = Camera::cambridge_default();
+  FrustumOptions f;
+  f.near = 0.1;  // unused with near_plane focal
+  f.far = 10;
+  f.grid_depth = 4;
+  f.near_plane = NearPlane::kFocal;
+  EXPECT_EQ(f.near_depth(), 1.0);
+  const std::vector<double> depths = grid_depths(f);
+  EXPECT_EQ(depths.front(), 1.0);
+  EXPECT_NEAR(depths[1], 4.0, 1e-12);
+  EXPECT_EQ(depths.back(), 10.0);
+  // The grid's nearest points are K^-1 (u, v, 1): normalised image coordinates.
+  const auto grid = frustum_grid(camera, f);
+  EXPECT_NEAR(grid[0].x(), (0.5 * camera.width / f.grid_u - camera.cx) / camera.fx, 1e-15);
+  EXPECT_EQ(grid[0].z(), 1.0);
+  // Points between 0.1 m and 1 m are outside: the near plane moved to z = 1.
+  OverlapOptions options;
+  options.frustum = f;
+  const FrustumOverlap overlap(options);
+  const Rigid3 a;
+  const Rigid3 b(Eigen::Quaterniond::Identity(), Eigen::Vector3d(0, 0, -0.5));
+  // b sits 0.5 m behind a: b's slice at z_b = 1 is at z_a = 0.5, in front of a's near plane.
+  const int inside = overlap.count_inside(overlap.prepare(camera, a), overlap.prepare(camera, b));
+  EXPECT_EQ(inside, independent_count(camera, a, camera, b, 1.0, 10.0, f.grid_u, f.grid_v,
+                                      even_depths(1.0, 10.0, 4)));
+  EXPECT_LT(inside, overlap.grid_size());
+  f.far = 1.0;  // not beyond the focal plane
+  EXPECT_THROW(f.check(), ConfigError);
+  EXPECT_THROW(parse_near_plane("lens"), ConfigError);
+  EXPECT_THROW(parse_depth_spacing("log"), ConfigError);
+  EXPECT_EQ(parse_near_plane(to_string(NearPlane::kFocal)), NearPlane::kFocal);
+  EXPECT_EQ(parse_depth_spacing(to_string(DepthSpacing::kVolume)), DepthSpacing::kVolume);
+}
+
+TEST(FrustumOverlap, VariantsMatchIndependentImplementation) {
+  const Camera camera = Camera::seven_scenes_color();
+  const Camera other{600, 580, 300, 250, 620, 500};
+  for (const DepthSpacing spacing : {DepthSpacing::kDepth, DepthSpacing::kVolume}) {
+    for (const NearPlane near_plane : {NearPlane::kDistance, NearPlane::kFocal}) {
+      OverlapOptions options = OverlapOptions::indoor();
+      options.frustum.far = 4.0;
+      options.frustum.depth_spacing = spacing;
+      options.frustum.near_plane = near_plane;
+      options.max_rotation_deg = 45;
+      const FrustumOverlap overlap(options);
+      const double near = near_plane == NearPlane::kFocal ? 1.0 : options.frustum.near;
+      int partial = 0;
+      for (int i = 0; i < 150; ++i) {
+        const Rigid3 a = random_pose(1.0);
+        const Eigen::Vector3d axis = Eigen::Vector3d::Random().normalized();
+        const double angle = std::uniform_real_distribution<double>(0, 0.9)(test::rng());
+        const Rigid3 b = a * Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)),
+                                    1.5 * Eigen::Vector3d::Random());
+        const Camera& cb = i % 2 ? camera : other;
+        const std::vector<double> depths =
+            spacing == DepthSpacing::kVolume
+                ? equal_volume_depths(cb, near, options.frustum.far, options.frustum.grid_depth)
+                : even_depths(near, options.frustum.far, options.frustum.grid_depth);
+        const int expected =
+            independent_count(camera, a, cb, b, near, options.frustum.far, options.frustum.grid_u,
+                              options.frustum.grid_v, depths);
+        const int fast = overlap.count_inside(overlap.prepare(camera, a), overlap.prepare(cb, b));
+        ASSERT_EQ(fast, expected) << to_string(spacing) << " " << to_string(near_plane) << " " << i;
+        // The rotation limit and the symmetric variants hold with every grid.
+        const bool within_limit = angular_distance_deg(a, b) <= options.max_rotation_deg;
+        const double ab = within_limit ? static_cast<double>(expected) / overlap.grid_size() : 0;
+        EXPECT_DOUBLE_EQ(overlap.score(overlap.prepare(camera, a), overlap.prepare(cb, b)), ab);
+        EXPECT_DOUBLE_EQ(overlap_pointwise(camera, a, cb, b, options), ab);
+        OverlapOptions mean = options;
+        mean.symmetry = OverlapSymmetry::kMean;
+        const std::vector<double> depths_a =
+            spacing == DepthSpacing::kVolume
+                ? equal_volume_depths(camera, near, options.frustum.far, options.frustum.grid_depth)
+                : even_depths(near, options.frustum.far, options.frustum.grid_depth);
+        const int expected_ba =
+            independent_count(cb, b, camera, a, near, options.frustum.far, options.frustum.grid_u,
+                              options.frustum.grid_v, depths_a);
+        const double ba = within_limit ? static_cast<double>(expected_ba) / overlap.grid_size() : 0;
+        const FrustumOverlap mean_overlap(mean);
+        EXPECT_DOUBLE_EQ(
+            mean_overlap.score(mean_overlap.prepare(camera, a), mean_overlap.prepare(cb, b)),
+            0.5 * (ab + ba));
+        // Culling never drops a pair that overlaps.
+        if (expected > 0 && within_limit) {
+          EXPECT_TRUE(overlap.may_overlap(overlap.prepare(camera, a), overlap.prepare(cb, b)));
+        }
+        partial += expected > 0 && expected < overlap.grid_size();
+      }
+      EXPECT_GT(partial, 40) << to_string(spacing) << " " << to_string(near_plane);
+    }
+  }
+}
+
+// numpy, from the definition, for the volume spacing and the focal near plane together: the grid
+// of b at cube-root depths from z = 1 m, tested by projection into a's image.
+TEST(FrustumOverlap, VolumeSpacingAndFocalPlaneMatchNumpy) {
+  if (std::system("/usr/bin/python3 -c 'import numpy' 2>/dev/null") != 0) {
+    GTEST_SKIP() << "python3-numpy not available";
+  }
+  OverlapOptions options = OverlapOptions::outdoor();
+  options.frustum.far = 12.0;
+  options.frustum.depth_spacing = DepthSpacing::kVolume;
+  options.frustum.near_plane = NearPlane::kFocal;
+  options.max_rotation_deg = 180;
+  const FrustumOverlap overlap(options);
+  const Camera camera = Camera::cambridge_default();
+  test::TempDir dir;
+  std::ofstream poses(dir.file("poses.txt"));
+  poses.precision(17);
+  std::vector<int> fast;
+  for (int i = 0; i < 60; ++i) {
+    const Rigid3 a = random_pose(3.0);
+    const Eigen::Vector3d axis = Eigen::Vector3d::Random().normalized();
+    const double angle = std::uniform_real_distribution<double>(0, 0.6)(test::rng());
+    const Rigid3 b = a * Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)),
+                                4.0 * Eigen::Vector3d::Random());
+    for (const Rigid3* pose : {&a, &b}) {
+      const Eigen::Matrix3d r = pose->rotation_matrix();
+      for (int e = 0; e < 9; ++e) poses << r(e / 3, e % 3) << ' ';
+      poses << pose->translation.transpose() << '\n';
+    }
+    fast.push_back(overlap.count_inside(overlap.prepare(camera, a), overlap.prepare(camera, b)));
+  }
+  poses.close();
+  test::write_file(dir.file("check.py"),
+                   "import sys, numpy as np\n"
+                   "W, H, f, cx, cy = 852, 480, 744.375, 426.0, 240.0\n"
+                   "n, far, nu, nv, nd = 1.0, 12.0, 16, 12, 16\n"
+                   "P = np.loadtxt(sys.argv[1]).reshape(-1, 2, 12)\n"
+                   "d = np.cbrt(np.linspace(n**3, far**3, nd))\n"
+                   "u = (np.arange(nu) + 0.5) * W / nu\n"
+                   "v = (np.arange(nv) + 0.5) * H / nv\n"
+                   "D, V, U = np.meshgrid(d, v, u, indexing='ij')\n"
+                   "grid = np.stack([(U - cx) / f * D, (V - cy) / f * D, D], -1).reshape(-1, 3)\n"
+                   "for pa, pb in P:\n"
+                   "  Ra, ta, Rb, tb = pa[:9].reshape(3, 3), pa[9:], pb[:9].reshape(3, 3), pb[9:]\n"
+                   "  x = (grid @ Rb.T + tb - ta) @ Ra\n"
+                   "  z = x[:, 2]\n"
+                   "  with np.errstate(divide='ignore', invalid='ignore'):\n"
+                   "    pu, pv = f * x[:, 0] / z + cx, f * x[:, 1] / z + cy\n"
+                   "  e = 1e-7\n"
+                   "  ok = (z >= n - 1e-9) & (z <= far + 1e-9) & (pu >= -e) & (pu <= W + e) "
+                   "& (pv >= -e) & (pv <= H + e)\n"
+                   "  print(int(ok.sum()))\n");
+  const std::string out = dir.file("out.txt");
+  ASSERT_EQ(std::system(("/usr/bin/python3 " + dir.file("check.py") + " " + dir.file("poses.txt") +
+                         " > " + out)
+                            .c_str()),
+            0);
+  std::ifstream in(out);
+  int partial = 0;
+  for (size_t i = 0; i < fast.size(); ++i) {
+    int expected = -1;
+    in >> expected;
+    EXPECT_EQ(fast[i], expected) << "pair " << i;
+    partial += expected > 0 && expected < overlap.grid_size();
+  }
+  EXPECT_GT(partial, 10);
+}
+
 TEST(FrustumOverlap, HandWorkedTranslatedCamera) {
   // 90 deg field of view (W = H = 2, f = 1, c = 1), near 1, far 3, grid 2 x 2 x 3. b is a moved
   // 1 m along +x. b's points x = (-0.5 d or 0.5 d), d in {1, 2, 3}; in a they sit at x + 1 and
@@ -147,9 +370,10 @@ TEST(FrustumOverlap, MatchesIndependentImplementationValueForValue) {
     const Rigid3 b =
         a * Rigid3(Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)), Eigen::Vector3d::Random());
     const Camera& cb = i % 2 ? camera : other;
-    const int expected = independent_count(camera, a, cb, b, options.frustum.near,
-                                           options.frustum.far, options.frustum.grid_u,
-                                           options.frustum.grid_v, options.frustum.grid_depth);
+    const int expected = independent_count(
+        camera, a, cb, b, options.frustum.near, options.frustum.far, options.frustum.grid_u,
+        options.frustum.grid_v,
+        even_depths(options.frustum.near, options.frustum.far, options.frustum.grid_depth));
     const int fast = overlap.count_inside(overlap.prepare(camera, a), overlap.prepare(cb, b));
     ASSERT_EQ(fast, expected) << "pair " << i;
     EXPECT_DOUBLE_EQ(overlap_pointwise(camera, a, cb, b, options),
