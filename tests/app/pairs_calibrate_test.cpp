@@ -9,6 +9,8 @@
 
 #include "app/cli.h"
 #include "app/commands.h"
+#include "config/config.h"
+#include "config/options_io.h"
 #include "run_command.h"
 #include "test_util.h"
 #include "util/files.h"
@@ -128,6 +130,25 @@ TEST(PairsCalibrate, BadInputsAreOneClearErrorEach) {
   r = run({"--target", dir.file("t.csv"), "--search", "depth_spacing=log"});
   EXPECT_THAT(r.err, HasSubstr("overlap.depth_spacing must be depth or volume"));
   EXPECT_FALSE(is_file(dir.file("out/calibration.csv")));  // nothing written by a refusal
+}
+
+// The shipped overlays are configs of the overlap keys only, with the settings their comments
+// state (docs/paper_diameters.md).
+TEST(PairsCalibrate, ShippedPaperOverlaysParse) {
+  for (const char* name : {"paper_7scenes", "paper_cambridge"}) {
+    const std::string path = test::source_dir() + "/configs/overlap/" + name + ".yaml";
+    SCOPED_TRACE(path);
+    Config config = Config::load(path);
+    const bool outdoor = std::string(name) == "paper_cambridge";
+    const OverlapOptions o = read_overlap_options(
+        config, outdoor ? DatasetFormat::kCambridge : DatasetFormat::kPoseList);
+    EXPECT_NO_THROW(config.check_keys());
+    EXPECT_EQ(o.frustum.far, outdoor ? 10.0 : 8.0);
+    EXPECT_EQ(o.frustum.near, outdoor ? 2.0 : 3.0);
+    EXPECT_EQ(o.frustum.depth_spacing, DepthSpacing::kDepth);
+    EXPECT_EQ(o.frustum.near_plane, NearPlane::kDistance);
+    EXPECT_THAT(read_file(path), HasSubstr("# Fitted scenes (train x train pairs): "));
+  }
 }
 
 }  // namespace
