@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "geometry/vector_angle.h"
 #include "util/error.h"
 
 namespace rpr {
@@ -63,6 +64,14 @@ Eigen::Matrix3d rotation_from_euler_deg(const Eigen::Vector3d& rpy) {
           Eigen::AngleAxisd(rad[1], Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(rad[0], Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+double vector_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+double vector_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return vector_angle(a, b) * kRadToDeg;
 }
 
 }  // namespace rpr

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 
+#include "geometry/vector_angle.h"
 #include "synth/synth_internal.h"
 #include "util/error.h"
 
@@ -42,7 +43,7 @@ Vector3d limit_elevation(const Vector3d& view) {
 
 // Turns unit vector `from` towards `to` by at most max_angle.
 Vector3d turn_towards(const Vector3d& from, const Vector3d& to, double max_angle) {
-  const double angle = std::acos(std::clamp(from.dot(to), -1.0, 1.0));
+  const double angle = vector_angle(from, to);
   if (angle <= max_angle) return to;
   Vector3d axis = from.cross(to);
   if (axis.norm() < 1e-9)
