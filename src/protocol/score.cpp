@@ -8,6 +8,7 @@
 
 #include "eval/relocalization.h"
 #include "geometry/rotation.h"
+#include "geometry/vector_angle.h"
 #include "metrics/metrics.h"
 #include "util/error.h"
 #include "util/parallel.h"
@@ -232,7 +233,7 @@ void check_translation_error(TranslationError mode, PoseFileFormat format,
 
 double direction_error_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double epsilon) {
   if (!(a.norm() >= epsilon) || !(b.norm() >= epsilon)) return NAN;
-  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+  return vector_angle_deg(a, b);
 }
 
 std::vector<std::pair<double, double>> direction_within(
