@@ -14,6 +14,7 @@
 #include "config/options_io.h"
 #include "synth/synth.h"
 #include "synth/synth_corpus.h"
+#include "synth/synth_paths.h"
 #include "util/error.h"
 #include "util/progress.h"
 
@@ -29,6 +30,7 @@ struct SynthFlags {
   int threads = -1;
   int rooms = 0;             // --rooms N: a corpus of N rooms
   bool rooms_given = false;  // --rooms was on the command line
+  SynthPathsOptions paths;   // --trajectory POSES: a room around given camera paths
 };
 
 std::string join_numbers(const std::vector<int>& numbers) {
@@ -116,12 +118,50 @@ int run_corpus(const SynthFlags& flags, const SynthOptions& base) {
   return kExitOk;
 }
 
+// Renders a room around the camera paths of flags.paths (rpr synth --trajectory).
+int run_along_paths(const SynthFlags& flags, const SynthOptions& options,
+                    SynthOutputOptions output) {
+  const SynthPaths paths = read_synth_paths(flags.paths, options.format);
+  for (const std::string& warning : paths.warnings) spdlog::warn("{}", warning);
+  output.config_yaml += str_cat(
+      "# rendered around the camera paths of ", paths.train_source, " and ", paths.test_source,
+      " (rpr synth --trajectory, --trajectory-step ", flags.paths.step, ")\n");
+  const Camera camera = options.camera();
+  const int total = paths.train_frames() + paths.test_frames();
+  spdlog::info("rendering {} frames of {} sequences around {} at {}x{} (seed {}, {} layout){}",
+               total, paths.sequences.size(), flags.paths.path, camera.width, camera.height,
+               options.seed, to_string(options.format), flags.preview ? ", previews only" : "");
+  Progress progress("rendering", static_cast<uint64_t>(total),
+                    !flags.common.quiet && !flags.preview);
+  const SynthSummary summary =
+      write_synth_scene_along(options, paths, output, [&] { progress.add(1); });
+  progress.finish();
+  std::printf("synthetic scene around %s written to %s (%s layout)\n", flags.paths.path.c_str(),
+              summary.out_dir.c_str(), to_string(options.format).c_str());
+  std::printf(
+      "  %zu sequences at %dx%d: %d train frames, %d test frames (source names and poses)\n",
+      paths.sequences.size(), camera.width, camera.height, summary.train_frames,
+      summary.test_frames);
+  std::printf("  rendered in %.1f s (%.1f frames/s; scene set-up %.2f s)\n", summary.render_seconds,
+              summary.frames_per_second(), summary.scene_seconds);
+  std::printf("  preview: %s\n           %s\n", summary.contact_sheet.c_str(),
+              summary.trajectory_plot.c_str());
+  std::printf("  use it with: --set dataset.format=%s --set dataset.root=%s\n",
+              to_string(options.format).c_str(), summary.out_dir.c_str());
+  return kExitOk;
+}
+
 int run_synth(const SynthFlags& flags) {
   setup_logging(flags.common);
   if (flags.rooms_given && flags.rooms < 1)
     throw ConfigError(str_cat("--rooms must be >= 1 (got ", flags.rooms, ")"));
   if (flags.rooms_given && flags.preview)
     throw ConfigError("--preview renders one scene; it cannot be combined with --rooms");
+  const bool along_paths = !flags.paths.path.empty();
+  if (flags.rooms_given && along_paths)
+    throw ConfigError("--trajectory renders one scene; it cannot be combined with --rooms");
+  if (!along_paths && (!flags.paths.test_path.empty() || flags.paths.step != 1))
+    throw ConfigError("--trajectory-test and --trajectory-step need --trajectory");
   Config config = Config::load(flags.common.config_path, flags.common.overrides);
   SynthOptions options = read_synth_options(config);
   if (flags.threads >= 0) options.threads = flags.threads;
@@ -135,6 +175,7 @@ int run_synth(const SynthFlags& flags) {
   const OutputLock lock = lock_output_beside(flags.out_dir, "rpr synth");
   if (flags.rooms_given) return run_corpus(flags, options);
   check_synth_output_dir(output);  // fail before any work
+  if (along_paths) return run_along_paths(flags, options, output);
 
   const Camera camera = options.camera();
   const int total = options.sequences * options.frames_per_sequence;
@@ -199,6 +240,17 @@ int synth_main(int argc, char** argv) {
   app.add_flag(
       "--preview", flags.preview,
       "Write only synth.yaml and the previews (contact sheet of 16 frames, trajectory plot)");
+  app.add_option("--trajectory", flags.paths.path,
+                 "Render a room around given camera poses instead of the generator's paths: a "
+                 "7-Scenes scene directory or split file, a Cambridge scene directory or "
+                 "dataset_train/test.txt, or a pose list / rpr pose file of the train split "
+                 "(name qw qx qy qz tx ty tz, world-to-camera). The scene keeps the source's "
+                 "splits, frame names and poses; the room fits the poses' extent");
+  app.add_option("--trajectory-test", flags.paths.test_path,
+                 "With a pose list: the test split's list (default: its name with train -> test)");
+  app.add_option("--trajectory-step", flags.paths.step,
+                 "With --trajectory: keep every Nth frame (frame index a multiple of N)")
+      ->capture_default_str();
   app.add_option("-j,--threads", flags.threads,
                  "Rendering threads (0 = all cores; config threads)");
   return parse_and_run(app, argc, argv, [&] {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "synth/synth_fields.h"
 #include "util/error.h"
 
 namespace rpr {
@@ -163,51 +164,37 @@ void read_loader_options(Config& config, LoaderOptions* loader, PairDatasetOptio
   });
 }
 
+namespace {
+
+// One field of the synth section (synth/synth_fields.h) by its type.
+template <typename T>
+void read_synth_field(Config& config, const std::string& key, T* value) {
+  config.read(key, value);
+}
+void read_synth_field(Config& config, const std::string& key, SynthFormat* value) {
+  std::string format = to_string(*value);
+  config.read(key, &format);
+  check_section("synth", [&] { *value = parse_synth_format(format); });
+}
+void read_synth_field(Config& config, const std::string& key, std::vector<int>* value) {
+  std::vector<double> numbers(value->begin(), value->end());
+  config.read(key, &numbers);
+  value->clear();
+  for (double number : numbers) {
+    if (number != std::floor(number)) {
+      throw ConfigError(str_cat(key, ": expected sequence numbers, got ", number));
+    }
+    value->push_back(static_cast<int>(number));
+  }
+}
+
+}  // namespace
+
 SynthOptions read_synth_options(Config& config) {
   SynthOptions options;
-  std::string format = to_string(options.format);
-  config.read("synth.format", &format);
-  check_section("synth", [&] { options.format = parse_synth_format(format); });
-  config.read("synth.width", &options.width);
-  config.read("synth.height", &options.height);
-  config.read("synth.fx", &options.fx);
-  config.read("synth.fy", &options.fy);
-  config.read("synth.cx", &options.cx);
-  config.read("synth.cy", &options.cy);
-  config.read("synth.near", &options.near);
-  config.read("synth.far", &options.far);
-  config.read("synth.sequences", &options.sequences);
-  config.read("synth.frames_per_sequence", &options.frames_per_sequence);
-  std::vector<double> test(options.test_sequences.begin(), options.test_sequences.end());
-  config.read("synth.test_sequences", &test);
-  options.test_sequences.clear();
-  for (double number : test) {
-    if (number != std::floor(number)) {
-      throw ConfigError(str_cat("synth.test_sequences: expected sequence numbers, got ", number));
-    }
-    options.test_sequences.push_back(static_cast<int>(number));
-  }
-  config.read("synth.room_min_side", &options.room_min_side);
-  config.read("synth.room_max_side", &options.room_max_side);
-  config.read("synth.room_min_height", &options.room_min_height);
-  config.read("synth.room_max_height", &options.room_max_height);
-  config.read("synth.furniture", &options.furniture);
-  config.read("synth.small_objects", &options.small_objects);
-  config.read("synth.posters", &options.posters);
-  config.read("synth.windows", &options.windows);
-  config.read("synth.lights", &options.lights);
-  config.read("synth.speed", &options.speed);
-  config.read("synth.keyframe_interval", &options.keyframe_interval);
-  config.read("synth.shake_translation", &options.shake_translation);
-  config.read("synth.shake_rotation_deg", &options.shake_rotation_deg);
-  config.read("synth.min_camera_height", &options.min_camera_height);
-  config.read("synth.max_camera_height", &options.max_camera_height);
-  config.read("synth.ambient", &options.ambient);
-  config.read("synth.shadows", &options.shadows);
-  config.read("synth.texture_samples", &options.texture_samples);
-  config.read("synth.noise", &options.noise);
-  config.read("synth.exposure_jitter", &options.exposure_jitter);
-  config.read("synth.vignetting", &options.vignetting);
+  visit_synth_fields(options, [&](const SynthField& field, auto& value) {
+    read_synth_field(config, str_cat("synth.", field.key), &value);
+  });
   int seed = static_cast<int>(options.seed);
   config.read("seed", &seed);
   if (seed < 0) throw ConfigError(str_cat("seed must be >= 0 (got ", seed, ")"));

@@ -48,11 +48,8 @@ ImageTransformOptions read_image_transform_options(Config& config, const std::st
 // (they come from the launcher's environment).
 void read_loader_options(Config& config, LoaderOptions* loader, PairDatasetOptions* dataset);
 
-// synth.{format, width, height, fx, fy, cx, cy, near, far, sequences, frames_per_sequence,
-// test_sequences, room_min_side, room_max_side, room_min_height, room_max_height, furniture,
-// small_objects, posters, windows, lights, speed, keyframe_interval, shake_translation,
-// shake_rotation_deg, min_camera_height, max_camera_height, ambient, shadows, texture_samples,
-// noise, exposure_jitter, vignetting} and the top-level seed and threads (SynthOptions).
+// synth.<every field of synth/synth_fields.h>, in that list's order, and the top-level seed and
+// threads (SynthOptions).
 SynthOptions read_synth_options(Config& config);
 
 // eval.{thresholds, mase_reference, within_m, within_deg, epsilon} (the sweep; within_m and

@@ -256,6 +256,7 @@ SynthScene make_synth_scene(const SynthOptions& options);
 struct SynthFrame {
   Rigid3 world_from_cam;  // camera-to-world
   double gain = 1.0;      // exposure gain of this frame
+  int number = -1;        // index in the frame's file name; -1: its position in the sequence
 };
 
 struct SynthSequence {

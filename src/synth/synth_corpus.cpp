@@ -9,6 +9,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "synth/synth_fields.h"
 #include "synth/synth_internal.h"
 #include "util/error.h"
 #include "util/files.h"
@@ -28,53 +29,26 @@ constexpr const char* kMarkerName = "synth.yaml";
 constexpr const char* kRoomComment =
     "a room of an rpr synth corpus; rpr synth --config <this file> renders it again";
 
-// --- SynthOptions <-> JSON: the one list of the fields a scene's configuration holds ---------
+// --- SynthOptions <-> JSON: the fields of synth_fields.h ----------------------------------
 
-// Calls f(key, field) for every SynthOptions field but seed and threads, in the order of synth.h
-// and with the keys of the configuration's synth section.
+// Calls f(key, field) for every field of a scene's configuration (synth_fields.h).
 template <typename Options, typename F>
 void visit_fields(Options& o, F&& f) {
-  f("format", o.format);
-  f("width", o.width);
-  f("height", o.height);
-  f("fx", o.fx);
-  f("fy", o.fy);
-  f("cx", o.cx);
-  f("cy", o.cy);
-  f("near", o.near);
-  f("far", o.far);
-  f("sequences", o.sequences);
-  f("frames_per_sequence", o.frames_per_sequence);
-  f("test_sequences", o.test_sequences);
-  f("room_min_side", o.room_min_side);
-  f("room_max_side", o.room_max_side);
-  f("room_min_height", o.room_min_height);
-  f("room_max_height", o.room_max_height);
-  f("furniture", o.furniture);
-  f("small_objects", o.small_objects);
-  f("posters", o.posters);
-  f("windows", o.windows);
-  f("lights", o.lights);
-  f("speed", o.speed);
-  f("keyframe_interval", o.keyframe_interval);
-  f("shake_translation", o.shake_translation);
-  f("shake_rotation_deg", o.shake_rotation_deg);
-  f("min_camera_height", o.min_camera_height);
-  f("max_camera_height", o.max_camera_height);
-  f("ambient", o.ambient);
-  f("shadows", o.shadows);
-  f("texture_samples", o.texture_samples);
-  f("noise", o.noise);
-  f("exposure_jitter", o.exposure_jitter);
-  f("vignetting", o.vignetting);
+  visit_synth_fields(o, [&](const SynthField& field, auto& value) { f(field.key, value); });
 }
 
-// The knobs a room draws (the index's "knobs" object).
-constexpr const char* kKnobs[] = {"room_min_side",   "room_max_side",     "room_min_height",
-                                  "room_max_height", "furniture",         "small_objects",
-                                  "posters",         "windows",           "lights",
-                                  "ambient",         "min_camera_height", "max_camera_height",
-                                  "speed",           "shake_translation", "shake_rotation_deg"};
+// The knobs a room draws (the index's "knobs" object), in the index's order.
+std::vector<const char*> knob_keys() {
+  std::vector<std::pair<int, const char*>> knobs;
+  const SynthOptions defaults;
+  visit_synth_fields(defaults, [&](const SynthField& field, const auto&) {
+    if (field.knob >= 0) knobs.emplace_back(field.knob, field.key);
+  });
+  std::sort(knobs.begin(), knobs.end());
+  std::vector<const char*> keys;
+  for (const auto& knob : knobs) keys.push_back(knob.second);
+  return keys;
+}
 
 template <typename Ranges, typename F>
 void visit_ranges(Ranges& r, F&& f) {
@@ -338,29 +312,41 @@ void set_room_size(SynthCorpusRoom* room) {
 }  // namespace
 
 void SynthRoomRanges::check() const {
-  require_range(short_side, "short_side", 2.5, 30.0);
+  // A range of a knob lies within the bounds of the field it sets (synth_fields.h); the shape
+  // ratios, the density and the camera span have their own.
+  const SynthBounds min_side = synth_field("room_min_side").bounds;
+  const SynthBounds max_side = synth_field("room_max_side").bounds;
+  const SynthBounds max_height = synth_field("room_max_height").bounds;
+  auto field_range = [](const auto& range, const char* name) {
+    using T = typename std::decay_t<decltype(range)>::value_type;
+    const SynthBounds bounds = synth_field(name).bounds;
+    require_range(range, name, static_cast<T>(bounds.lo), static_cast<T>(bounds.hi));
+  };
+  require_range(short_side, "short_side", min_side.lo, max_side.hi);
   require_range(aspect, "aspect", 1.0, 12.0);
-  if (short_side[1] * aspect[1] > 30.0) {
-    throw ConfigError(str_cat("ranges: short_side max x aspect max must be <= 30 m (got ",
-                              short_side[1] * aspect[1], ")"));
+  if (short_side[1] * aspect[1] > max_side.hi) {
+    throw ConfigError(str_cat("ranges: short_side max x aspect max must be <= ", max_side.hi,
+                              " m (got ", short_side[1] * aspect[1], ")"));
   }
-  require_range(height, "height", 2.0, 10.0);
+  require_range(height, "height", synth_field("room_min_height").bounds.lo, max_height.hi);
   require_range(furniture_density, "furniture_density", 0.0, 10.0);
-  require_range(furniture, "furniture", 0, 40);
-  require_range(small_objects, "small_objects", 0, 60);
-  require_range(posters, "posters", 0, 30);
-  require_range(windows, "windows", 0, 6);
-  require_range(lights, "lights", 1, 4);
-  require_range(ambient, "ambient", 0.0, 2.0);
-  require_range(camera_low, "camera_low", 0.3, 10.0);
-  require_range(camera_span, "camera_span", 0.0, 10.0);
+  field_range(furniture, "furniture");
+  field_range(small_objects, "small_objects");
+  field_range(posters, "posters");
+  field_range(windows, "windows");
+  field_range(lights, "lights");
+  field_range(ambient, "ambient");
+  require_range(camera_low, "camera_low", synth_field("min_camera_height").bounds.lo,
+                max_height.hi);
+  require_range(camera_span, "camera_span", 0.0, max_height.hi);
   if (camera_low[1] > height[0] - 0.31) {
     throw ConfigError(str_cat("ranges.camera_low max must be <= height min - 0.31 m (got ",
                               camera_low[1], ", height min ", height[0], ")"));
   }
-  require_range(speed, "speed", 0.001, 0.5);
-  require_range(shake_translation, "shake_translation", 0.0, 0.1);
-  require_range(shake_rotation_deg, "shake_rotation_deg", 0.0, 10.0);
+  // speed's field bound is open at 0: a range starts at a millimetre per frame.
+  require_range(speed, "speed", 0.001, synth_field("speed").bounds.hi);
+  field_range(shake_translation, "shake_translation");
+  field_range(shake_rotation_deg, "shake_rotation_deg");
 }
 
 SynthOptions sample_room_options(const SynthOptions& base, uint64_t seed,
@@ -373,8 +359,8 @@ SynthOptions sample_room_options(const SynthOptions& base, uint64_t seed,
   const double short_side = draw(rng, ranges.short_side, 100);
   const double aspect = draw(rng, ranges.aspect, 100);
   o.room_min_side = short_side;
-  o.room_max_side =
-      std::max(short_side, std::min(30.0, std::round(short_side * aspect * 100) / 100));
+  o.room_max_side = std::max(short_side, std::min(synth_field("room_max_side").bounds.hi,
+                                                  std::round(short_side * aspect * 100) / 100));
   o.room_min_height = o.room_max_height = draw(rng, ranges.height, 100);
   const double density = draw(rng, ranges.furniture_density, 100);
   const double mean_side = 0.5 * (o.room_min_side + o.room_max_side);
@@ -426,7 +412,7 @@ std::string synth_corpus_index(const SynthCorpus& corpus) {
   for (const SynthCorpusRoom& room : corpus.rooms) {
     const Json all = options_json(room.options);
     Json knobs = Json::object();
-    for (const char* key : kKnobs) knobs[key] = all[key];
+    for (const char* key : knob_keys()) knobs[key] = all[key];
     Json entry;
     entry["name"] = room.name;
     entry["seed"] = room.seed;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "synth/synth.h"
@@ -121,6 +122,40 @@ SynthColor material_albedo(const SynthScene& scene, const SynthMaterial& materia
 
 // Radiance of the sky (and the distant landscape) seen through a window in `direction`.
 SynthColor sky_radiance(const SynthScene& scene, const Eigen::Vector3f& direction);
+
+// --- Room layout (synth_scene.cpp) ----------------------------------------------------------
+
+// What a room built around given cameras must respect (synth_paths.cpp).
+struct RoomConstraints {
+  Eigen::Vector3f min_size = Eigen::Vector3f::Zero();  // m: the room is at least this large
+  // Camera centres: x, y relative to the centre of the floor, z above the floor (the room's
+  // size is drawn first, so the cameras are placed in its middle).
+  std::vector<Eigen::Vector3f> cameras;
+  float clearance = 0.4f;  // m: furniture footprints keep this horizontal distance from each
+};
+
+// Builds the room, its content and lights into *scene from scene->options (its seed); with
+// constraints, the room is at least constraints->min_size and no furniture or floor object
+// stands within constraints->clearance (horizontally) of a camera centre, the cameras centred
+// on the floor.
+void build_room(SynthScene* scene, const RoomConstraints* constraints);
+
+// --- Writing (synth_write.cpp) ---------------------------------------------------------------
+
+// A scene and its frames to write: `rendered` holds the poses the images are rendered from (room
+// frame), `written` the same sequences with the poses written to disk (equal to `rendered` for
+// the generator's own paths; the source's poses for paths given in another frame).
+struct SceneFiles {
+  const SynthScene& scene;
+  const std::vector<SynthSequence>& rendered;
+  const std::vector<SynthSequence>& written;
+  bool exact_poses = false;  // poses printed with 17 significant digits (else 10)
+};
+
+// Renders and writes the scene into <out>.incomplete and commits it onto <out> (the layout of
+// synth.h); scene_seconds is reported in the summary.
+SynthSummary write_scene_files(const SceneFiles& files, const SynthOutputOptions& output,
+                               const std::function<void()>& on_frame, double scene_seconds);
 
 // --- Ray tracer (synth_render.cpp) -----------------------------------------------------------
 

@@ -69,108 +69,138 @@ void write_synth_contact_sheet(const std::string& path, const std::vector<SynthT
   write_png(path, sheet);
 }
 
-void write_synth_trajectory_plot(const std::string& path, const SynthScene& scene,
-                                 const std::vector<SynthSequence>& sequences) {
-  constexpr int kPlot = 520;
-  constexpr int kMargin = 40;
-  constexpr int kHeader = 30;
-  const double sx = scene.room.size.x();
-  const double sy = scene.room.size.y();
-  const double scale = kPlot / std::max(sx, sy);
-  const int pw = static_cast<int>(sx * scale) + 2 * kMargin;
-  const int ph = static_cast<int>(sy * scale) + 2 * kMargin + kHeader;
-  auto to_pixel = [&](double x, double y) {
+namespace {
+
+// The top-down view of the trajectory plot: room coordinates (m, z up) to panel pixels.
+struct PlotView {
+  static constexpr int kPlot = 520;
+  static constexpr int kMargin = 40;
+  static constexpr int kHeader = 30;
+  double sx = 0, sy = 0, scale = 1;
+  int pw = 0, ph = 0;
+
+  explicit PlotView(const SynthScene& scene)
+      : sx(scene.room.size.x()), sy(scene.room.size.y()), scale(kPlot / std::max(sx, sy)) {
+    pw = static_cast<int>(sx * scale) + 2 * kMargin;
+    ph = static_cast<int>(sy * scale) + 2 * kMargin + kHeader;
+  }
+  cv::Point to_pixel(double x, double y) const {
     return cv::Point(kMargin + static_cast<int>(std::lround(x * scale)),
                      kHeader + kMargin + static_cast<int>(std::lround((sy - y) * scale)));
-  };
+  }
+};
+
+// Furniture and objects, darker when taller.
+void draw_objects(const SynthScene& scene, const PlotView& view, cv::Mat* image) {
+  for (const SynthBox& b : scene.boxes) {
+    const double c = std::cos(b.yaw);
+    const double s = std::sin(b.yaw);
+    std::vector<cv::Point> corners;
+    for (const auto& [ux, uy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+      const double lx = ux * b.half.x();
+      const double ly = uy * b.half.y();
+      corners.push_back(
+          view.to_pixel(b.centre.x() + c * lx - s * ly, b.centre.y() + s * lx + c * ly));
+    }
+    const int shade = std::clamp(200 - static_cast<int>(60 * (b.centre.z() + b.half.z())), 70, 200);
+    cv::fillConvexPoly(*image, corners, cv::Scalar(shade, shade, shade), cv::LINE_AA);
+  }
+  for (const SynthCylinder& c : scene.cylinders) {
+    const int shade = std::clamp(200 - static_cast<int>(60 * c.z_max), 70, 200);
+    cv::circle(*image, view.to_pixel(c.centre.x(), c.centre.y()),
+               std::max(1, static_cast<int>(c.radius * view.scale)),
+               cv::Scalar(shade, shade, shade), cv::FILLED, cv::LINE_AA);
+  }
+  for (const SynthSphere& s : scene.spheres) {
+    cv::circle(*image, view.to_pixel(s.centre.x(), s.centre.y()),
+               std::max(1, static_cast<int>(s.radius * view.scale)), cv::Scalar(120, 170, 120),
+               cv::FILLED, cv::LINE_AA);
+  }
+}
+
+// Wall decals: posters orange, windows light blue, the door brown.
+void draw_wall_decals(const SynthScene& scene, const PlotView& view, cv::Mat* image) {
+  for (const SynthDecal& d : scene.decals) {
+    if (d.face > 3) continue;
+    const SynthMaterial::Kind kind = scene.materials[d.material].kind;
+    const cv::Scalar colour = kind == SynthMaterial::Kind::kSky     ? cv::Scalar(240, 200, 120)
+                              : kind == SynthMaterial::Kind::kImage ? cv::Scalar(0, 140, 255)
+                                                                    : cv::Scalar(40, 80, 140);
+    cv::Point a, b;
+    switch (d.face) {
+      case 0:
+        a = view.to_pixel(0, d.min.x());
+        b = view.to_pixel(0, d.max.x());
+        break;
+      case 1:
+        a = view.to_pixel(view.sx, d.min.x());
+        b = view.to_pixel(view.sx, d.max.x());
+        break;
+      case 2:
+        a = view.to_pixel(d.min.x(), 0);
+        b = view.to_pixel(d.max.x(), 0);
+        break;
+      default:
+        a = view.to_pixel(d.min.x(), view.sy);
+        b = view.to_pixel(d.max.x(), view.sy);
+        break;
+    }
+    cv::line(*image, a, b, colour, 6);
+  }
+}
+
+// The camera paths of one split with their labels; returns (sequences, frames) drawn.
+std::pair<int, int> draw_paths(const std::vector<SynthSequence>& sequences, bool test,
+                               const PlotView& view, cv::Mat* image) {
+  int rank = 0;
+  int frames = 0;
+  for (const SynthSequence& sequence : sequences) {
+    if (sequence.test != test) continue;
+    const cv::Scalar colour = sequence_colour(rank, test);
+    std::vector<cv::Point> path;
+    for (const SynthFrame& frame : sequence.frames) {
+      path.push_back(view.to_pixel(frame.world_from_cam.translation.x(),
+                                   frame.world_from_cam.translation.y()));
+    }
+    cv::polylines(*image, path, false, colour, 2, cv::LINE_AA);
+    for (size_t f = 0; f < sequence.frames.size(); f += 25) {
+      const Rigid3& pose = sequence.frames[f].world_from_cam;
+      const Eigen::Vector3d tip = pose * Eigen::Vector3d(0, 0, 0.35);  // 35 cm along the view
+      cv::line(*image, path[f], view.to_pixel(tip.x(), tip.y()), colour, 1, cv::LINE_AA);
+    }
+    cv::circle(*image, path.front(), 5, colour, cv::FILLED, cv::LINE_AA);
+    cv::rectangle(*image, path.back() - cv::Point(4, 4), path.back() + cv::Point(4, 4), colour,
+                  cv::FILLED);
+    char name[16];
+    std::snprintf(name, sizeof(name), "seq-%02d", sequence.number);
+    label(*image, name, cv::Point(8 + 62 * (rank % 8), PlotView::kHeader + 16 + 16 * (rank / 8)),
+          0.42, colour, 1);
+    frames += static_cast<int>(sequence.frames.size());
+    ++rank;
+  }
+  return {rank, frames};
+}
+
+}  // namespace
+
+void write_synth_trajectory_plot(const std::string& path, const SynthScene& scene,
+                                 const std::vector<SynthSequence>& sequences) {
+  const PlotView view(scene);
   auto panel = [&](bool test) {
-    cv::Mat image(ph, pw, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::rectangle(image, to_pixel(0, sy), to_pixel(sx, 0), cv::Scalar(235, 235, 235), cv::FILLED);
-    // Furniture and objects, darker when taller.
-    for (const SynthBox& b : scene.boxes) {
-      const double c = std::cos(b.yaw);
-      const double s = std::sin(b.yaw);
-      std::vector<cv::Point> corners;
-      for (const auto& [ux, uy] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
-        const double lx = ux * b.half.x();
-        const double ly = uy * b.half.y();
-        corners.push_back(to_pixel(b.centre.x() + c * lx - s * ly, b.centre.y() + s * lx + c * ly));
-      }
-      const int shade =
-          std::clamp(200 - static_cast<int>(60 * (b.centre.z() + b.half.z())), 70, 200);
-      cv::fillConvexPoly(image, corners, cv::Scalar(shade, shade, shade), cv::LINE_AA);
-    }
-    for (const SynthCylinder& c : scene.cylinders) {
-      const int shade = std::clamp(200 - static_cast<int>(60 * c.z_max), 70, 200);
-      cv::circle(image, to_pixel(c.centre.x(), c.centre.y()),
-                 std::max(1, static_cast<int>(c.radius * scale)), cv::Scalar(shade, shade, shade),
-                 cv::FILLED, cv::LINE_AA);
-    }
-    for (const SynthSphere& s : scene.spheres) {
-      cv::circle(image, to_pixel(s.centre.x(), s.centre.y()),
-                 std::max(1, static_cast<int>(s.radius * scale)), cv::Scalar(120, 170, 120),
-                 cv::FILLED, cv::LINE_AA);
-    }
-    // Wall decals: posters orange, windows light blue, the door brown.
-    for (const SynthDecal& d : scene.decals) {
-      if (d.face > 3) continue;
-      const SynthMaterial::Kind kind = scene.materials[d.material].kind;
-      const cv::Scalar colour = kind == SynthMaterial::Kind::kSky     ? cv::Scalar(240, 200, 120)
-                                : kind == SynthMaterial::Kind::kImage ? cv::Scalar(0, 140, 255)
-                                                                      : cv::Scalar(40, 80, 140);
-      cv::Point a, b;
-      switch (d.face) {
-        case 0:
-          a = to_pixel(0, d.min.x());
-          b = to_pixel(0, d.max.x());
-          break;
-        case 1:
-          a = to_pixel(sx, d.min.x());
-          b = to_pixel(sx, d.max.x());
-          break;
-        case 2:
-          a = to_pixel(d.min.x(), 0);
-          b = to_pixel(d.max.x(), 0);
-          break;
-        default:
-          a = to_pixel(d.min.x(), sy);
-          b = to_pixel(d.max.x(), sy);
-          break;
-      }
-      cv::line(image, a, b, colour, 6);
-    }
-    cv::rectangle(image, to_pixel(0, sy), to_pixel(sx, 0), cv::Scalar(0, 0, 0), 2);
-    int rank = 0;
-    int frames = 0;
-    for (const SynthSequence& sequence : sequences) {
-      if (sequence.test != test) continue;
-      const cv::Scalar colour = sequence_colour(rank, test);
-      std::vector<cv::Point> path;
-      for (const SynthFrame& frame : sequence.frames) {
-        path.push_back(
-            to_pixel(frame.world_from_cam.translation.x(), frame.world_from_cam.translation.y()));
-      }
-      cv::polylines(image, path, false, colour, 2, cv::LINE_AA);
-      for (size_t f = 0; f < sequence.frames.size(); f += 25) {
-        const Rigid3& pose = sequence.frames[f].world_from_cam;
-        const Eigen::Vector3d tip = pose * Eigen::Vector3d(0, 0, 0.35);  // 35 cm along the view
-        cv::line(image, path[f], to_pixel(tip.x(), tip.y()), colour, 1, cv::LINE_AA);
-      }
-      cv::circle(image, path.front(), 5, colour, cv::FILLED, cv::LINE_AA);
-      cv::rectangle(image, path.back() - cv::Point(4, 4), path.back() + cv::Point(4, 4), colour,
-                    cv::FILLED);
-      char name[16];
-      std::snprintf(name, sizeof(name), "seq-%02d", sequence.number);
-      label(image, name, cv::Point(8 + 62 * (rank % 8), kHeader + 16 + 16 * (rank / 8)), 0.42,
-            colour, 1);
-      frames += static_cast<int>(sequence.frames.size());
-      ++rank;
-    }
+    cv::Mat image(view.ph, view.pw, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::rectangle(image, view.to_pixel(0, view.sy), view.to_pixel(view.sx, 0),
+                  cv::Scalar(235, 235, 235), cv::FILLED);
+    draw_objects(scene, view, &image);
+    draw_wall_decals(scene, view, &image);
+    cv::rectangle(image, view.to_pixel(0, view.sy), view.to_pixel(view.sx, 0), cv::Scalar(0, 0, 0),
+                  2);
+    const auto [rank, frames] = draw_paths(sequences, test, view, &image);
     label(image, str_cat(test ? "test" : "train", ": ", rank, " sequences, ", frames, " frames"),
           cv::Point(8, 22), 0.6, cv::Scalar(0, 0, 0), 1);
     char size[64];
-    std::snprintf(size, sizeof(size), "room %.1f x %.1f m (dot: start, square: end)", sx, sy);
-    label(image, size, cv::Point(8, ph - 10), 0.42, cv::Scalar(60, 60, 60));
+    std::snprintf(size, sizeof(size), "room %.1f x %.1f m (dot: start, square: end)", view.sx,
+                  view.sy);
+    label(image, size, cv::Point(8, view.ph - 10), 0.42, cv::Scalar(60, 60, 60));
     return image;
   };
   cv::Mat plot;

@@ -11,6 +11,7 @@
 
 #include "data/dataset.h"
 #include "synth/synth.h"
+#include "synth/synth_internal.h"
 #include "util/error.h"
 #include "util/files.h"
 #include "util/parallel.h"
@@ -92,13 +93,20 @@ std::string frame_stem(SynthFormat format, int index) {
   return buffer;
 }
 
-std::string pose_text(const Rigid3& world_from_cam) {
+// The file index of frame `position` of a sequence.
+int frame_number(const SynthSequence& sequence, size_t position) {
+  const int number = sequence.frames[position].number;
+  return number >= 0 ? number : static_cast<int>(position);
+}
+
+// exact: 17 significant digits (the value read back is the double written), else 10.
+std::string pose_text(const Rigid3& world_from_cam, bool exact) {
   const Eigen::Matrix4d m = world_from_cam.matrix();
   std::string text;
-  char buffer[32];
+  char buffer[40];
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) {
-      std::snprintf(buffer, sizeof(buffer), "%.9e\t", m(r, c));
+      std::snprintf(buffer, sizeof(buffer), exact ? "%.17g\t" : "%.9e\t", m(r, c));
       text += buffer;
     }
     text += "\n";
@@ -106,21 +114,24 @@ std::string pose_text(const Rigid3& world_from_cam) {
   return text;
 }
 
-std::string cambridge_list(const std::vector<SynthSequence>& sequences, bool test, uint64_t seed) {
+std::string cambridge_list(const std::vector<SynthSequence>& sequences, bool test, uint64_t seed,
+                           bool exact) {
   std::string text =
       str_cat("Synthetic scene (rpr synth, seed ", seed, ")\n",
               "ImageFile, Camera Position [X Y Z], Camera Orientation [W P Q R]\n\n");
-  char buffer[256];
+  char buffer[512];
+  const char* row = exact ? "%s/%s.png %.17g %.17g %.17g %.17g %.17g %.17g %.17g\n"
+                          : "%s/%s.png %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n";
   for (const SynthSequence& sequence : sequences) {
     if (sequence.test != test) continue;
     for (size_t f = 0; f < sequence.frames.size(); ++f) {
       const Rigid3& pose = sequence.frames[f].world_from_cam;
       const Eigen::Vector4d q = pose.inverse().quaternion_wxyz();  // world-to-camera rotation
       const Eigen::Vector3d& c = pose.translation;                 // camera centre
-      std::snprintf(buffer, sizeof(buffer), "%s/%s.png %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n",
+      std::snprintf(buffer, sizeof(buffer), row,
                     sequence_dir(SynthFormat::kCambridge, sequence.number).c_str(),
-                    frame_stem(SynthFormat::kCambridge, static_cast<int>(f)).c_str(), c.x(), c.y(),
-                    c.z(), q[0], q[1], q[2], q[3]);
+                    frame_stem(SynthFormat::kCambridge, frame_number(sequence, f)).c_str(), c.x(),
+                    c.y(), c.z(), q[0], q[1], q[2], q[3]);
       text += buffer;
     }
   }
@@ -135,11 +146,12 @@ std::string split_list(const std::vector<SynthSequence>& sequences, bool test) {
   return text;
 }
 
+// Writes frame `index` of `sequence` (its pose as written: the sequence's world_from_cam).
 void write_frame(const SynthScene& scene, const SynthSequence& sequence, int index,
-                 const SynthRender& render, const std::string& root) {
+                 const SynthRender& render, const std::string& root, bool exact) {
   const SynthFormat format = scene.options.format;
-  const std::string base =
-      join_path(join_path(root, sequence_dir(format, sequence.number)), frame_stem(format, index));
+  const std::string base = join_path(join_path(root, sequence_dir(format, sequence.number)),
+                                     frame_stem(format, frame_number(sequence, index)));
   if (format == SynthFormat::kCambridge) {
     write_bytes(base + ".png", encode_png(to_bgr(render), base + ".png"));
     return;
@@ -148,7 +160,7 @@ void write_frame(const SynthScene& scene, const SynthSequence& sequence, int ind
   const cv::Mat depth(render.height, render.width, CV_16UC1,
                       const_cast<uint16_t*>(render.depth.data()));
   write_bytes(base + ".depth.png", encode_png(depth, base + ".depth.png"));
-  write_text(base + ".pose.txt", pose_text(sequence.frames[index].world_from_cam));
+  write_text(base + ".pose.txt", pose_text(sequence.frames[index].world_from_cam, exact));
 }
 
 // Moves the finished staging directory onto out (replacing an old scene when allowed). An old
@@ -220,96 +232,120 @@ std::vector<std::pair<int, int>> synth_preview_samples(const std::vector<SynthSe
   return samples;
 }
 
-SynthSummary write_synth_scene(const SynthOptions& options, const SynthOutputOptions& output,
-                               const std::function<void()>& on_frame) {
+namespace synth {
+
+namespace {
+
+// Removes <out>.incomplete left by an interrupted run: a partial scene (its marker) or, killed
+// after the exchange in commit(), the replaced old scene (its synth.yaml); anything else there
+// is an InputError.
+void clear_staging(const std::string& staging) {
+  if (!fs::exists(staging)) return;
+  if (!fs::exists(join_path(staging, kIncompleteMarker)) &&
+      !fs::exists(join_path(staging, kMarkerName))) {
+    throw InputError(str_cat(
+        staging, ": exists and was not left by rpr synth; remove it or choose another --out"));
+  }
+  std::error_code ec;
+  fs::remove_all(staging, ec);
+}
+
+// Renders every frame (or, preview_only, the preview samples only), writes the frames into
+// `staging` and returns the thumbnails of the preview samples; *frames_written counts the
+// frames written.
+std::vector<SynthThumbnail> render_frames(const SceneFiles& files, const SynthOutputOptions& output,
+                                          const std::string& staging,
+                                          const std::function<void()>& on_frame,
+                                          int* frames_written) {
+  const SynthOptions& options = files.scene.options;
+  const std::vector<SynthSequence>& sequences = files.rendered;
+  const std::vector<std::pair<int, int>> samples = synth_preview_samples(sequences, kPreviewFrames);
+  std::vector<SynthThumbnail> thumbnails(samples.size());
+  std::vector<std::pair<int, int>> jobs;
+  if (output.preview_only) {
+    jobs = samples;
+  } else {
+    for (const SynthSequence& sequence : sequences)
+      ensure_directory(join_path(staging, sequence_dir(options.format, sequence.number)));
+    for (size_t s = 0; s < sequences.size(); ++s) {
+      for (size_t f = 0; f < sequences[s].frames.size(); ++f)
+        jobs.emplace_back(static_cast<int>(s), static_cast<int>(f));
+    }
+  }
+  parallel_for(jobs.size(), options.threads, 1, [&](size_t begin, size_t end, int) {
+    for (size_t j = begin; j < end; ++j) {
+      const auto [s, f] = jobs[j];
+      const SynthSequence& sequence = sequences[s];
+      const uint64_t noise_seed =
+          static_cast<uint64_t>(sequence.number) * 1000003ull + static_cast<uint64_t>(f);
+      SynthRender render = render_synth_frame(files.scene, sequence.frames[f].world_from_cam,
+                                              sequence.frames[f].gain, noise_seed);
+      if (!output.preview_only) {
+        write_frame(files.scene, files.written[s], f, render, staging, files.exact_poses);
+        if (on_frame) on_frame();
+      }
+      const auto slot = std::find(samples.begin(), samples.end(), jobs[j]);
+      if (slot != samples.end()) {
+        thumbnails[slot - samples.begin()] = {sequence.number, f, std::move(render)};
+      }
+    }
+  });
+  *frames_written = output.preview_only ? 0 : static_cast<int>(jobs.size());
+  return thumbnails;
+}
+
+// intrinsics.txt and the split files of the layout.
+void write_split_files(const SceneFiles& files, const std::string& staging) {
+  const SynthOptions& options = files.scene.options;
+  const Camera camera = options.camera();
+  char line[160];
+  std::snprintf(line, sizeof(line), "%.10g %.10g %.10g %.10g %d %d\n", camera.fx, camera.fy,
+                camera.cx, camera.cy, camera.width, camera.height);
+  write_text(join_path(staging, kIntrinsicsFileName),
+             std::string("# fx fy cx cy width height (written by rpr synth)\n") + line);
+  if (options.format == SynthFormat::kCambridge) {
+    write_text(join_path(staging, "dataset_train.txt"),
+               cambridge_list(files.written, false, options.seed, files.exact_poses));
+    write_text(join_path(staging, "dataset_test.txt"),
+               cambridge_list(files.written, true, options.seed, files.exact_poses));
+  } else {
+    write_text(join_path(staging, "TrainSplit.txt"), split_list(files.written, false));
+    write_text(join_path(staging, "TestSplit.txt"), split_list(files.written, true));
+  }
+}
+
+}  // namespace
+
+SynthSummary write_scene_files(const SceneFiles& files, const SynthOutputOptions& output,
+                               const std::function<void()>& on_frame, double scene_seconds) {
   using Clock = std::chrono::steady_clock;
-  options.check();
+  const SynthOptions& options = files.scene.options;
   check_synth_output_dir(output);
   const std::string out = normalised(output.out_dir);
   const std::string staging = out + ".incomplete";
-  std::error_code ec;
-  if (fs::exists(staging)) {
-    // Left by an interrupted run: a partial scene (its marker) or, killed after the exchange
-    // in commit(), the replaced old scene (its synth.yaml).
-    if (!fs::exists(join_path(staging, kIncompleteMarker)) &&
-        !fs::exists(join_path(staging, kMarkerName))) {
-      throw InputError(str_cat(
-          staging, ": exists and was not left by rpr synth; remove it or choose another --out"));
-    }
-    fs::remove_all(staging, ec);  // left over from an interrupted run
-  }
-
-  const auto start = Clock::now();
-  const SynthScene scene = make_synth_scene(options);
-  const std::vector<SynthSequence> sequences = make_synth_trajectories(scene);
+  clear_staging(staging);
   SynthSummary summary;
   summary.out_dir = out;
-  summary.scene_seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  for (const SynthSequence& sequence : sequences) {
+  summary.scene_seconds = scene_seconds;
+  for (const SynthSequence& sequence : files.written) {
     (sequence.test ? summary.test_frames : summary.train_frames) +=
         static_cast<int>(sequence.frames.size());
   }
 
   ensure_directory(staging);
+  std::error_code ec;
   try {
     write_text(join_path(staging, kIncompleteMarker), "rpr synth is writing this scene\n");
-    const std::vector<std::pair<int, int>> samples =
-        synth_preview_samples(sequences, kPreviewFrames);
-    std::vector<SynthThumbnail> thumbnails(samples.size());
-    std::vector<std::pair<int, int>> jobs;
-    if (output.preview_only) {
-      jobs = samples;
-    } else {
-      for (const SynthSequence& sequence : sequences)
-        ensure_directory(join_path(staging, sequence_dir(options.format, sequence.number)));
-      for (size_t s = 0; s < sequences.size(); ++s) {
-        for (size_t f = 0; f < sequences[s].frames.size(); ++f)
-          jobs.emplace_back(static_cast<int>(s), static_cast<int>(f));
-      }
-    }
     const auto render_start = Clock::now();
-    parallel_for(jobs.size(), options.threads, 1, [&](size_t begin, size_t end, int) {
-      for (size_t j = begin; j < end; ++j) {
-        const auto [s, f] = jobs[j];
-        const SynthSequence& sequence = sequences[s];
-        const uint64_t noise_seed =
-            static_cast<uint64_t>(sequence.number) * 1000003ull + static_cast<uint64_t>(f);
-        SynthRender render = render_synth_frame(scene, sequence.frames[f].world_from_cam,
-                                                sequence.frames[f].gain, noise_seed);
-        if (!output.preview_only) {
-          write_frame(scene, sequence, f, render, staging);
-          if (on_frame) on_frame();
-        }
-        const auto slot = std::find(samples.begin(), samples.end(), jobs[j]);
-        if (slot != samples.end()) {
-          thumbnails[slot - samples.begin()] = {sequence.number, f, std::move(render)};
-        }
-      }
-    });
+    const std::vector<SynthThumbnail> thumbnails =
+        render_frames(files, output, staging, on_frame, &summary.frames_written);
     summary.render_seconds = std::chrono::duration<double>(Clock::now() - render_start).count();
-    summary.frames_written = output.preview_only ? 0 : static_cast<int>(jobs.size());
-
-    if (!output.preview_only) {
-      const Camera camera = options.camera();
-      char line[160];
-      std::snprintf(line, sizeof(line), "%.10g %.10g %.10g %.10g %d %d\n", camera.fx, camera.fy,
-                    camera.cx, camera.cy, camera.width, camera.height);
-      write_text(join_path(staging, kIntrinsicsFileName),
-                 std::string("# fx fy cx cy width height (written by rpr synth)\n") + line);
-      if (options.format == SynthFormat::kCambridge) {
-        write_text(join_path(staging, "dataset_train.txt"),
-                   cambridge_list(sequences, false, options.seed));
-        write_text(join_path(staging, "dataset_test.txt"),
-                   cambridge_list(sequences, true, options.seed));
-      } else {
-        write_text(join_path(staging, "TrainSplit.txt"), split_list(sequences, false));
-        write_text(join_path(staging, "TestSplit.txt"), split_list(sequences, true));
-      }
-    }
+    if (!output.preview_only) write_split_files(files, staging);
     const std::string preview_dir = join_path(staging, "preview");
     ensure_directory(preview_dir);
     write_synth_contact_sheet(join_path(preview_dir, "contact_sheet.png"), thumbnails);
-    write_synth_trajectory_plot(join_path(preview_dir, "trajectories.png"), scene, sequences);
+    write_synth_trajectory_plot(join_path(preview_dir, "trajectories.png"), files.scene,
+                                files.rendered);
     write_text(join_path(staging, kMarkerName),
                output.config_yaml.empty()
                    ? str_cat("# written by rpr synth\nseed: ", options.seed, "\n")
@@ -324,6 +360,20 @@ SynthSummary write_synth_scene(const SynthOptions& options, const SynthOutputOpt
   summary.contact_sheet = join_path(join_path(out, "preview"), "contact_sheet.png");
   summary.trajectory_plot = join_path(join_path(out, "preview"), "trajectories.png");
   return summary;
+}
+
+}  // namespace synth
+
+SynthSummary write_synth_scene(const SynthOptions& options, const SynthOutputOptions& output,
+                               const std::function<void()>& on_frame) {
+  using Clock = std::chrono::steady_clock;
+  options.check();
+  check_synth_output_dir(output);
+  const auto start = Clock::now();
+  const SynthScene scene = make_synth_scene(options);
+  const std::vector<SynthSequence> sequences = make_synth_trajectories(scene);
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return synth::write_scene_files({scene, sequences, sequences, false}, output, on_frame, seconds);
 }
 
 }  // namespace rpr

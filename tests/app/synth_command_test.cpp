@@ -9,10 +9,13 @@
 #include "app/cli.h"
 #include "app/commands.h"
 #include "config/config.h"
+#include "config/config_keys.h"
 #include "config/options_io.h"
 #include "data/dataset.h"
+#include "data/pair_file.h"
 #include "run_command.h"
 #include "synth/synth_corpus.h"
+#include "synth/synth_fields.h"
 #include "test_util.h"
 
 namespace rpr {
@@ -181,6 +184,94 @@ TEST(SynthCommand, RoomsBadInputs) {
   const Result preview =
       run_synth({"--config", config, "--out", dir.file("p"), "--rooms", "2", "--preview"});
   EXPECT_EQ(preview.code, kExitConfigError);
+}
+
+// The key registry's synth section is the field list: the same keys, order and help.
+TEST(SynthConfig, RegistryDeclaresExactlyTheFieldList) {
+  std::vector<std::pair<std::string, std::string>> declared;
+  for (const ConfigKey& key : config_keys()) {
+    if (key.key.substr(0, 6) == "synth.") declared.emplace_back(key.key, key.help);
+  }
+  std::vector<std::pair<std::string, std::string>> listed;
+  visit_synth_fields(SynthOptions(), [&](const SynthField& field, const auto&) {
+    listed.emplace_back(std::string("synth.") + field.key, field.help);
+  });
+  EXPECT_EQ(declared, listed);
+  EXPECT_EQ(listed.size(), 33u);
+}
+
+Result run_pairs(std::vector<std::string> args) {
+  return test::run_command(pairs_main, "pairs", std::move(args));
+}
+
+// The chess pose lists, every 25th frame (160 train, 80 test), written into dir.
+void write_chess_subsample(const test::TempDir& dir) {
+  for (const std::string split : {"train", "test"}) {
+    std::ifstream in(test::source_dir() + "/data/real_poses/7scenes/chess/pgt_dslam/chess_" +
+                     split + ".txt");
+    std::string text;
+    for (std::string line; std::getline(in, line);) {
+      if (std::stoi(line.substr(13, 6)) % 25 == 0) text += line + "\n";
+    }
+    test::write_file(dir.file("chess_" + split + ".txt"), text);
+  }
+}
+
+// name (without extension) pair -> record, from a pair file.
+std::map<std::pair<std::string, std::string>, PairRecord> pairs_by_name(const std::string& npy) {
+  const PairSet set = read_pair_set(npy);
+  auto stem = [](const std::string& name) { return name.substr(0, name.find('.')); };
+  std::map<std::pair<std::string, std::string>, PairRecord> pairs;
+  for (const PairRecord& r : set.pairs)
+    pairs[{stem(set.info.anchor_names[r.anchor]), stem(set.info.query_names[r.query])}] = r;
+  return pairs;
+}
+
+TEST(SynthCommand, TrajectoryRendersChessWhosePairFilesAreTheSources) {
+  test::TempDir dir;
+  write_chess_subsample(dir);
+  const std::string out = dir.file("chess");
+  const Result synth = run_synth({"--trajectory", dir.file("chess_train.txt"), "--out", out, "-q",
+                                  "--set", "synth.width=40", "--set", "synth.height=30", "--set",
+                                  "synth.shadows=false", "--set", "synth.texture_samples=1"});
+  ASSERT_EQ(synth.code, kExitOk) << synth.err;
+  EXPECT_NE(synth.out.find("160 train frames, 80 test frames"), std::string::npos) << synth.out;
+  const std::vector<std::string> source = {
+      "--set", "dataset.format=pose_list",           "--set", "dataset.root=" + dir.path(),
+      "--set", "dataset.train_file=chess_train.txt", "--set", "dataset.test_file=chess_test.txt"};
+  const std::vector<std::string> rendered = {"--set", "dataset.format=7scenes", "--set",
+                                             "dataset.root=" + out};
+  for (const std::string query : {"train", "test"}) {
+    for (const auto& [name, flags] : {std::pair{"source", source}, {"rendered", rendered}}) {
+      std::vector<std::string> args = flags;
+      for (const std::string& a : {"-q", "--query-split", query.c_str(), "--out"})
+        args.push_back(a);
+      args.push_back(dir.file(std::string(name) + "_" + query));
+      const Result pairs = run_pairs(args);
+      ASSERT_EQ(pairs.code, kExitOk) << name << ": " << pairs.err;
+    }
+    const std::string file = "/pairs_train_" + query + ".npy";
+    const auto expected = pairs_by_name(dir.file("source_" + query) + file);
+    const auto got = pairs_by_name(dir.file("rendered_" + query) + file);
+    EXPECT_GT(expected.size(), 200u);
+    ASSERT_EQ(got.size(), expected.size());
+    for (const auto& [names, a] : expected) {
+      const auto it = got.find(names);
+      ASSERT_NE(it, got.end()) << names.first << " " << names.second;
+      float la[7], lb[7];
+      a.label_values(la);
+      it->second.label_values(lb);
+      EXPECT_EQ(a.score, it->second.score);
+      for (int k = 0; k < 7; ++k) EXPECT_NEAR(la[k], lb[k], 1e-6);
+    }
+  }
+
+  const Result rooms = run_synth(
+      {"--trajectory", dir.file("chess_train.txt"), "--rooms", "2", "--out", dir.file("x")});
+  EXPECT_EQ(rooms.code, kExitConfigError);
+  const Result step = run_synth({"--trajectory-step", "2", "--out", dir.file("y")});
+  EXPECT_EQ(step.code, kExitConfigError);
+  EXPECT_NE(step.err.find("need --trajectory"), std::string::npos) << step.err;
 }
 
 }  // namespace
