@@ -193,7 +193,8 @@ TEST(SynthConfig, RegistryDeclaresExactlyTheFieldList) {
     if (key.key.substr(0, 6) == "synth.") declared.emplace_back(key.key, key.help);
   }
   std::vector<std::pair<std::string, std::string>> listed;
-  visit_synth_fields(SynthOptions(), [&](const SynthField& field, const auto&) {
+  const SynthOptions defaults;
+  visit_synth_fields(defaults, [&](const SynthField& field, const auto&) {
     listed.emplace_back(std::string("synth.") + field.key, field.help);
   });
   EXPECT_EQ(declared, listed);
