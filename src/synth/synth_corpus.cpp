@@ -46,6 +46,7 @@ std::vector<const char*> knob_keys() {
   });
   std::sort(knobs.begin(), knobs.end());
   std::vector<const char*> keys;
+  keys.reserve(knobs.size());
   for (const auto& knob : knobs) keys.push_back(knob.second);
   return keys;
 }

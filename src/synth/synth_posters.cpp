@@ -58,7 +58,8 @@ std::vector<SynthColor> palette(Rng& rng, int count) {
 void paint_abstract(Canvas& canvas, Rng& rng) {
   const std::vector<SynthColor> colours = palette(rng, 6);
   const SynthColor background = hsv(static_cast<float>(rng.uniform()), 0.1f, 0.9f);
-  canvas.paint([&](float, float, const SynthColor&) -> SynthColor { return background; });
+  canvas.paint(
+      [&](float, float, const SynthColor&) -> SynthColor { return SynthColor(background); });
   const float aspect = static_cast<float>(canvas.width()) / static_cast<float>(canvas.height());
   const int shapes = rng.integer(10, 26);
   for (int s = 0; s < shapes; ++s) {
@@ -184,7 +185,7 @@ void paint_notice(Canvas& canvas, Rng& rng) {
   const float picture_y = static_cast<float>(rng.uniform(0.3, 0.6));
   const SynthColor picture = hsv(static_cast<float>(rng.uniform()), 0.5f, 0.6f);
   canvas.paint([&](float x, float y, const SynthColor&) -> SynthColor {
-    if (x < 0.05f || x > 0.95f) return paper;
+    if (x < 0.05f || x > 0.95f) return SynthColor(paper);
     if (y > 0.05f && y < 0.16f) {
       const int letter = floor_int(x / 0.06f);
       return (fract(x / 0.06f) < 0.75f && hash_unit(letter, 1, seed) < 0.85f && y > 0.07f &&
@@ -197,7 +198,7 @@ void paint_notice(Canvas& canvas, Rng& rng) {
     }
     const float line = y / 0.035f;
     const int row = floor_int(line);
-    if (y < 0.2f || y > 0.95f || fract(line) > 0.55f) return paper;
+    if (y < 0.2f || y > 0.95f || fract(line) > 0.55f) return SynthColor(paper);
     const float cell = x / 0.018f;
     const int word = floor_int(cell / 5.0f + hash_unit(row, 0, seed) * 3.0f);
     const bool gap = hash_unit(word, row, seed + 1u) < 0.2f;
