@@ -1,7 +1,23 @@
 #!/usr/bin/env bash
 # Builds (Release) and runs the benchmarks, printing their tables.
+#   bash scripts/bench.sh         every benchmark
+#   bash scripts/bench.sh pairs   only `rpr pairs` on the 16M ordered chess train pairs: the
+#                                 phases (read, mine, pair set, write) at 1 and 2 threads, the
+#                                 speed-ups from the same run, and the machine's load
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [ "${1:-}" = pairs ]; then
+  cmake --build build --target bench_pairs >/dev/null
+  out="$(mktemp -d)"
+  echo "## rpr pairs phases, chess train x train (real poses, default indoor overlap)"
+  echo "load before: $(uptime)"
+  echo
+  ./build/bench/bench_pairs --phases data/real_poses chess "$out" 1 2
+  echo
+  echo "load after: $(uptime)"
+  rm -rf "$out"
+  exit 0
+fi
 bash scripts/build.sh release >/dev/null
 echo "## Pair mining (real 7-Scenes train poses, default indoor overlap, $(nproc) cores)"
 echo

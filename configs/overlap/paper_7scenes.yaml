@@ -5,6 +5,7 @@
 # Fitted scenes (train x train pairs): chess, fire, office, redkitchen.
 # Worst factor max(r, 1/r) over those scenes and thresholds tau 0.2 ... 0.9: 1.823 (at chess
 # tau 0.90) with 200 anchor frames per scene; mean |log r| 0.278.
+# On all train frames: 1.88 (at redkitchen tau 0.80).
 # The other three 7-Scenes scenes (heads, pumpkin, stairs) are not in the published rows.
 # Use: rpr pairs --config configs/overlap/paper_7scenes.yaml --set dataset.root=... (other keys as usual)
 overlap:

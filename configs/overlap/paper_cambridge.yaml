@@ -5,6 +5,7 @@
 # Fitted scenes (train x train pairs): KingsCollege, OldHospital, StMarysChurch.
 # Worst factor max(r, 1/r) over those scenes and thresholds tau 0.2 ... 0.9: 1.538 (at
 # OldHospital tau 0.80) with 300 anchor frames per scene; mean |log r| 0.203.
+# On all train frames: 1.48 (at OldHospital tau 0.80).
 # The other three Cambridge scenes (GreatCourt, ShopFacade, Street) are not in the published rows.
 # Use: rpr pairs --config configs/overlap/paper_cambridge.yaml --set dataset.format=cambridge --set dataset.root=...
 overlap:
