@@ -96,7 +96,7 @@ const std::vector<ConfigKey> kKeys = {
     {"pairs.calibrate.root", kStr,
      "rpr pairs calibrate: pose data holding 7scenes/<scene>/pgt_dslam and cambridge/<Scene>"},
     {"pairs.calibrate.max_frames", kInt,
-     "rpr pairs calibrate: frames kept per scene (every k-th; 0: all)"},
+     "rpr pairs calibrate: anchor frames per scene (every k-th, each paired with all; 0: all)"},
     {"pairs.calibrate.check_full", kBool,
      "rpr pairs calibrate: re-mine the best setting on all frames to measure the subsample"},
 
