@@ -229,8 +229,8 @@ TEST(PairCalibrate, RecoversAKnownFarPlanePerFamily) {
   EXPECT_EQ(families[1].settings[families[1].results[0].setting].overlap.frustum.far, 20.0);
   EXPECT_NEAR(families[1].results[0].worst_factor, 1.0, 1e-12);
   EXPECT_GT(families[1].results[1].worst_factor, 1.02);
-  // heads was subsampled (every 2nd frame an anchor): the best setting was re-mined on all 1000 frames,
-  // and the subsample moved its diameters by a few percent at most.
+  // heads was subsampled (every 2nd frame an anchor): the best setting was re-mined on all 1000
+  // frames, and the subsample moved its diameters by a few percent at most.
   ASSERT_EQ(families[0].best_on_all_frames.size(), 1u);
   EXPECT_GT(families[0].subsample_max_change, 0.0);
   EXPECT_LT(families[0].subsample_max_change, 0.05);
