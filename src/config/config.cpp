@@ -45,7 +45,7 @@ void check_duplicate_keys(const YAML::Node& node, const std::string& prefix,
   for (const auto& item : node) {
     if (!item.first.IsScalar()) continue;  // reported as not a key name by Config::Impl::key_name
     const std::string name = item.first.Scalar();
-    const std::string key = prefix.empty() ? name : prefix + "." + name;
+    const std::string key = prefix.empty() ? name : str_cat(prefix, ".", name);
     const auto [first, inserted] = seen.emplace(name, item.first);
     if (!inserted) {
       throw ConfigError(str_cat(source, ":", line_of(item.first), ": key '", key,
