@@ -9,11 +9,15 @@ cd "$(dirname "$0")/.."
 rpr=build/tools/rpr
 work="${1:-/tmp/rpr_field_metrics}"
 rm -rf "$work" && mkdir -p "$work"
-"$rpr" synth --quiet --config configs/synth_small.yaml --out "$work/scene" >/dev/null
+# The scene of the command tests' fixture (tests/app/eval_command_test.cpp): 3 sequences of 16
+# frames at 64x48, the middle one the test split.
+"$rpr" synth --quiet --config configs/synth_small.yaml --out "$work/scene" --set seed=5 \
+  --set synth.sequences=3 --set synth.frames_per_sequence=16 --set "synth.test_sequences=[2]" \
+  >/dev/null
 cat >"$work/config.yaml" <<YAML
 seed: 1
 dataset: {root: $work/scene}
-train: {min_overlap: 0.2, epochs: 1, steps_per_epoch: 40, lr: 1.0e-3, log_every: 10}
+train: {min_overlap: 0.2, epochs: 6, lr: 1.0e-3, log_every: 10}
 validation: {mode: none}
 images:
   train: {width: 64, height: 48, resize_mode: none}
