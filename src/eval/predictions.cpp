@@ -124,8 +124,7 @@ void write_predictions_csv(const std::string& path, const std::vector<PairPredic
   char buffer[64];
   for (const PairPrediction& p : predictions) {
     out << p.anchor << ',' << p.query << ','
-        << csv_field(p.anchor < anchor_names.size() ? anchor_names[p.anchor] : std::string())
-        << ','
+        << csv_field(p.anchor < anchor_names.size() ? anchor_names[p.anchor] : std::string()) << ','
         << csv_field(p.query < query_names.size() ? query_names[p.query] : std::string());
     std::snprintf(buffer, sizeof(buffer), ",%.10g", p.score);
     out << buffer;

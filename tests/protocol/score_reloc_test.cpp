@@ -130,8 +130,7 @@ TEST(ScoreReloc, RelocPosesWithConfidenceMatchTheNumpyReference) {
            cam_from_world.translation.z()}},
          {"confidence", confidence},
          {"K",
-          {f.camera.fx, f.camera.fy, f.camera.cx, f.camera.cy, f.camera.width,
-           f.camera.height}}});
+          {f.camera.fx, f.camera.fy, f.camera.cx, f.camera.cy, f.camera.width, f.camera.height}}});
   }
   const json input = {{"mapfree", {{{"name", "all"}, {"scenes", 1}, {"queries", queries}}}},
                       {"pose_auc", json::array()}};
