@@ -54,7 +54,7 @@ std::vector<std::string> split_pose_fields(std::string_view line, const std::str
     if (!closed) throw InputError(where + ": unterminated quoted name (expected a closing '\"')");
     if (field.empty()) throw InputError(where + ": empty quoted name \"\"");
     if (i < line.size() && !is_blank(line[i])) {
-      throw InputError(where + ": expected a space after the quoted name \"" + field + "\"");
+      throw InputError(str_cat(where, ": expected a space after the quoted name \"", field, "\""));
     }
     fields.push_back(std::move(field));
   }
