@@ -245,8 +245,7 @@ TEST(SynthCommand, TrajectoryRendersChessWhosePairFilesAreTheSources) {
   for (const std::string query : {"train", "test"}) {
     for (const auto& [name, flags] : {std::pair{"source", source}, {"rendered", rendered}}) {
       std::vector<std::string> args = flags;
-      for (const std::string& a : {"-q", "--query-split", query.c_str(), "--out"})
-        args.push_back(a);
+      for (const char* a : {"-q", "--query-split", query.c_str(), "--out"}) args.push_back(a);
       args.push_back(dir.file(std::string(name) + "_" + query));
       const Result pairs = run_pairs(args);
       ASSERT_EQ(pairs.code, kExitOk) << name << ": " << pairs.err;
