@@ -24,12 +24,19 @@ PairSet training_pairs(const TrainConfig& setup, const SplitFrames& train, bool 
   if (!setup.pairs_file.empty()) {
     pairs = read_pair_set(setup.pairs_file);
   } else {
+    // Pairs outside the training range are cut by split_train_validation: mining only the
+    // range gives the same training pairs with a fraction of the memory (a superset: the float
+    // bounds round outwards or not at all).
+    PairMiningOptions mining = setup.mining;
+    mining.min_score = std::max(mining.min_score, setup.selection.min_overlap);
+    mining.max_score =
+        std::max(mining.min_score, std::min(mining.max_score, setup.selection.max_overlap));
     PairMiningStats stats;
     Progress bar("mining training pairs", train.frames.size(), progress);
-    std::vector<PairRecord> records = mine_pairs(train.frames, train.frames, true, setup.mining,
-                                                 &stats, [&](uint64_t rows) { bar.add(rows); });
+    std::vector<PairRecord> records = mine_pairs(train.frames, train.frames, true, mining, &stats,
+                                                 [&](uint64_t rows) { bar.add(rows); });
     bar.finish();
-    pairs = make_pair_set(setup.dataset, train, train, setup.mining, std::move(records), stats);
+    pairs = make_pair_set(setup.dataset, train, train, mining, std::move(records), stats);
     source = "mined train x train pairs";
     if (pairs.pairs.empty()) {
       throw InputError(str_cat("no pair of the train split of '", setup.dataset.scene_name(),

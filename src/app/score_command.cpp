@@ -23,6 +23,7 @@
 #include "protocol/score_report.h"
 #include "util/error.h"
 #include "util/files.h"
+#include "util/progress.h"
 
 namespace rpr {
 
@@ -55,33 +56,23 @@ std::string convention_warning(const std::string& what, double t, double r, doub
                  "); check the convention");
 }
 
-int run_relative_score(const ScoreFlags& flags, const TrainConfig& setup,
-                       const EvalRunOptions& options, const SplitFrames& train,
-                       const SplitFrames& test, const ResolvedPredictions& resolved,
-                       RelativeConvention convention, TranslationMode translation) {
+// The naive model of a relative score: the given checkpoint, else a fit on the training pairs.
+NaivePrediction relative_naive(const ScoreFlags& flags, const TrainConfig& setup,
+                               const EvalRunOptions& options, const SplitFrames& train,
+                               std::string* source) {
   const bool progress = !flags.common.quiet;
-  std::string pairs_source;
-  const PairSet pairs =
-      evaluation_pairs(setup, options, train, test, progress, flags.out_dir, &pairs_source);
-  std::string naive_source;
-  Model naive_model;
   if (!options.naive.empty()) {
-    naive_model = resolve_naive(options.naive, "", setup, train, progress, &naive_source);
-  } else {
-    const PairSet training = training_pairs(setup, train, progress);
-    naive_source = str_cat("fit on ", training.pairs.size(), " training pairs (overlap in [",
-                           setup.selection.min_overlap, ", ", setup.selection.max_overlap, "])");
-    naive_model = fit_naive_model(pair_labels(training));
+    return naive_prediction(resolve_naive(options.naive, "", setup, train, progress, source));
   }
-  const NaivePrediction naive = naive_prediction(naive_model);
-  RelativeJoin join = join_relative(pairs, resolved.relative, naive);
-  for (const Frame& f : test.frames) join.query_cameras.push_back(f.camera);
-  if (join.predictions.empty()) {
-    throw InputError(str_cat(flags.predictions, ": none of the ", resolved.relative.size(),
-                             " predicted pairs is a test x train pair with overlap >= ",
-                             options.eval.sweep.thresholds.front(), " (", pairs.pairs.size(),
-                             " such pairs exist): nothing to score"));
-  }
+  const PairSet training = training_pairs(setup, train, progress);
+  *source = str_cat("fit on ", training.pairs.size(), " training pairs (overlap in [",
+                    setup.selection.min_overlap, ", ", setup.selection.max_overlap, "])");
+  return naive_prediction(fit_naive_model(pair_labels(training)));
+}
+
+// The convention check of a relative score.
+std::vector<std::string> relative_warnings(const RelativeJoin& join,
+                                           RelativeConvention convention) {
   std::vector<std::string> warnings;
   if (other_convention_fits_better(join.median_t, join.median_r, join.inverted_median_t,
                                    join.inverted_median_r)) {
@@ -92,15 +83,52 @@ int run_relative_score(const ScoreFlags& flags, const TrainConfig& setup,
                                           join.inverted_median_t, join.inverted_median_r,
                                           "--convention " + other));
   }
+  return warnings;
+}
+
+std::string missing_pairs_warning(size_t missing, size_t truth_pairs) {
+  return str_cat(missing, " of the ", truth_pairs,
+                 " ground-truth pairs have no prediction: they count as failures in the rows "
+                 "'model' and are left out of 'model_predicted' (to score a chosen subset of "
+                 "pairs, give eval.pairs that pair file)");
+}
+
+int run_relative_score(const ScoreFlags& flags, const TrainConfig& setup,
+                       const EvalRunOptions& options, const SplitFrames& train,
+                       const SplitFrames& test, const ResolvedPredictions& resolved,
+                       RelativeConvention convention, TranslationMode translation,
+                       PhaseTimer* timer) {
+  std::string pairs_source, naive_source;
+  size_t truth_pairs = 0;
+  RelativeJoin join;
+  const NaivePrediction naive = relative_naive(flags, setup, options, train, &naive_source);
+  timer->mark("naive");
+  {
+    const PairSet pairs = evaluation_pairs(setup, options, train, test, !flags.common.quiet,
+                                           flags.out_dir, &pairs_source);
+    timer->mark("pairs");
+    truth_pairs = pairs.pairs.size();
+    join = join_relative(pairs, resolved.relative, naive);
+  }  // the pair set is written and joined: its memory goes before scoring
+  for (const Frame& f : test.frames) join.query_cameras.push_back(f.camera);
+  if (join.predictions.empty()) {
+    throw InputError(str_cat(flags.predictions, ": none of the ", resolved.relative.size(),
+                             " predicted pairs is a test x train pair with overlap >= ",
+                             options.eval.sweep.thresholds.front(), " (", truth_pairs,
+                             " such pairs exist): nothing to score"));
+  }
+  timer->mark("join");
+  const std::vector<std::string> warnings = relative_warnings(join, convention);
   RelativeScoreOptions score_options;
   score_options.sweep = options.eval.sweep;
   score_options.translation = translation;
+  score_options.threads = setup.mining.threads;
   const RelativeScore scored = score_relative(join, naive, score_options);
+  timer->mark("score");
   write_predictions_npy(join_path(flags.out_dir, "predictions.npy"), join.predictions);
-
-  write_score_summary(flags.out_dir, relative_score_summary_json(
-                                         flags.predictions, convention, translation, resolved, join,
-                                         pairs.pairs.size(), scored, warnings));
+  write_score_summary(flags.out_dir,
+                      relative_score_summary_json(flags.predictions, convention, translation,
+                                                  resolved, join, truth_pairs, scored, warnings));
 
   ScoreReportInfo info;
   info.scene = setup.dataset.scene_name();
@@ -108,7 +136,7 @@ int run_relative_score(const ScoreFlags& flags, const TrainConfig& setup,
   info.predictions = flags.predictions;
   info.convention = to_string(convention);
   info.naive_source = naive_source;
-  info.pairs_source = str_cat(join.predictions.size(), " of the ", pairs.pairs.size(),
+  info.pairs_source = str_cat(join.predictions.size(), " of the ", truth_pairs,
                               " ground-truth pairs (", pairs_source, ") predicted; ",
                               join.missing.size(), " missing (failures in the rows 'model'), ",
                               join.outside, " predicted pairs outside the protocol's pairs");
@@ -118,14 +146,11 @@ int run_relative_score(const ScoreFlags& flags, const TrainConfig& setup,
   if (translation == TranslationMode::kDirection) info.protocol["translation"] = "direction";
   info.warnings = warnings;
   if (!join.missing.empty()) {
-    info.warnings.push_back(
-        str_cat(join.missing.size(), " of the ", pairs.pairs.size(),
-                " ground-truth pairs have no prediction: they count as failures in the rows "
-                "'model' and are left out of 'model_predicted' (to score a chosen subset of "
-                "pairs, give eval.pairs that pair file)"));
+    info.warnings.push_back(missing_pairs_warning(join.missing.size(), truth_pairs));
   }
   const ReportFiles files = write_relative_score_report(flags.out_dir, scored, score_options,
                                                         join.predictions, naive, info);
+  timer->mark("write");
   log_report_warnings(files.warnings);
   for (const std::string& w : info.warnings) spdlog::warn("{}", w);
   std::printf("%s\n", relative_overview_markdown(scored).c_str());
@@ -139,12 +164,19 @@ int run_relative_score(const ScoreFlags& flags, const TrainConfig& setup,
 
 int run_absolute_score(const ScoreFlags& flags, const TrainConfig& setup,
                        const EvalRunOptions& options, const SplitFrames& train,
-                       const SplitFrames& test, const ResolvedPredictions& resolved) {
+                       const SplitFrames& test, const ResolvedPredictions& resolved,
+                       PhaseTimer* timer) {
   AbsoluteScoreOptions score_options;
   score_options.thresholds = options.eval.sweep.thresholds;
   score_options.threads = setup.mining.threads;
-  const AbsoluteScore score = score_absolute(resolved.absolute, train.frames, test.frames,
-                                             setup.mining.overlap, score_options);
+  if (train.frames.empty()) throw InputError("rpr score: the map (train split) has no frames");
+  if (test.frames.empty()) throw InputError("rpr score: the test split has no frames");
+  const std::vector<std::pair<double, size_t>> best =
+      best_map_overlap(train.frames, test.frames, setup.mining.overlap, score_options.threads);
+  timer->mark("overlap");
+  const AbsoluteScore score =
+      score_absolute(resolved.absolute, train.frames, test.frames, best, score_options);
+  timer->mark("score");
   std::vector<std::string> warnings;
   if (other_convention_fits_better(score.median_t, score.median_r, score.inverted_median_t,
                                    score.inverted_median_r)) {
@@ -171,6 +203,7 @@ int run_absolute_score(const ScoreFlags& flags, const TrainConfig& setup,
   }
   info.plots = options.plots;
   const ReportFiles files = write_absolute_score_report(flags.out_dir, score, score_options, info);
+  timer->mark("write");
   log_report_warnings(files.warnings);
   for (const std::string& w : info.warnings) spdlog::warn("{}", w);
   const AbsoluteRow& all = score.rows.front();
@@ -200,16 +233,24 @@ int run_score(const ScoreFlags& flags) {
   const RelativeConvention convention = parse_relative_convention(flags.convention);
   const TranslationMode translation = parse_translation_mode(flags.translation);
 
+  PhaseTimer timer;
   const SplitFrames train = read_split(setup.dataset, "train");
   log_split_warnings(train);
   const SplitFrames test = read_split(setup.dataset, "test");
   log_split_warnings(test);
-  // Everything that can fail on the input is read and resolved before anything is written.
-  const PoseFile file =
-      read_pose_file(flags.predictions, format, setup.dataset.scene_name(), flags.skip_invalid);
-  check_translation_mode(translation, file.format, file.source);
-  const ResolvedPredictions resolved = resolve_predictions(
-      file, train.frames, test.frames, setup.dataset.root, convention, flags.skip_invalid);
+  // Everything that can fail on the input is read and resolved before anything is written; the
+  // file's text and entries go once resolved.
+  PoseFileFormat file_format = PoseFileFormat::kAbsolute;
+  std::string file_source;
+  const ResolvedPredictions resolved = [&] {
+    const PoseFile file =
+        read_pose_file(flags.predictions, format, setup.dataset.scene_name(), flags.skip_invalid);
+    check_translation_mode(translation, file.format, file.source);
+    file_format = file.format;
+    file_source = file.source;
+    return resolve_predictions(file, train.frames, test.frames, setup.dataset.root, convention,
+                               flags.skip_invalid);
+  }();
   if (!resolved.invalid.empty()) {
     spdlog::warn("{}: {} invalid lines skipped (--skip-invalid), counted as missing:{}",
                  flags.predictions, resolved.invalid.size(), lines_text(resolved.invalid, 20));
@@ -217,18 +258,20 @@ int run_score(const ScoreFlags& flags) {
   if (resolved.relative.empty() && resolved.absolute.empty()) {
     throw InputError(str_cat(flags.predictions, ": no valid prediction left"));
   }
-  spdlog::info(
-      "{}: {} {} predictions ({})", file.source,
-      resolved.relative.size() + resolved.absolute.size(), to_string(file.format),
-      file.format == PoseFileFormat::kRelative ? to_string(convention) : "world-to-camera");
+  const bool relative = file_format == PoseFileFormat::kRelative;
+  spdlog::info("{}: {} {} predictions ({})", file_source,
+               resolved.relative.size() + resolved.absolute.size(), to_string(file_format),
+               relative ? to_string(convention) : "world-to-camera");
+  timer.mark("read");
   const OutputLock lock = lock_output_dir(flags.out_dir, "rpr score");
   ensure_directory(flags.out_dir);
   write_text_atomic(join_path(flags.out_dir, "config.yaml"), config.resolved_yaml());
-  if (file.format == PoseFileFormat::kRelative) {
-    return run_relative_score(flags, setup, options, train, test, resolved, convention,
-                              translation);
-  }
-  return run_absolute_score(flags, setup, options, train, test, resolved);
+  const int status = relative
+                         ? run_relative_score(flags, setup, options, train, test, resolved,
+                                              convention, translation, &timer)
+                         : run_absolute_score(flags, setup, options, train, test, resolved, &timer);
+  spdlog::info("phases: {}", timer.summary());
+  return status;
 }
 
 }  // namespace

@@ -2,16 +2,19 @@
 
 #include <zip.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <memory>
-#include <sstream>
+#include <optional>
+#include <string_view>
 
 #include "data/pose_line.h"
 #include "util/error.h"
 #include "util/files.h"
+#include "util/parallel.h"
 #include "util/text.h"
 
 namespace rpr {
@@ -76,17 +79,6 @@ bool looks_binary(const std::string& text) {
     if (c < 32 && c != '\n' && c != '\r' && c != '\t' && c != '\f' && c != '\v') ++control;
   }
   return n > 0 && control * 100 > n;
-}
-
-std::string read_file_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(str_cat(path, ": cannot open the predictions file"));
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() &&
-         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 std::string base_name(const std::string& path) {
@@ -175,6 +167,32 @@ std::string to_string(PoseFileFormat format) {
   return format == PoseFileFormat::kRelative ? "relative" : "absolute";
 }
 
+namespace {
+
+// The lines of `text` as std::getline splits them ('\n'; no empty last line after a final
+// newline).
+std::vector<std::string_view> split_lines(std::string_view text) {
+  std::vector<std::string_view> lines;
+  size_t start = 0;
+  while (start < text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    lines.push_back(text.substr(start, end - start));
+    start = end + 1;
+  }
+  return lines;
+}
+
+// The lines [begin, end) of a file parsed in one format: entries and (skip_invalid) invalid
+// lines in order, or (not skip_invalid) the first error.
+struct ParsedChunk {
+  std::vector<PoseEntry> entries;
+  std::vector<std::string> invalid;
+  std::optional<std::string> error;
+};
+
+}  // namespace
+
 PoseFile parse_pose_text(const std::string& text, const std::string& source,
                          std::optional<PoseFileFormat> format, bool skip_invalid) {
   if (looks_binary(text)) {
@@ -184,30 +202,58 @@ PoseFile parse_pose_text(const std::string& text, const std::string& source,
   }
   PoseFile file;
   file.source = source;
-  std::istringstream in(std::string(strip_utf8_bom(text)));
-  std::string line;
-  long number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (is_blank_or_comment(line)) continue;
-    const std::string where = str_cat(source, ":", number);
+  const std::vector<std::string_view> lines = split_lines(strip_utf8_bom(text));
+  const auto where_of = [&](size_t index) { return str_cat(source, ":", index + 1); };
+  // The format comes from the first data line that tells it; the lines before it that do not
+  // are invalid.
+  size_t first = 0;
+  for (; !format && first < lines.size(); ++first) {
+    if (is_blank_or_comment(lines[first])) continue;
+    const std::string where = where_of(first);
     try {
-      const std::vector<std::string> fields = split_pose_fields(line, where);
-      if (!format) {
-        format = detect(fields);
-        if (!format) {
-          throw InputError(str_cat(
-              where, ": cannot tell the format from ", fields.size(),
-              " fields; expected 'name qw qx qy qz tx ty tz [confidence]' (absolute, 8 or 9) or "
-              "'anchor query qw qx qy qz tx ty tz [confidence]' (relative, 9 or 10); or give "
-              "--format"));
-        }
-      }
-      file.entries.push_back(parse_entry(fields, *format, where));
+      const std::vector<std::string> fields = split_pose_fields(lines[first], where);
+      format = detect(fields);
+      if (format) break;
+      throw InputError(str_cat(
+          where, ": cannot tell the format from ", fields.size(),
+          " fields; expected 'name qw qx qy qz tx ty tz [confidence]' (absolute, 8 or 9) or "
+          "'anchor query qw qx qy qz tx ty tz [confidence]' (relative, 9 or 10); or give "
+          "--format"));
     } catch (const InputError& e) {
       if (!skip_invalid) throw;
       file.invalid.push_back(e.what());
     }
+  }
+  // The rest in parallel chunks (a million-line prediction file is rpr score's input), merged in
+  // file order; without skip_invalid the error of the earliest bad line is the one thrown.
+  constexpr size_t kChunk = 16384;
+  const size_t rest = lines.size() - std::min(first, lines.size());
+  std::vector<ParsedChunk> chunks((rest + kChunk - 1) / kChunk);
+  parallel_for(rest, 0, kChunk, [&](size_t begin, size_t end, int) {
+    ParsedChunk& chunk = chunks[begin / kChunk];
+    for (size_t i = first + begin; i < first + end; ++i) {
+      if (is_blank_or_comment(lines[i])) continue;
+      const std::string where = where_of(i);
+      try {
+        chunk.entries.push_back(parse_entry(split_pose_fields(lines[i], where), *format, where));
+      } catch (const InputError& e) {
+        if (!skip_invalid) {
+          chunk.error = e.what();
+          return;
+        }
+        chunk.invalid.push_back(e.what());
+      }
+    }
+  });
+  size_t total = 0;
+  for (const ParsedChunk& chunk : chunks) {
+    if (chunk.error) throw InputError(*chunk.error);
+    total += chunk.entries.size();
+  }
+  file.entries.reserve(total);
+  for (ParsedChunk& chunk : chunks) {
+    std::move(chunk.entries.begin(), chunk.entries.end(), std::back_inserter(file.entries));
+    std::move(chunk.invalid.begin(), chunk.invalid.end(), std::back_inserter(file.invalid));
   }
   file.format = format.value_or(PoseFileFormat::kAbsolute);
   if (file.entries.empty()) {
@@ -222,7 +268,7 @@ PoseFile parse_pose_text(const std::string& text, const std::string& source,
 PoseFile read_pose_file(const std::string& path, std::optional<PoseFileFormat> format,
                         const std::string& scene, bool skip_invalid) {
   if (!is_file(path)) throw InputError(str_cat(path, ": no such predictions file"));
-  const std::string bytes = read_file_bytes(path);
+  const std::string bytes = read_file(path);
   if (bytes.size() >= 4 && bytes.compare(0, 4, "PK\x03\x04") == 0) {
     if (format == PoseFileFormat::kRelative) {
       throw InputError(path + ": a zip archive holds absolute poses (map-free), not relative ones");

@@ -68,54 +68,106 @@ Eigen::Vector3d euler_difference_deg(const Eigen::Vector3d& a, const Eigen::Vect
   return d;
 }
 
-namespace {
+Eigen::Vector3d pose_euler_deg(const Rigid3& pose) {
+  return euler_angles_deg(pose.rotation_matrix());
+}
 
-// MAPE / MASE / MAPSE for vectors x_i (truth), x_hat_i (model), x_bar (naive), with
-// difference(a, b) the error vector.
-template <typename Difference>
-NormalisedMetrics normalised(const std::vector<Eigen::Vector3d>& truth,
-                             const std::vector<Eigen::Vector3d>& predicted,
-                             const Eigen::Vector3d& naive, double epsilon, Difference difference) {
-  NormalisedMetrics m;
-  double model_sum_l1 = 0, model_sum_l2 = 0, naive_sum_l1 = 0, naive_sum_l2 = 0;
-  double model_ape_l1 = 0, model_ape_l2 = 0, naive_ape_l1 = 0, naive_ape_l2 = 0;
-  size_t ape_count_l1 = 0, ape_count_l2 = 0;
-  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < truth.size(); ++i) {
-    const Eigen::Vector3d e_model = difference(truth[i], predicted[i]);
-    const Eigen::Vector3d e_naive = difference(truth[i], naive);
-    const Eigen::Vector3d magnitude = difference(truth[i], zero);
-    model_sum_l1 += e_model.lpNorm<1>();
-    model_sum_l2 += e_model.norm();
-    naive_sum_l1 += e_naive.lpNorm<1>();
-    naive_sum_l2 += e_naive.norm();
-    const double n1 = magnitude.lpNorm<1>();
-    const double n2 = magnitude.norm();
-    if (n1 >= epsilon) {
-      model_ape_l1 += e_model.lpNorm<1>() / n1;
-      naive_ape_l1 += e_naive.lpNorm<1>() / n1;
-      ++ape_count_l1;
-    }
-    if (n2 >= epsilon) {
-      model_ape_l2 += e_model.norm() / n2;
-      naive_ape_l2 += e_naive.norm() / n2;
-      ++ape_count_l2;
-    } else {
-      ++m.excluded;
-    }
+TruthTerms truth_terms(const Rigid3& truth, const Eigen::Vector3d& truth_euler_deg) {
+  TruthTerms terms;
+  terms.t_l1 = truth.translation.lpNorm<1>();
+  terms.t_l2 = truth.translation.norm();
+  const Eigen::Vector3d r = euler_difference_deg(truth_euler_deg, Eigen::Vector3d::Zero());
+  terms.r_l1 = r.lpNorm<1>();
+  terms.r_l2 = r.norm();
+  return terms;
+}
+
+PoseErrorTerms pose_error_terms(const Rigid3& truth, const Eigen::Vector3d& truth_euler_deg,
+                                const Rigid3& predicted,
+                                const Eigen::Vector3d& predicted_euler_deg) {
+  PoseErrorTerms terms;
+  const Eigen::Vector3d dt = truth.translation - predicted.translation;
+  terms.e_t = dt.norm();
+  terms.e_r = rotation_error_deg(truth, predicted);
+  terms.t_l1 = dt.lpNorm<1>();
+  const Eigen::Vector3d dr = euler_difference_deg(truth_euler_deg, predicted_euler_deg);
+  terms.r_l1 = dr.lpNorm<1>();
+  terms.r_l2 = dr.norm();
+  return terms;
+}
+
+MetricAccumulator::MetricAccumulator(const MetricOptions& options, size_t expected_pairs)
+    : options_(options), inside_(options.thresholds.size(), 0) {
+  options_.check();
+  e_t_.reserve(expected_pairs);
+  e_r_.reserve(expected_pairs);
+  norms_.reserve(expected_pairs);
+}
+
+void MetricAccumulator::Sums::add(double m_l1, double m_l2, double n_l1, double n_l2,
+                                  double norm_l1, double norm_l2, double epsilon) {
+  model_l1 += m_l1;
+  model_l2 += m_l2;
+  naive_l1 += n_l1;
+  naive_l2 += n_l2;
+  if (norm_l1 >= epsilon) {
+    model_ape_l1 += m_l1 / norm_l1;
+    naive_ape_l1 += n_l1 / norm_l1;
+    ++ape_count_l1;
   }
+  if (norm_l2 >= epsilon) {
+    model_ape_l2 += m_l2 / norm_l2;
+    naive_ape_l2 += n_l2 / norm_l2;
+    ++ape_count_l2;
+  } else {
+    ++excluded;
+  }
+}
+
+NormalisedMetrics MetricAccumulator::Sums::metrics() const {
+  NormalisedMetrics m;
+  m.excluded = excluded;
   m.mape_l1 = ape_count_l1 ? model_ape_l1 / ape_count_l1 : NAN;
   m.mape_l2 = ape_count_l2 ? model_ape_l2 / ape_count_l2 : NAN;
   m.naive_mape_l1 = ape_count_l1 ? naive_ape_l1 / ape_count_l1 : NAN;
   m.naive_mape_l2 = ape_count_l2 ? naive_ape_l2 / ape_count_l2 : NAN;
-  m.mase_l1 = naive_sum_l1 > 0 ? model_sum_l1 / naive_sum_l1 : NAN;
-  m.mase_l2 = naive_sum_l2 > 0 ? model_sum_l2 / naive_sum_l2 : NAN;
+  m.mase_l1 = naive_l1 > 0 ? model_l1 / naive_l1 : NAN;
+  m.mase_l2 = naive_l2 > 0 ? model_l2 / naive_l2 : NAN;
   m.mapse_l1 = m.naive_mape_l1 > 0 ? m.mape_l1 / m.naive_mape_l1 : NAN;
   m.mapse_l2 = m.naive_mape_l2 > 0 ? m.mape_l2 / m.naive_mape_l2 : NAN;
   return m;
 }
 
-}  // namespace
+void MetricAccumulator::add(const TruthTerms& truth, const PoseErrorTerms& model,
+                            const PoseErrorTerms& naive) {
+  e_t_.push_back(model.e_t);
+  e_r_.push_back(model.e_r);
+  norms_.push_back(truth.t_l2);
+  for (size_t k = 0; k < options_.thresholds.size(); ++k) {
+    const auto& [metres, degrees] = options_.thresholds[k];
+    inside_[k] += model.e_t <= metres && model.e_r <= degrees;
+  }
+  translation_.add(model.t_l1, model.e_t, naive.t_l1, naive.e_t, truth.t_l1, truth.t_l2,
+                   options_.epsilon);
+  rotation_.add(model.r_l1, model.r_l2, naive.r_l1, naive.r_l2, truth.r_l1, truth.r_l2,
+                options_.epsilon);
+}
+
+MetricReport MetricAccumulator::report() const {
+  MetricReport report;
+  report.count = e_t_.size();
+  report.median_t = median(e_t_);
+  report.mean_t = mean(e_t_);
+  report.median_r = median(e_r_);
+  report.mean_r = mean(e_r_);
+  for (const size_t inside : inside_) {
+    report.within.push_back(e_t_.empty() ? NAN : static_cast<double>(inside) / e_t_.size());
+  }
+  report.translation = translation_.metrics();
+  report.rotation = rotation_.metrics();
+  report.subspace_diameter = rpr::subspace_diameter(norms_);
+  return report;
+}
 
 MetricReport compute_metrics(const std::vector<Rigid3>& truth, const std::vector<Rigid3>& predicted,
                              const NaivePrediction& naive, const MetricOptions& options) {
@@ -124,36 +176,18 @@ MetricReport compute_metrics(const std::vector<Rigid3>& truth, const std::vector
     throw InputError(
         str_cat("metrics: ", truth.size(), " true poses but ", predicted.size(), " predictions"));
   }
-  MetricReport report;
-  report.count = truth.size();
-  std::vector<double> e_t(truth.size()), e_r(truth.size()), norms(truth.size());
-  std::vector<Eigen::Vector3d> t(truth.size()), t_hat(truth.size()), r(truth.size()),
-      r_hat(truth.size());
+  MetricAccumulator sums(options, truth.size());
+  Rigid3 naive_pose;  // as given, not renormalised (Rigid3's constructor normalises)
+  naive_pose.rotation = naive.rotation;
+  naive_pose.translation = naive.translation;
+  const Eigen::Vector3d naive_euler = pose_euler_deg(naive_pose);
   for (size_t i = 0; i < truth.size(); ++i) {
-    e_t[i] = translation_error(truth[i], predicted[i]);
-    e_r[i] = rotation_error_deg(truth[i], predicted[i]);
-    norms[i] = truth[i].translation.norm();
-    t[i] = truth[i].translation;
-    t_hat[i] = predicted[i].translation;
-    r[i] = euler_angles_deg(truth[i].rotation_matrix());
-    r_hat[i] = euler_angles_deg(predicted[i].rotation_matrix());
+    const Eigen::Vector3d r = pose_euler_deg(truth[i]);
+    sums.add(truth_terms(truth[i], r),
+             pose_error_terms(truth[i], r, predicted[i], pose_euler_deg(predicted[i])),
+             pose_error_terms(truth[i], r, naive_pose, naive_euler));
   }
-  report.median_t = median(e_t);
-  report.mean_t = mean(e_t);
-  report.median_r = median(e_r);
-  report.mean_r = mean(e_r);
-  for (const auto& [metres, degrees] : options.thresholds) {
-    size_t inside = 0;
-    for (size_t i = 0; i < truth.size(); ++i) inside += e_t[i] <= metres && e_r[i] <= degrees;
-    report.within.push_back(truth.empty() ? NAN : static_cast<double>(inside) / truth.size());
-  }
-  report.translation = normalised(
-      t, t_hat, naive.translation, options.epsilon,
-      [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) -> Eigen::Vector3d { return a - b; });
-  report.rotation = normalised(r, r_hat, euler_angles_deg(naive.rotation.toRotationMatrix()),
-                               options.epsilon, euler_difference_deg);
-  report.subspace_diameter = rpr::subspace_diameter(norms);
-  return report;
+  return sums.report();
 }
 
 double area_under_curve(const std::vector<double>& thresholds, const std::vector<double>& values) {

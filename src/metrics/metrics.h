@@ -73,6 +73,58 @@ double mean(const std::vector<double>& values);
 MetricReport compute_metrics(const std::vector<Rigid3>& truth, const std::vector<Rigid3>& predicted,
                              const NaivePrediction& naive, const MetricOptions& options = {});
 
+// compute_metrics in parts, for callers that aggregate many subsets of one pair set (rpr score's
+// overlap thresholds) without recomputing each pair: the terms of one pair are computed once,
+// a MetricAccumulator sums them in the order given (so the bits follow that order, and
+// compute_metrics, which is an accumulator over its pairs in index order, gives the same).
+
+// What MAPE divides by: ||t||_1, ||t||_2 (m) and ||r||_1, ||r||_2 of the Euler-angle vector (deg).
+struct TruthTerms {
+  double t_l1 = 0, t_l2 = 0;
+  double r_l1 = 0, r_l2 = 0;
+};
+
+// One prediction's errors against one truth: e_t = ||t - t_hat||_2 (m, also the L2 of the
+// translation error vector), e_R (deg), ||t - t_hat||_1, and the L1 and L2 of the wrapped
+// Euler-angle error (deg).
+struct PoseErrorTerms {
+  double e_t = 0, e_r = 0;
+  double t_l1 = 0;
+  double r_l1 = 0, r_l2 = 0;
+};
+
+// The Euler-angle vector (degrees) of a pose's rotation, as the metrics use it.
+Eigen::Vector3d pose_euler_deg(const Rigid3& pose);
+TruthTerms truth_terms(const Rigid3& truth, const Eigen::Vector3d& truth_euler_deg);
+PoseErrorTerms pose_error_terms(const Rigid3& truth, const Eigen::Vector3d& truth_euler_deg,
+                                const Rigid3& predicted,
+                                const Eigen::Vector3d& predicted_euler_deg);
+
+// Sums compute_metrics' quantities over pairs added one at a time: add(truth, model errors,
+// errors of the naive prediction that MASE / MAPSE divide by), then report() once.
+class MetricAccumulator {
+ public:
+  explicit MetricAccumulator(const MetricOptions& options, size_t expected_pairs = 0);
+  void add(const TruthTerms& truth, const PoseErrorTerms& model, const PoseErrorTerms& naive);
+  MetricReport report() const;
+
+ private:
+  struct Sums {  // one quantity's sums (translation or rotation)
+    double model_l1 = 0, model_l2 = 0, naive_l1 = 0, naive_l2 = 0;
+    double model_ape_l1 = 0, model_ape_l2 = 0, naive_ape_l1 = 0, naive_ape_l2 = 0;
+    size_t ape_count_l1 = 0, ape_count_l2 = 0, excluded = 0;
+
+    void add(double model_l1, double model_l2, double naive_l1, double naive_l2, double norm_l1,
+             double norm_l2, double epsilon);
+    NormalisedMetrics metrics() const;
+  };
+
+  MetricOptions options_;
+  std::vector<double> e_t_, e_r_, norms_;
+  std::vector<size_t> inside_;  // per options_.thresholds entry
+  Sums translation_, rotation_;
+};
+
 // Trapezoid rule: integral of values over thresholds (strictly increasing); NaN values
 // (thresholds without pairs) are skipped.
 double area_under_curve(const std::vector<double>& thresholds, const std::vector<double>& values);

@@ -1,10 +1,12 @@
 #include "protocol/field_metrics.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <numeric>
 
 #include "metrics/metrics.h"
+#include "util/constants.h"
 #include "util/error.h"
 
 namespace rpr {
@@ -16,15 +18,8 @@ constexpr double kGridStep = 0.3;
 constexpr int kGridX = 7, kGridY = 4, kGridZ = 7;
 constexpr double kGridZOffset = 1.8;
 
-Eigen::Vector2d project_clipped(const Eigen::Vector3d& point_in_cam, const Camera& camera) {
-  const double u = camera.fx * point_in_cam.x() / point_in_cam.z() + camera.cx;
-  const double v = camera.fy * point_in_cam.y() / point_in_cam.z() + camera.cy;
-  return {std::clamp(u, 0.0, static_cast<double>(camera.width)),
-          std::clamp(v, 0.0, static_cast<double>(camera.height))};
-}
-
 double direction_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / kPi;
 }
 
 [[noreturn]] void unknown_key(const std::string& key,
@@ -54,14 +49,49 @@ const std::vector<Eigen::Vector3d>& mapfree_virtual_points() {
 
 double vcre_px(const Rigid3& true_world_from_cam, const Rigid3& est_world_from_cam,
                const Camera& camera) {
-  // est_cam_from_true_cam maps a point of the true camera into the estimated camera.
+  // est_cam_from_true_cam maps a point of the true camera into the estimated camera. The grid
+  // is laid out by coordinate and the per-point distances go to an array before the (ordered)
+  // sum, so that the loop vectorises: rpr score takes the VCRE of every pair of a protocol
+  // (millions) for the model and the naive model.
+  constexpr size_t kPoints = kGridX * kGridY * kGridZ;
+  struct Grid {
+    double x[kPoints], y[kPoints], z[kPoints];
+  };
+  static const Grid grid = [] {
+    Grid g{};
+    const std::vector<Eigen::Vector3d>& points = mapfree_virtual_points();
+    for (size_t i = 0; i < kPoints; ++i) {
+      g.x[i] = points[i].x();
+      g.y[i] = points[i].y();
+      g.z[i] = points[i].z();
+    }
+    return g;
+  }();
   const Rigid3 est_from_true = est_world_from_cam.inverse() * true_world_from_cam;
-  double sum = 0.0;
-  const std::vector<Eigen::Vector3d>& points = mapfree_virtual_points();
-  for (const Eigen::Vector3d& point : points) {
-    sum += (project_clipped(point, camera) - project_clipped(est_from_true * point, camera)).norm();
+  const Eigen::Matrix3d r = est_from_true.rotation_matrix();
+  const Eigen::Vector3d& t = est_from_true.translation;
+  const double r00 = r(0, 0), r01 = r(0, 1), r02 = r(0, 2), r10 = r(1, 0), r11 = r(1, 1),
+               r12 = r(1, 2), r20 = r(2, 0), r21 = r(2, 1), r22 = r(2, 2);
+  const double tx = t.x(), ty = t.y(), tz = t.z();
+  const double fx = camera.fx, fy = camera.fy, cx = camera.cx, cy = camera.cy;
+  const double width = camera.width, height = camera.height;
+  // std::clamp's order (lo when below, hi when above, the value otherwise: NaN stays NaN).
+  const auto clip = [](double value, double hi) {
+    return value < 0.0 ? 0.0 : (hi < value ? hi : value);
+  };
+  double distance[kPoints];
+  for (size_t i = 0; i < kPoints; ++i) {
+    const double x = grid.x[i], y = grid.y[i], z = grid.z[i];
+    const double mx = r00 * x + r01 * y + r02 * z + tx;
+    const double my = r10 * x + r11 * y + r12 * z + ty;
+    const double mz = r20 * x + r21 * y + r22 * z + tz;
+    const double du = clip(fx * x / z + cx, width) - clip(fx * mx / mz + cx, width);
+    const double dv = clip(fy * y / z + cy, height) - clip(fy * my / mz + cy, height);
+    distance[i] = std::sqrt(du * du + dv * dv);
   }
-  return sum / static_cast<double>(points.size());
+  double sum = 0.0;
+  for (const double d : distance) sum += d;
+  return sum / static_cast<double>(kPoints);
 }
 
 double confidence_auc(const std::vector<double>& confidence, const std::vector<bool>& correct,
@@ -148,9 +178,15 @@ std::vector<double> pose_auc(const std::vector<double>& errors_deg,
                              const std::vector<double>& thresholds_deg) {
   std::vector<double> out;
   if (errors_deg.empty()) return std::vector<double>(thresholds_deg.size(), NAN);
-  std::vector<double> sorted = errors_deg;
+  if (thresholds_deg.empty()) return out;
+  // Only the errors below the largest threshold enter an area: sort just those.
+  const double largest = *std::max_element(thresholds_deg.begin(), thresholds_deg.end());
+  std::vector<double> sorted;
+  for (const double e : errors_deg) {
+    if (e < largest) sorted.push_back(e);
+  }
   std::sort(sorted.begin(), sorted.end());
-  const double n = static_cast<double>(sorted.size());
+  const double n = static_cast<double>(errors_deg.size());
   for (const double limit : thresholds_deg) {
     double area = 0.0, e_prev = 0.0, r_prev = 0.0;
     for (size_t k = 0; k < sorted.size() && sorted[k] < limit; ++k) {

@@ -174,6 +174,7 @@ std::vector<std::pair<double, double>> direction_within(
 struct RelativeScoreOptions {
   SweepOptions sweep;  // thresholds, metric options (within, epsilon), MASE reference
   TranslationMode translation = TranslationMode::kMetric;
+  int threads = 0;  // 0 = all cores
 };
 
 // One threshold of the relative sweep (see the header comment).
@@ -282,6 +283,11 @@ std::vector<std::pair<double, size_t>> best_map_overlap(const std::vector<Frame>
 AbsoluteScore score_absolute(const std::vector<AbsolutePrediction>& predicted,
                              const std::vector<Frame>& map, const std::vector<Frame>& queries,
                              const OverlapOptions& overlap, const AbsoluteScoreOptions& options);
+// The same with each query's best map overlap given (best_map_overlap's result, one per query).
+AbsoluteScore score_absolute(const std::vector<AbsolutePrediction>& predicted,
+                             const std::vector<Frame>& map, const std::vector<Frame>& queries,
+                             const std::vector<std::pair<double, size_t>>& best,
+                             const AbsoluteScoreOptions& options);
 
 // The metrics of one entry over per-query errors (+inf for failures) against the naive errors.
 AbsoluteMetrics absolute_metrics(const std::vector<double>& e_t, const std::vector<double>& e_r,

@@ -91,4 +91,31 @@ void Progress::draw(bool final_line) {
   std::fflush(out_);
 }
 
+PhaseTimer::PhaseTimer() : start_(std::chrono::steady_clock::now()), last_(start_) {}
+
+void PhaseTimer::mark(const std::string& phase) {
+  const auto now = std::chrono::steady_clock::now();
+  const double seconds = std::chrono::duration<double>(now - last_).count();
+  last_ = now;
+  for (auto& [name, total] : phases_) {
+    if (name == phase) {
+      total += seconds;
+      return;
+    }
+  }
+  phases_.emplace_back(phase, seconds);
+}
+
+std::string PhaseTimer::summary() const {
+  std::string out;
+  char buffer[64];
+  for (const auto& [name, seconds] : phases_) {
+    std::snprintf(buffer, sizeof(buffer), "%.2f s", seconds);
+    out += (out.empty() ? "" : ", ") + name + " " + buffer;
+  }
+  std::snprintf(buffer, sizeof(buffer), "%.2f s",
+                std::chrono::duration<double>(last_ - start_).count());
+  return out + (out.empty() ? "" : ", ") + "total " + buffer;
+}
+
 }  // namespace rpr

@@ -9,8 +9,26 @@
 #include <cstdio>
 #include <mutex>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace rpr {
+
+// Wall time of a command's phases, for one log line ("phases: read 1.20 s, mine 3.40 s") that
+// the benchmark scripts print.
+class PhaseTimer {
+ public:
+  PhaseTimer();
+  // The time since the previous mark (or the construction) is `phase`'s; a phase marked twice
+  // adds up.
+  void mark(const std::string& phase);
+  // "read 1.20 s, mine 3.40 s, total 4.60 s".
+  std::string summary() const;
+
+ private:
+  std::chrono::steady_clock::time_point start_, last_;
+  std::vector<std::pair<std::string, double>> phases_;
+};
 
 class Progress {
  public:
