@@ -2,7 +2,9 @@
 # Benchmark of rpr score on the real chess poses (no images needed): a relative file of up to
 # 1M ground-truth test x train pairs and an absolute file of 100k queries (the 2000 test poses
 # and 98k jittered copies of them, as a test split of a pose list), with wall time and peak
-# memory (GNU time). usage: scripts/bench_score.sh [RELATIVE_PAIRS] [ABSOLUTE_QUERIES]
+# memory (GNU time) and the phases rpr score logs (read, naive fit, pairs, join, score, write;
+# absolute: read, best map overlap, score, write).
+# usage: scripts/bench_score.sh [RELATIVE_PAIRS] [ABSOLUTE_QUERIES]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 pairs="${1:-1000000}"
@@ -51,15 +53,16 @@ dataset: {format: pose_list, root: $work, image_root: $root, name: chess,
           train_file: chess_train.txt, test_file: big_test.txt}
 YAML
 echo
-echo "| input | entries | wall s | peak RSS MiB |"
-echo "|---|---:|---:|---:|"
+echo "| input | entries | wall s | peak RSS MiB | phases (rpr score's own log) |"
+echo "|---|---:|---:|---:|---|"
 for kind in relative absolute; do
   config="$work/chess.yaml"
   [ "$kind" = absolute ] && config="$work/big.yaml"
-  /usr/bin/time -f "%e %M" -o "$work/time_$kind" "$rpr" score --config "$config" --quiet \
+  /usr/bin/time -f "%e %M" -o "$work/time_$kind" "$rpr" score --config "$config" \
     --no-plots --predictions "$work/$kind.txt" --out "$work/out_$kind" >/dev/null \
     2>"$work/err_$kind" || { echo "rpr score ($kind) failed:"; tail -3 "$work/err_$kind"; exit 1; }
   read -r seconds kib < "$work/time_$kind"
   entries=$(grep -vc '^#' "$work/$kind.txt")
-  echo "| $kind | $entries | $seconds | $((kib / 1024)) |"
+  phases=$(grep -o 'phases: .*' "$work/err_$kind" | sed 's/^phases: //')
+  echo "| $kind | $entries | $seconds | $((kib / 1024)) | $phases |"
 done

@@ -98,6 +98,7 @@ struct MiningRun {
   std::vector<DepthFrame> depth_queries;  // empty within a split
   float min_score;
   float max_score;
+  int at_least = 0;  // PairMiningOptions::exact_stats false: the count min_score needs
 
   const std::vector<PreparedCamera>& query_cams() const {
     return same_split ? prepared_anchors : prepared_queries;
@@ -106,6 +107,9 @@ struct MiningRun {
     if (depth) {
       const DepthFrame& query = (same_split ? depth_anchors : depth_queries)[q];
       return static_cast<float>(depth->score(depth_anchors[a], query));
+    }
+    if (at_least > 0) {
+      return static_cast<float>(overlap.directed(prepared_anchors[a], query_cams()[q], at_least));
     }
     return static_cast<float>(overlap.score(prepared_anchors[a], query_cams()[q]));
   }
@@ -190,6 +194,16 @@ std::vector<PairRecord> mine_pairs(const std::vector<Frame>& anchors,
       {},
       static_cast<float>(options.min_score),
       static_cast<float>(options.max_score)};
+  if (!options.exact_stats && options.method == OverlapMethod::kFrustum &&
+      options.overlap.symmetry == OverlapSymmetry::kNone && run.min_score > 0) {
+    // The least count whose score, as the float kept, passes min_score.
+    const int grid = overlap.grid_size();
+    int count = std::max(0, static_cast<int>(std::floor(options.min_score * grid)) - 1);
+    while (count < grid && static_cast<float>(static_cast<double>(count) / grid) < run.min_score) {
+      ++count;
+    }
+    run.at_least = count;
+  }
   if (options.method == OverlapMethod::kDepth) {
     run.depth.emplace(options.depth, options.overlap.symmetry);
     run.depth_anchors = load_depth_frames(anchors, options.depth, threads);

@@ -32,6 +32,11 @@ struct PairMiningOptions {
   double min_score = 0.0;     // keep pairs with score > 0 and >= min_score
   double max_score = 1.0;     // and score <= max_score
   int threads = 0;            // 0 = all cores
+  // True: every pair with score > 0 is scored exactly (PairMiningStats' nonzero count and score
+  // range, which pair files record). False: a frustum pair (symmetry none) is scored only until
+  // it cannot reach min_score, which is faster when min_score > 0; the kept pairs are the same,
+  // the stats then describe only what was scored. Not a config key: for pairs never written.
+  bool exact_stats = true;
 
   void check() const;  // throws ConfigError naming the field
 };

@@ -211,7 +211,8 @@ bool FrustumOverlap::may_overlap(const PreparedCamera& a, const PreparedCamera& 
   return (a.sphere_centre - b.sphere_centre).squaredNorm() <= reach * reach;
 }
 
-int FrustumOverlap::count_inside(const PreparedCamera& a, const PreparedCamera& b) const {
+int FrustumOverlap::count_inside(const PreparedCamera& a, const PreparedCamera& b,
+                                 int at_least) const {
   // b's grid point (i, j, k) in world is c_b + d_k R_b (x_i, y_j, 1) with x_i = x0 + i dx,
   // y_j = y0 + j dy. a's plane p (world normal N_p, offset O_p) keeps it when
   //   d_k (m_p0 x_i + m_p1 y_j + m_p2) + beta_p >= -eps,  m_p = R_b^T N_p, beta_p = N_p.c_b + O_p.
@@ -256,7 +257,10 @@ int FrustumOverlap::count_inside(const PreparedCamera& a, const PreparedCamera& 
   const Vec4 minus_one = splat(-1.0);
   const Vec4 columns = splat(static_cast<double>(nu));
   int count = 0;
+  int remaining = grid_size();  // points not yet decided
   for (const double inv_depth : inverse_depths_) {
+    if (count + remaining < at_least) return count;
+    remaining -= nu * nv;
     double u[6];
     for (int p = 0; p < 6; ++p) u[p] = (r[p] * inv_depth + e[p]) * inv_s[p];
     for (int block = 0; block < blocks; ++block) {
@@ -290,9 +294,10 @@ int FrustumOverlap::count_inside(const PreparedCamera& a, const PreparedCamera& 
   return count;
 }
 
-double FrustumOverlap::directed(const PreparedCamera& a, const PreparedCamera& b) const {
+double FrustumOverlap::directed(const PreparedCamera& a, const PreparedCamera& b,
+                                int at_least) const {
   if (std::abs(a.rotation.dot(b.rotation)) < cos_half_limit_) return 0.0;
-  return static_cast<double>(count_inside(a, b)) / grid_size();
+  return static_cast<double>(count_inside(a, b, at_least)) / grid_size();
 }
 
 double FrustumOverlap::score(const PreparedCamera& a, const PreparedCamera& b) const {

@@ -149,12 +149,16 @@ class FrustumOverlap {
   bool may_overlap(const PreparedCamera& a, const PreparedCamera& b) const;
 
   // The directed score overlap(a, b) (fraction of b's grid inside a), rotation limit included.
-  double directed(const PreparedCamera& a, const PreparedCamera& b) const;
+  // With at_least > 0 the count may stop early (count_inside): a score below
+  // at_least / grid_size() then says only that.
+  double directed(const PreparedCamera& a, const PreparedCamera& b, int at_least = 0) const;
   // The configured score: directed, or the mean / min of both directions.
   double score(const PreparedCamera& a, const PreparedCamera& b) const;
 
   // Number of b's grid points inside a (no rotation limit); the integer behind directed().
-  int count_inside(const PreparedCamera& a, const PreparedCamera& b) const;
+  // With at_least > 0 the count stops early (after a depth of the grid) once it can no longer
+  // reach at_least: a result below at_least then says only that (it is not the exact count).
+  int count_inside(const PreparedCamera& a, const PreparedCamera& b, int at_least = 0) const;
 
   int grid_size() const {
     return options_.frustum.grid_u * options_.frustum.grid_v * options_.frustum.grid_depth;

@@ -213,6 +213,11 @@ RelativeJoin join_relative(const PairSet& truth, const std::vector<RelativePredi
   RelativeJoin join;
   std::vector<bool> used(predicted.size(), false);
   std::vector<double> e_t, e_r, inv_t, inv_r;
+  const size_t expected = std::min(predicted.size(), truth.pairs.size());
+  for (std::vector<double>* v : {&e_t, &e_r, &inv_t, &inv_r}) v->reserve(expected);
+  join.predictions.reserve(expected);
+  join.confidence.reserve(expected);
+  join.missing.reserve(truth.pairs.size() - expected);
   const Rigid3 naive_pose = canonical_pose(naive.as_pose());
   for (const PairRecord& record : truth.pairs) {
     const auto it = index.find((uint64_t{record.anchor} << 32) | record.query);

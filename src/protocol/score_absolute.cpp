@@ -44,7 +44,10 @@ std::vector<std::pair<double, size_t>> best_map_overlap(const std::vector<Frame>
     max_radius = std::max(max_radius, prepared[order[k]].sphere_radius);
   }
   std::vector<std::pair<double, size_t>> best(queries.size(), {0.0, 0});
+  const bool directed = overlap.symmetry == OverlapSymmetry::kNone;
+  const int grid = scorer.grid_size();
   parallel_for(queries.size(), threads, 64, [&](size_t begin, size_t end, int) {
+    std::vector<std::pair<double, size_t>> candidates;  // (sphere distance^2, map frame)
     for (size_t q = begin; q < end; ++q) {
       const PreparedCamera query = scorer.prepare(queries[q].camera, queries[q].world_from_cam);
       const double reach = query.sphere_radius + max_radius;
@@ -53,13 +56,35 @@ std::vector<std::pair<double, size_t>> best_map_overlap(const std::vector<Frame>
       const auto hi = std::upper_bound(xs.begin(), xs.end(), x + reach) - xs.begin();
       double top = 0.0;
       size_t top_frame = map.size();
+      candidates.clear();
       for (auto k = lo; k < hi; ++k) {
         const size_t m = order[static_cast<size_t>(k)];
         if (!scorer.may_overlap(prepared[m], query)) continue;
-        const double s = scorer.score(prepared[m], query);
-        if (s > top || (s == top && s > 0 && m < top_frame)) {
-          top = s;
-          top_frame = m;
+        candidates.emplace_back((prepared[m].sphere_centre - query.sphere_centre).squaredNorm(), m);
+      }
+      if (directed) {
+        // The nearest frusta first, so that a high best is found early; every later frame is
+        // counted only until it cannot beat (or, with a lower index, tie) the best so far.
+        // may_overlap has checked the rotation limit, so the score is the count's fraction.
+        std::sort(candidates.begin(), candidates.end());
+        int top_count = 0;
+        for (const auto& [distance, m] : candidates) {
+          const bool wins_tie = top_count > 0 && m < top_frame;
+          const int needed = wins_tie ? top_count : top_count + 1;
+          const int count = scorer.count_inside(prepared[m], query, needed);
+          if (count > top_count || (count == top_count && wins_tie)) {
+            top_count = count;
+            top_frame = m;
+          }
+        }
+        top = static_cast<double>(top_count) / grid;
+      } else {
+        for (const auto& [distance, m] : candidates) {
+          const double s = scorer.score(prepared[m], query);
+          if (s > top || (s == top && s > 0 && m < top_frame)) {
+            top = s;
+            top_frame = m;
+          }
         }
       }
       if (top_frame == map.size()) {
