@@ -55,6 +55,9 @@ function(rpr_add_tests)
   foreach(src ${ARG_SRCS})
     get_filename_component(name ${src} NAME_WE)
     string(REGEX REPLACE "_test$" "" name ${name})
+    # The suites are read at configure time: a test file's edit re-runs the configure, so that a
+    # suite added to an existing file is in its CTest test's filter.
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})
     file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${src} lines REGEX "^(TEST|TEST_F|TEST_P|TYPED_TEST)\\(")
     set(suites "")
     foreach(line ${lines})

@@ -133,5 +133,37 @@ TEST(PoseLine, WrittenNamesReadBackAsThemselves) {
   EXPECT_EQ(quote_pose_name("a\"b"), "\"a\\\"b\"");
 }
 
+// A long file is parsed in parallel chunks: the entries keep the file's order, the error
+// thrown is the earliest bad line's, and skipped lines are listed in file order.
+TEST(PoseFileChunks, LongFilesKeepTheOrderAndTheEarliestError) {
+  std::string text = "# name qw qx qy qz tx ty tz\n";
+  const size_t lines = 70000;  // several chunks of the parser
+  for (size_t i = 0; i < lines; ++i) {
+    text += "frame" + std::to_string(i) + ".png 1 0 0 0 " + std::to_string(i) + " 0 0\n";
+  }
+  const PoseFile file = parse_pose_text(text, "preds.txt", std::nullopt, false);
+  ASSERT_EQ(file.entries.size(), lines);
+  for (size_t i = 0; i < lines; i += 9999) {
+    EXPECT_EQ(file.entries[i].first, "frame" + std::to_string(i) + ".png");
+    EXPECT_EQ(file.entries[i].where, "preds.txt:" + std::to_string(i + 2));
+    EXPECT_EQ(file.entries[i].pose.translation.x(), static_cast<double>(i));
+  }
+  // Bad lines far apart (different chunks): the first one in the file is the error.
+  std::string bad = text;
+  const auto break_line = [&](size_t i) {
+    const std::string line = "frame" + std::to_string(i) + ".png 1 0 0 0 ";
+    bad.replace(bad.find(line), line.size(), "frame" + std::to_string(i) + ".png 1 0 0 x ");
+  };
+  break_line(60000);
+  break_line(20000);
+  EXPECT_EQ(error_of([&] { parse_pose_text(bad, "preds.txt", std::nullopt, false); }),
+            "preds.txt:20002: qz 'x' is not a number");
+  const PoseFile skipped = parse_pose_text(bad, "preds.txt", std::nullopt, true);
+  EXPECT_EQ(skipped.entries.size(), lines - 2);
+  ASSERT_EQ(skipped.invalid.size(), 2u);
+  EXPECT_EQ(skipped.invalid[0].rfind("preds.txt:20002:", 0), 0u);
+  EXPECT_EQ(skipped.invalid[1].rfind("preds.txt:60002:", 0), 0u);
+}
+
 }  // namespace
 }  // namespace rpr

@@ -456,6 +456,30 @@ TEST(FrustumOverlap, SymmetricVariants) {
   EXPECT_THROW(parse_overlap_symmetry("max"), ConfigError);
 }
 
+TEST(FrustumOverlap, CountStopsEarlyOnlyBelowWhatIsAskedFor) {
+  // count_inside(a, b, at_least): the exact count whenever it reaches at_least, and a number
+  // below at_least (not necessarily the count) otherwise.
+  const OverlapOptions options = OverlapOptions::indoor();
+  const FrustumOverlap overlap(options);
+  const Camera camera = Camera::seven_scenes_color();
+  int stopped = 0;
+  for (int i = 0; i < 500; ++i) {
+    const PreparedCamera a = overlap.prepare(camera, random_pose(1.5));
+    const PreparedCamera b = overlap.prepare(camera, random_pose(1.5));
+    const int exact = overlap.count_inside(a, b);
+    for (const int at_least : {1, exact, exact + 1, overlap.grid_size() / 2, overlap.grid_size()}) {
+      const int count = overlap.count_inside(a, b, at_least);
+      if (exact >= at_least) {
+        EXPECT_EQ(count, exact) << "at_least " << at_least;
+      } else {
+        EXPECT_LT(count, at_least) << "exact " << exact;
+        stopped += count < exact ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(stopped, 0);  // the early stop happened
+}
+
 TEST(FrustumOverlap, CullingNeverDropsOverlappingPairs) {
   const OverlapOptions options = OverlapOptions::indoor();
   const FrustumOverlap overlap(options);

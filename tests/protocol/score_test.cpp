@@ -107,16 +107,59 @@ TEST(Score, TruthIsZeroAndTheClosestMapFrameIsTheMostOverlappingOne) {
   EXPECT_NEAR(s.rows[0].model.mean_r, 0.0, 1e-6);
   EXPECT_FALSE(other_convention_fits_better(s.median_t, s.median_r, s.inverted_median_t,
                                             s.inverted_median_r));
-  // Independent check of a few queries' overlap: brute force over the whole map.
+  // Independent check of the queries' overlap and closest frame: brute force over the whole
+  // map, every frame scored in full, the lowest index among equal bests.
   const FrustumOverlap scorer{OverlapOptions()};
-  for (size_t q = 0; q < data().test.frames.size(); q += 397) {
+  for (size_t q = 0; q < data().test.frames.size(); q += 97) {
     const Frame& query = data().test.frames[q];
     const PreparedCamera b = scorer.prepare(query.camera, query.world_from_cam);
     double best = 0;
-    for (const Frame& m : data().train.frames) {
-      best = std::max(best, scorer.score(scorer.prepare(m.camera, m.world_from_cam), b));
+    size_t frame = 0;
+    for (size_t m = 0; m < data().train.frames.size(); ++m) {
+      const Frame& map = data().train.frames[m];
+      const double score = scorer.score(scorer.prepare(map.camera, map.world_from_cam), b);
+      if (score > best) {
+        best = score;
+        frame = m;
+      }
     }
     EXPECT_DOUBLE_EQ(s.queries[q].overlap, best) << query.name;
+    if (best > 0) EXPECT_EQ(s.queries[q].closest_map, frame) << query.name;
+  }
+}
+
+TEST(Score, BestMapOverlapIsTheBruteForceBestInEverySymmetry) {
+  // Every 50th test frame and its copy as two queries (so ties occur) against every 4th map
+  // frame plus duplicates of some (equal scores at two indices: the lower one wins).
+  std::vector<Frame> map, queries;
+  for (size_t m = 0; m < data().train.frames.size(); m += 4) map.push_back(data().train.frames[m]);
+  for (size_t m = 0; m < map.size(); m += 9) map.push_back(map[m]);
+  for (size_t q = 0; q < data().test.frames.size(); q += 50) {
+    queries.push_back(data().test.frames[q]);
+    queries.push_back(data().test.frames[q]);
+  }
+  for (const OverlapSymmetry symmetry :
+       {OverlapSymmetry::kNone, OverlapSymmetry::kMean, OverlapSymmetry::kMin}) {
+    OverlapOptions options;
+    options.symmetry = symmetry;
+    const FrustumOverlap scorer(options);
+    const std::vector<std::pair<double, size_t>> best = best_map_overlap(map, queries, options, 2);
+    ASSERT_EQ(best.size(), queries.size());
+    for (size_t q = 0; q < queries.size(); ++q) {
+      const PreparedCamera b = scorer.prepare(queries[q].camera, queries[q].world_from_cam);
+      double top = 0;
+      size_t frame = map.size();
+      for (size_t m = 0; m < map.size(); ++m) {
+        const double score = scorer.score(scorer.prepare(map[m].camera, map[m].world_from_cam), b);
+        if (score > top) {
+          top = score;
+          frame = m;
+        }
+      }
+      EXPECT_EQ(best[q].first, top) << queries[q].name << " " << to_string(symmetry);
+      if (top > 0)
+        EXPECT_EQ(best[q].second, frame) << queries[q].name << " " << to_string(symmetry);
+    }
   }
 }
 
