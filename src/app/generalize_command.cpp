@@ -21,6 +21,7 @@
 #include "inference/generalize_run.h"
 #include "util/error.h"
 #include "util/files.h"
+#include "util/text.h"
 
 namespace rpr {
 
@@ -37,8 +38,11 @@ struct GeneralizeFlags {
 std::string synth_yaml(const Config& config, int seed) {
   std::ostringstream out;
   out << "# made by rpr generalize\nseed: " << seed << "\nsynth:\n";
+  constexpr std::string_view kSynthPrefix = "synth.";
   for (const auto& [key, value] : config.resolved_values()) {
-    if (key.rfind("synth.", 0) == 0) out << "  " << key.substr(6) << ": " << value << "\n";
+    if (starts_with(key, kSynthPrefix)) {
+      out << "  " << key.substr(kSynthPrefix.size()) << ": " << value << "\n";
+    }
   }
   return out.str();
 }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "synth/synth_fields.h"
+#include "util/text.h"
 
 namespace rpr {
 
@@ -320,19 +321,22 @@ const std::vector<ConfigKey>& config_keys() { return kKeys; }
 
 namespace {
 
+constexpr std::string_view kList = "datasets.";          // the elements of the datasets list
+constexpr std::string_view kDatasetPrefix = "dataset.";  // the keys an element's keys read as
+constexpr std::string_view kOverlapPrefix = "overlap.";
+
 // "datasets.<i>.<rest>" -> the key that declares it ("overlap.<...>" or "dataset.<rest>");
 // empty for any other key.
 std::string element_key(std::string_view key) {
-  constexpr std::string_view kList = "datasets.";
-  if (key.substr(0, kList.size()) != kList) return "";
+  if (!starts_with(key, kList)) return "";
   size_t end = kList.size();
   while (end < key.size() && key[end] >= '0' && key[end] <= '9') ++end;
   if (end == kList.size()) return "";
   if (end == key.size()) return "dataset";  // the element itself is a dataset section
   if (key[end] != '.') return "";
   const std::string_view rest = key.substr(end + 1);
-  if (rest == "overlap" || rest.substr(0, 8) == "overlap.") return std::string(rest);
-  return "dataset." + std::string(rest);
+  if (rest == "overlap" || starts_with(rest, kOverlapPrefix)) return std::string(rest);
+  return std::string(kDatasetPrefix) + std::string(rest);
 }
 
 }  // namespace
@@ -367,10 +371,11 @@ std::string closest_config_key(std::string_view key) {
   const std::string element = element_key(key);
   if (!element.empty()) {  // suggest within the element: "datasets.0.rot" -> "datasets.0.root"
     const std::string closest = closest_config_key(element);
-    const size_t dot = key.find('.', 9);
+    const size_t dot = key.find('.', kList.size());
     if (closest.empty()) return "";
     const std::string stem(key.substr(0, dot + 1));
-    return closest.rfind("dataset.", 0) == 0 ? stem + closest.substr(8) : stem + closest;
+    return starts_with(closest, kDatasetPrefix) ? stem + closest.substr(kDatasetPrefix.size())
+                                                : stem + closest;
   }
   std::string best;
   size_t best_distance = key.size() / 3 + 1;

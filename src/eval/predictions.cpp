@@ -44,9 +44,7 @@ Rigid3 canonical_pose(const Rigid3& pose) {
 
 void write_predictions_npy(const std::string& path,
                            const std::vector<PairPrediction>& predictions) {
-  AtomicFile file(path);
-  const std::string header = npy_header(prediction_fields(), predictions.size());
-  file.stream().write(header.data(), static_cast<std::streamsize>(header.size()));
+  NpyRecordWriter file(path, prediction_fields(), predictions.size());
   std::vector<PredictionRecord> chunk;
   constexpr size_t kChunk = 65536;
   for (size_t begin = 0; begin < predictions.size(); begin += kChunk) {
@@ -61,8 +59,7 @@ void write_predictions_npy(const std::string& path,
       encode_pose(predictions[i].model, r.pose[1]);
       encode_pose(predictions[i].naive, r.pose[2]);
     }
-    file.stream().write(reinterpret_cast<const char*>(chunk.data()),
-                        static_cast<std::streamsize>(chunk.size() * sizeof(PredictionRecord)));
+    file.write(chunk.data(), chunk.size() * sizeof(PredictionRecord));
   }
   file.commit();
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "util/constants.h"
 #include "util/error.h"
 
 namespace rpr {
@@ -175,7 +176,7 @@ std::vector<Eigen::Vector3d> frustum_corners(const Camera& camera, double near, 
 }
 
 FrustumOverlap::FrustumOverlap(const OverlapOptions& options)
-    : options_(options), cos_half_limit_(std::cos(options.max_rotation_deg * M_PI / 360.0)) {
+    : options_(options), cos_half_limit_(std::cos(options.max_rotation_deg * kPi / 360.0)) {
   options_.check();
   for (double depth : grid_depths(options_.frustum)) inverse_depths_.push_back(1.0 / depth);
 }

@@ -67,7 +67,7 @@ double vector_angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 double vector_angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return vector_angle(a, b) * 180.0 / M_PI;  // as rpr score computed it before (same bits)
+  return vector_angle(a, b) * 180.0 / kPi;  // as rpr score computed it before (same bits)
 }
 
 }  // namespace rpr

@@ -22,7 +22,6 @@ std::vector<std::string> baseline_sources(RunKind kind);
 std::string key_path(const std::string& parent, const std::string& child);
 
 // The whole file; throws InputError naming it when it cannot be read.
-std::string read_whole_file(const std::string& path);
 
 // The object's keys in the card's order of protocol fields.
 std::vector<std::string> ordered_keys(const nlohmann::json& object);

@@ -410,7 +410,7 @@ ReportFiles write_compare_report(const std::string& dir, const Comparison& compa
                                    {"report.html", "compare.html"}}) {
     const std::string from = join_path(dir, page);
     if (!is_file(from)) continue;
-    write_text_atomic(join_path(dir, copy), read_whole_file(from));
+    write_text_atomic(join_path(dir, copy), read_file(from));
     files.files.push_back(join_path(dir, copy));
   }
   return files;

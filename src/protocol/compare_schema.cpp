@@ -1,6 +1,4 @@
 // rpr compare: reading a run's metrics.json (the schema of protocol/compare.h).
-#include <fstream>
-#include <sstream>
 
 #include "protocol/compare.h"
 #include "protocol/compare_internal.h"
@@ -112,19 +110,6 @@ CompareMetrics read_auc(const json& auc, const MetricKeys& keys, const std::stri
   return m;
 }
 
-}  // namespace
-
-std::string read_whole_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(str_cat(path, ": cannot be opened for reading"));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(str_cat(path, ": cannot be read"));
-  return text.str();
-}
-
-namespace {
-
 json parse_metrics_file(const std::string& dir, const std::string& path) {
   if (!is_directory(dir)) {
     throw InputError(
@@ -136,7 +121,7 @@ json parse_metrics_file(const std::string& dir, const std::string& path) {
   }
   json root;
   try {
-    root = json::parse(read_whole_file(path));
+    root = json::parse(read_file(path));
   } catch (const json::parse_error& e) {
     throw InputError(str_cat(path, ": not valid JSON (", e.what(), ")"));
   }

@@ -479,9 +479,8 @@ void write_absolute_predictions_npy(const std::string& path, const AbsoluteScore
     for (const char* name : kPoseValueNames) fields.push_back({prefix + name, "<f8"});
   }
   constexpr size_t kRecord = 4 + 8 + 4 + 1 + 4 * kPoseValues * 8;
-  AtomicFile file(path);
-  const std::string header = npy_header(fields, score.queries.size());
-  file.stream().write(header.data(), static_cast<std::streamsize>(header.size()));
+  static_assert(kRecord == 4 + 8 + 4 + 1 + sizeof(double[4][kPoseValues]), "packed layout");
+  NpyRecordWriter file(path, fields, score.queries.size());
   std::vector<char> record(kRecord);
   for (const AbsoluteQuery& a : score.queries) {
     char* p = record.data();
@@ -499,7 +498,7 @@ void write_absolute_predictions_npy(const std::string& path, const AbsoluteScore
     encode_pose(a.naive, poses[2]);
     encode_pose(a.closest, poses[3]);
     std::memcpy(p + 17, poses, sizeof(poses));
-    file.stream().write(record.data(), static_cast<std::streamsize>(kRecord));
+    file.write(record.data(), kRecord);
   }
   file.commit();
 }

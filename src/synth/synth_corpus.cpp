@@ -4,9 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <type_traits>
 
 #include "synth/synth_fields.h"
@@ -190,12 +188,6 @@ void require_range(const std::array<T, 2>& range, const char* name, T lo, T hi) 
 
 // --- Directories -----------------------------------------------------------------------------
 
-std::string normalised(const std::string& path) {
-  std::string text = fs::path(path).lexically_normal().string();
-  while (text.size() > 1 && text.back() == '/') text.pop_back();
-  return text;
-}
-
 // JSON text with objects and lists of objects indented, lists of numbers on one line.
 void pretty_print(const Json& json, int indent, std::string* out) {
   const bool nested = json.is_object() ||
@@ -222,13 +214,6 @@ void pretty_print(const Json& json, int indent, std::string* out) {
     *out += k + 1 < json.size() ? ",\n" : "\n";
   }
   *out += std::string(static_cast<size_t>(indent), ' ') + (json.is_object() ? "}" : "]");
-}
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 // room_<digits>[suffix] -> true.
@@ -436,7 +421,7 @@ SynthCorpus write_synth_corpus(const SynthOptions& base, const SynthCorpusOption
   options.ranges.check();
   if (options.rooms < 1) throw ConfigError(str_cat("rooms must be >= 1 (got ", options.rooms, ")"));
   if (options.out_dir.empty()) throw InputError("synth: no corpus directory given (--out DIR)");
-  const std::string out = normalised(options.out_dir);
+  const std::string out = normalise_path(options.out_dir);
   if (fs::exists(out) && !fs::is_directory(out))
     throw InputError(str_cat(out, ": exists and is not a directory"));
 
@@ -461,7 +446,7 @@ SynthCorpus write_synth_corpus(const SynthOptions& base, const SynthCorpusOption
     for (size_t k = 0; k < corpus.rooms.size(); ++k) {
       const std::string marker = join_path(corpus.rooms[k].dir, kMarkerName);
       if (!is_file(marker)) continue;
-      kept[k] = read_text(marker) == markers[k];
+      kept[k] = read_file(marker) == markers[k];
       replaced[k] = !kept[k];
       if (replaced[k] && !options.force) {
         throw InputError(str_cat(corpus.rooms[k].dir, ": made with other settings (its ",
@@ -502,7 +487,7 @@ SynthCorpus write_synth_corpus(const SynthOptions& base, const SynthCorpusOption
 }
 
 SynthCorpus read_synth_corpus(const std::string& dir_in) {
-  const std::string dir = normalised(dir_in);
+  const std::string dir = normalise_path(dir_in);
   if (!is_directory(dir)) throw InputError(str_cat(dir, ": no such corpus directory"));
   const std::string index_path = join_path(dir, kIndexName);
   if (!is_file(index_path)) {
@@ -513,7 +498,7 @@ SynthCorpus read_synth_corpus(const std::string& dir_in) {
   }
   Json json;
   try {
-    json = Json::parse(read_text(index_path));
+    json = Json::parse(read_file(index_path));
   } catch (const Json::parse_error& e) {
     throw InputError(str_cat(index_path, ": not valid JSON (", e.what(), ")"));
   }
@@ -576,7 +561,7 @@ SynthCorpus read_synth_corpus(const std::string& dir_in) {
       throw InputError(
           str_cat(room.dir, ": named in ", index_path, " but not a room: no ", kMarkerName));
     }
-    if (read_text(marker) != synth_options_yaml(options, kRoomComment)) {
+    if (read_file(marker) != synth_options_yaml(options, kRoomComment)) {
       throw InputError(str_cat(marker, ": does not match ", index_path,
                                " (the room was made with other settings); run rpr synth --rooms "
                                "again to complete the corpus"));

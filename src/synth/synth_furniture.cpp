@@ -38,8 +38,8 @@ bool Builder::find_floor_place(float hx, float hy, float gap, Frame2* frame) {
   for (int attempt = 0; attempt < 60; ++attempt) {
     Frame2 f{Vector2f(static_cast<float>(rng_.uniform(0.5, s.x() - 0.5)),
                       static_cast<float>(rng_.uniform(0.5, s.y() - 0.5))),
-             static_cast<float>(rng_.uniform(0, kPi))};
-    if (rng_.chance(0.5)) f.yaw = rng_.chance(0.5) ? 0.0f : 0.5f * kPi;
+             static_cast<float>(rng_.uniform(0, kPiFloat))};
+    if (rng_.chance(0.5)) f.yaw = rng_.chance(0.5) ? 0.0f : 0.5f * kPiFloat;
     const Footprint print = footprint_of(f, hx, hy);
     if (!floor_free(print, gap)) continue;
     footprints_.push_back(print);
@@ -167,7 +167,7 @@ void Builder::table(bool low) {
       const float side = k == 0 ? 1.0f : -1.0f;
       const float along = static_cast<float>(rng_.uniform(-0.25, 0.25)) * width;
       Frame2 chair{frame.to_world(along, side * (0.5f * depth + 0.3f)),
-                   frame.yaw + (side > 0 ? kPi : 0.0f)};
+                   frame.yaw + (side > 0 ? kPiFloat : 0.0f)};
       add_box(chair, 0, 0, 0.45f, 0.21f, 0.21f, 0.025f, seat);
       add_box(chair, 0, -0.19f, 0.7f, 0.21f, 0.02f, 0.22f, seat);
       for (float cx : {-1.0f, 1.0f}) {
@@ -355,7 +355,7 @@ void Builder::place_small_object() {
       support->taken.emplace_back(position.x(), position.y(), radius);
       base = support->z;
     }
-    const Frame2 frame{position, static_cast<float>(rng_.uniform(0, kPi))};
+    const Frame2 frame{position, static_cast<float>(rng_.uniform(0, kPiFloat))};
     float top = base;
     if (kind == 0) {
       add_box(frame, 0, 0, base + 0.5f * h, hx, hy, 0.5f * h, object_material());

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "synth/synth.h"
+#include "util/constants.h"
 
 namespace rpr::synth {
 
@@ -45,7 +46,7 @@ class Rng {
   double normal() {  // Box-Muller
     const double u1 = 1.0 - uniform();
     const double u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
   }
   uint32_t seed32() { return static_cast<uint32_t>(next() >> 32); }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "synth/synth_internal.h"
+#include "util/constants.h"
 
 namespace rpr::synth {
 
@@ -16,7 +17,9 @@ using Eigen::Vector2f;
 using Eigen::Vector3f;
 using Kind = SynthMaterial::Kind;
 
-inline constexpr float kPi = 3.14159265f;
+// pi as the float the layout computes with (util/constants.h is its home).
+inline constexpr float kPiFloat = static_cast<float>(rpr::kPi);
+static_assert(kPiFloat == 3.14159265f, "the rooms were drawn with this float");
 inline constexpr uint64_t kLayoutStream = 1;
 
 // A procedural poster or painting (abstract, landscape, Mondrian, notice, op art, marble) of
@@ -180,13 +183,13 @@ class Builder {
   static float wall_yaw(int face) {
     switch (face) {
       case 0:
-        return -0.5f * kPi;
+        return -0.5f * kPiFloat;
       case 1:
-        return 0.5f * kPi;
+        return 0.5f * kPiFloat;
       case 2:
         return 0.0f;
       default:
-        return kPi;
+        return kPiFloat;
     }
   }
   bool span_free(const WallSpan& span, float gap) const {

@@ -70,7 +70,7 @@ void paint_abstract(Canvas& canvas, Rng& rng) {
     const float size = static_cast<float>(rng.uniform(0.04, 0.35));
     const float w = size * static_cast<float>(rng.uniform(0.3, 1.5));
     const float h = size * static_cast<float>(rng.uniform(0.3, 1.5));
-    const float angle = static_cast<float>(rng.uniform(0, kPi));
+    const float angle = static_cast<float>(rng.uniform(0, kPiFloat));
     const float period = static_cast<float>(rng.uniform(0.01, 0.05));
     canvas.paint([&](float x, float y, const SynthColor& old) -> SynthColor {
       const float dx = (x - cx) * aspect;

@@ -11,6 +11,7 @@
 
 #include "geometry/vector_angle.h"
 #include "synth/synth_internal.h"
+#include "util/constants.h"
 #include "util/error.h"
 
 namespace rpr {
@@ -24,7 +25,7 @@ using Eigen::Vector3d;
 constexpr uint64_t kSequenceStream = 1000;
 constexpr double kControlMargin = 0.35;  // m: control points keep this from every surface
 constexpr double kFrameMargin = 0.15;    // m: every frame's centre keeps this (SynthScene::is_free)
-constexpr double kDegree = M_PI / 180.0;
+constexpr double kDegree = kRadiansPerDegree;
 constexpr int kAttempts = 60;
 constexpr double kMaxTurn = 40.0 * kDegree;       // largest change of view between control points
 constexpr double kMaxElevation = 45.0 * kDegree;  // steepest view up or down at a control point
@@ -235,7 +236,7 @@ class PathBuilder {
           push(next, target_, 1.0);
           moved = true;
         } else {
-          heading += rng_.uniform(0.5 * M_PI, 1.5 * M_PI);
+          heading += rng_.uniform(0.5 * kPi, 1.5 * kPi);
         }
       }
       if (!moved) return;
@@ -341,8 +342,8 @@ class Shake {
   explicit Shake(Rng& rng) {
     for (auto& dof : waves_) {
       for (Wave& wave : dof) {
-        wave.omega = 2.0 * M_PI / rng.uniform(12.0, 60.0);
-        wave.phase = rng.uniform(0.0, 2.0 * M_PI);
+        wave.omega = 2.0 * kPi / rng.uniform(12.0, 60.0);
+        wave.phase = rng.uniform(0.0, 2.0 * kPi);
       }
     }
   }

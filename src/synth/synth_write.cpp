@@ -28,12 +28,6 @@ constexpr const char* kMarkerName = "synth.yaml";
 constexpr const char* kIncompleteMarker = ".rpr_synth_incomplete";
 constexpr int kPreviewFrames = 16;
 
-std::string normalised(const std::string& path) {
-  std::string text = fs::path(path).lexically_normal().string();
-  while (text.size() > 1 && text.back() == '/') text.pop_back();
-  return text;
-}
-
 bool is_empty_directory(const std::string& path) {
   std::error_code ec;
   return fs::is_empty(path, ec) && !ec;
@@ -201,7 +195,7 @@ void commit(const std::string& staging, const std::string& out) {
 
 void check_synth_output_dir(const SynthOutputOptions& output) {
   if (output.out_dir.empty()) throw InputError("synth: no output directory given (--out DIR)");
-  const std::string out = normalised(output.out_dir);
+  const std::string out = normalise_path(output.out_dir);
   const std::string name = fs::path(out).filename().string();
   if (name.empty() || name == "." || name == "..") {
     throw InputError(str_cat(output.out_dir, ": give the scene its own directory (--out DIR)"));
@@ -321,7 +315,7 @@ SynthSummary write_scene_files(const SceneFiles& files, const SynthOutputOptions
   using Clock = std::chrono::steady_clock;
   const SynthOptions& options = files.scene.options;
   check_synth_output_dir(output);
-  const std::string out = normalised(output.out_dir);
+  const std::string out = normalise_path(output.out_dir);
   const std::string staging = out + ".incomplete";
   clear_staging(staging);
   SynthSummary summary;

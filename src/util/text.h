@@ -23,6 +23,7 @@ double parse_double_or_throw(std::string_view field, const std::string& where,
 
 // True when `text` ends with `suffix` (every text ends with "").
 bool ends_with(std::string_view text, std::string_view suffix);
+bool starts_with(std::string_view text, std::string_view prefix);
 
 // Removes leading and trailing whitespace (including '\r').
 std::string_view trim(std::string_view text);
