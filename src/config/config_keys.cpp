@@ -56,8 +56,9 @@ void append_synth_keys(std::vector<ConfigKey>* keys) {
   });
 }
 
-std::vector<ConfigKey> make_keys() {
-  std::vector<ConfigKey> keys = {
+// The keys of the data: the top level, the dataset (or datasets), the overlap and pair mining.
+std::vector<ConfigKey> data_keys() {
+  return {
       // Top level.
       {"seed", kInt, "the one seed: weights, pair order, augmentation, synthetic scenes",
        "0 (rpr synth: 1)"},
@@ -123,148 +124,158 @@ std::vector<ConfigKey> make_keys() {
       {"pairs.calibrate.check_full", kBool,
        "rpr pairs calibrate: re-mine the best setting on all frames to measure the subsample"},
   };
+}
+
+// The keys of training: images, loader, model, loss, train, validation, distributed.
+std::vector<ConfigKey> training_keys() {
+  return {
+      // images
+      RPR_IMAGE_KEYS("images.train", "training; random crop and jitter by default"),
+      RPR_IMAGE_KEYS("images.eval", "evaluation; centre crop, no jitter"),
+
+      // loader
+      {"loader.batch_size", kInt, "pairs per batch (per process)"},
+      {"loader.shuffle", kBool, "shuffle the pairs every epoch"},
+      {"loader.drop_last", kBool, "drop the last incomplete batch"},
+      {"loader.workers", kInt, "image decoding threads"},
+      {"loader.prefetch", kInt, "batches decoded ahead"},
+      {"loader.even_shards", kBool, "distributed: every rank gets as many pairs"},
+      {"loader.swap_probability", kNum, "probability of swapping a pair (with the inverted label)"},
+      {"loader.rotate_deg", kNum,
+       "degrees: random camera turns (image warped, label turned), 0: off"},
+      {"loader.shared_window", kBool,
+       "one crop window (zoom, place) for both images of a pair; false: one each"},
+      {"loader.cache", kBool, "keep decoded images in memory"},
+      {"loader.cache_max_mb", kNum, "MiB: the image cache's limit"},
+
+      // model
+      {"model.type", kStr, "siamese | naive"},
+      {"model.backbone.depth", kInt, "ResNet depth: 18, 34 or 50"},
+      {"model.backbone.width", kInt, "channels of the first stage (64: torchvision's)"},
+      {"model.backbone.stem", kStr, "standard | light: the first convolution block"},
+      {"model.descriptor_dim", kInt, "global descriptor size"},
+      {"model.pool_grid", kNums,
+       "[rows, cols]: the descriptor's average-pooling grid ([1, 1]: global pooling)"},
+      {"model.decoder_hidden", kNums, "hidden layer widths of the pose decoder MLP"},
+      {"model.decoder_input", kStr,
+       "descriptors | correlation: the decoder reads the two descriptors, or the cosines "
+       "between "
+       "every cell of the two feature maps"},
+      {"model.correlation_dim", kInt, "correlation decoder: channels of each cell's feature"},
+      {"model.correlation_grid", kNums,
+       "correlation decoder: [rows, cols] of cells the feature map is pooled to"},
+      {"model.correlation_stage", kInt,
+       "correlation decoder: the backbone stage whose map is correlated (3 or 4)"},
+      {"model.correlation_context", kInt,
+       "correlation decoder: channels of each image's own cell features beside the cosines (0: "
+       "none)"},
+      {"model.pretrained", kStr, "a torchvision backbone export to start from (empty: random)"},
+
+      // loss
+      {"loss.form", kStr, "squared (alpha^2, beta^2) | kendall (s_t, s_q): the learned weighting"},
+      {"loss.init_alpha", kNum, "initial alpha (translation weight parameter)"},
+      {"loss.init_beta", kNum, "initial beta (rotation weight parameter)"},
+
+      // train
+      {"train.pairs", kStr, "a train x train pair file from rpr pairs instead of mining"},
+      {"train.min_overlap", kNum, "training pairs: lowest overlap"},
+      {"train.max_overlap", kNum, "training pairs: highest overlap"},
+      {"train.max_pairs", kInt, "training pairs: random subset cap (0: all)"},
+      {"train.scene_weighting", kStr,
+       "several scenes: proportional (every pair once) | balanced (each scene equally often)"},
+      {"train.blas_threads", kInt, "BLAS library threads while training (0: its default)"},
+      {"train.epochs", kInt, "epochs"},
+      {"train.steps_per_epoch", kInt, "steps per epoch (0: one pass over the pairs)"},
+      {"train.lr", kNum, "Adam learning rate"},
+      {"train.weight_decay", kNum, "Adam weight decay"},
+      {"train.adam_beta1", kNum, "Adam beta1"},
+      {"train.adam_beta2", kNum, "Adam beta2"},
+      {"train.schedule", kStr, "constant | step | cosine: learning-rate schedule"},
+      {"train.warmup_steps", kInt, "linear warm-up steps"},
+      {"train.step_epochs", kInt, "step schedule: epochs between decays"},
+      {"train.step_gamma", kNum, "step schedule: decay factor"},
+      {"train.min_lr_factor", kNum, "cosine schedule: final lr / lr"},
+      {"train.deterministic", kBool, "one thread, fixed order: exact resume"},
+      {"train.freeze_batchnorm", kBool, "BatchNorm statistics fixed (small batches)"},
+      {"train.channels_last", kStr,
+       "true | false | auto: NHWC or NCHW backbone (auto: NHWC on AVX-512)"},
+      {"train.precision", kStr, "fp32 | bf16 | auto: the backbone's convolutions while training"},
+      {"train.init_from_naive", kBool, "the decoder starts at the naive prediction"},
+      {"train.checkpoint_every_steps", kInt, "steps between checkpoints (0: per epoch only)"},
+      {"train.checkpoint_every_epochs", kInt, "epochs between checkpoints"},
+      {"train.keep_epoch_checkpoints", kBool, "keep one checkpoint per epoch"},
+      {"train.log_every", kInt, "steps between rows of log_steps.csv"},
+
+      // validation
+      {"validation.mode", kStr, "sequences | fraction | none: which training pairs validate"},
+      {"validation.sequences", kStrs, "sequences mode: held-out sequence names (e.g. seq-10)"},
+      {"validation.holdout", kInt, "sequences mode without names: how many last sequences"},
+      {"validation.fraction", kNum, "fraction mode: share of the pairs held out"},
+      {"validation.max_pairs", kInt, "validation pairs used at most"},
+      {"validation.every_epochs", kInt, "epochs between validations"},
+
+      // distributed
+      {"distributed.timeout_s", kNum, "s: rendezvous and collective timeout"},
+
+  };
+}
+
+// The keys of evaluation: eval, report, reloc, generalize.
+std::vector<ConfigKey> evaluation_keys() {
+  return {
+      // eval
+      {"eval.thresholds", kNums, "overlap thresholds of the sweep"},
+      {"eval.mase_reference", kStr, "train | evaluated: the pairs the naive mean comes from"},
+      {"eval.within_m", kNums, "m: the \"fraction within\" translation thresholds"},
+      {"eval.within_deg", kNums, "degrees: the matching rotation thresholds"},
+      {"eval.epsilon", kNum, "m: MAPE excludes pairs with ||t|| below it"},
+      {"eval.image_batch", kInt, "images per backbone call"},
+      {"eval.workers", kInt, "image decoding threads"},
+      {"eval.decode_batch", kInt, "pairs per decoder call"},
+      {"eval.skip_missing_images", kBool, "skip frames without an image instead of failing"},
+      {"eval.pairs", kStr, "a test x train pair file instead of mining"},
+      {"eval.naive", kStr, "a naive-model checkpoint (default: the run's naive.pt, else fitted)"},
+      {"eval.csv_max_pairs", kInt, "pairs written to predictions.csv at most"},
+
+      // report
+      {"report.plots", kBool, "draw the figures (gnuplot)"},
+
+      // reloc
+      {"reloc.k", kInt, "anchors retrieved per query"},
+      {"reloc.method", kStr, "exact | faiss_ivf: the retrieval index"},
+      {"reloc.faiss_nlist", kInt, "faiss_ivf: inverted lists (0: sqrt of the map size)"},
+      {"reloc.faiss_nprobe", kInt, "faiss_ivf: lists searched"},
+      {"reloc.fusion", kStr, "top1 | median | trimmed_mean: how k estimates are fused"},
+      {"reloc.trim", kNum, "trimmed_mean: fraction trimmed from each end"},
+      {"reloc.best_overlap", kBool, "also compute each query's best map overlap (the oracle)"},
+
+      // generalize
+      {"generalize.scenes", kStrs, "7-Scenes-layout scene directories"},
+      {"generalize.synthetic_scenes", kInt, "synthetic scenes to make (-1: 3 when no real scene)"},
+      {"generalize.synth_seeds", kNums, "their seeds (default 1, 2, ...)"},
+      {"generalize.scene_dir", kStr, "where synthetic scenes are written (default <out>/scenes)"},
+      {"generalize.mode", kStr,
+       "one_scene (a model per scene) | leave_one_out (per scene, trained on all the others) | "
+       "train_on_all_but (one model, trained on every scene not in held_out)"},
+      {"generalize.held_out", kStrs, "train_on_all_but: the scenes left out of training"},
+      {"generalize.train_scenes", kStrs,
+       "one_scene: scenes with a model, the rows (default the first)"},
+      {"generalize.train", kBool, "train rows without a checkpoint"},
+      {"generalize.threshold", kNum, "the overlap threshold of the scene x scene tables"},
+      {"generalize.similarity_samples", kInt, "images per scene for the similarity matrix"},
+      {"generalize.checkpoints.*", kStr, "the checkpoint of the scene named by the last part"},
+      {"generalize.models.*", kStr,
+       "an extra row named by the last part: a checkpoint trained elsewhere, any architecture"},
+  };
+}
+
+// Every key, in the order of the reference (docs/configuration.md).
+std::vector<ConfigKey> make_keys() {
+  std::vector<ConfigKey> keys = data_keys();
   append_synth_keys(&keys);  // synth
-  keys.insert(
-      keys.end(),
-      {
-          // images
-          RPR_IMAGE_KEYS("images.train", "training; random crop and jitter by default"),
-          RPR_IMAGE_KEYS("images.eval", "evaluation; centre crop, no jitter"),
-
-          // loader
-          {"loader.batch_size", kInt, "pairs per batch (per process)"},
-          {"loader.shuffle", kBool, "shuffle the pairs every epoch"},
-          {"loader.drop_last", kBool, "drop the last incomplete batch"},
-          {"loader.workers", kInt, "image decoding threads"},
-          {"loader.prefetch", kInt, "batches decoded ahead"},
-          {"loader.even_shards", kBool, "distributed: every rank gets as many pairs"},
-          {"loader.swap_probability", kNum,
-           "probability of swapping a pair (with the inverted label)"},
-          {"loader.rotate_deg", kNum,
-           "degrees: random camera turns (image warped, label turned), 0: off"},
-          {"loader.shared_window", kBool,
-           "one crop window (zoom, place) for both images of a pair; false: one each"},
-          {"loader.cache", kBool, "keep decoded images in memory"},
-          {"loader.cache_max_mb", kNum, "MiB: the image cache's limit"},
-
-          // model
-          {"model.type", kStr, "siamese | naive"},
-          {"model.backbone.depth", kInt, "ResNet depth: 18, 34 or 50"},
-          {"model.backbone.width", kInt, "channels of the first stage (64: torchvision's)"},
-          {"model.backbone.stem", kStr, "standard | light: the first convolution block"},
-          {"model.descriptor_dim", kInt, "global descriptor size"},
-          {"model.pool_grid", kNums,
-           "[rows, cols]: the descriptor's average-pooling grid ([1, 1]: global pooling)"},
-          {"model.decoder_hidden", kNums, "hidden layer widths of the pose decoder MLP"},
-          {"model.decoder_input", kStr,
-           "descriptors | correlation: the decoder reads the two descriptors, or the cosines "
-           "between "
-           "every cell of the two feature maps"},
-          {"model.correlation_dim", kInt, "correlation decoder: channels of each cell's feature"},
-          {"model.correlation_grid", kNums,
-           "correlation decoder: [rows, cols] of cells the feature map is pooled to"},
-          {"model.correlation_stage", kInt,
-           "correlation decoder: the backbone stage whose map is correlated (3 or 4)"},
-          {"model.correlation_context", kInt,
-           "correlation decoder: channels of each image's own cell features beside the cosines (0: "
-           "none)"},
-          {"model.pretrained", kStr, "a torchvision backbone export to start from (empty: random)"},
-
-          // loss
-          {"loss.form", kStr,
-           "squared (alpha^2, beta^2) | kendall (s_t, s_q): the learned weighting"},
-          {"loss.init_alpha", kNum, "initial alpha (translation weight parameter)"},
-          {"loss.init_beta", kNum, "initial beta (rotation weight parameter)"},
-
-          // train
-          {"train.pairs", kStr, "a train x train pair file from rpr pairs instead of mining"},
-          {"train.min_overlap", kNum, "training pairs: lowest overlap"},
-          {"train.max_overlap", kNum, "training pairs: highest overlap"},
-          {"train.max_pairs", kInt, "training pairs: random subset cap (0: all)"},
-          {"train.scene_weighting", kStr,
-           "several scenes: proportional (every pair once) | balanced (each scene equally often)"},
-          {"train.blas_threads", kInt, "BLAS library threads while training (0: its default)"},
-          {"train.epochs", kInt, "epochs"},
-          {"train.steps_per_epoch", kInt, "steps per epoch (0: one pass over the pairs)"},
-          {"train.lr", kNum, "Adam learning rate"},
-          {"train.weight_decay", kNum, "Adam weight decay"},
-          {"train.adam_beta1", kNum, "Adam beta1"},
-          {"train.adam_beta2", kNum, "Adam beta2"},
-          {"train.schedule", kStr, "constant | step | cosine: learning-rate schedule"},
-          {"train.warmup_steps", kInt, "linear warm-up steps"},
-          {"train.step_epochs", kInt, "step schedule: epochs between decays"},
-          {"train.step_gamma", kNum, "step schedule: decay factor"},
-          {"train.min_lr_factor", kNum, "cosine schedule: final lr / lr"},
-          {"train.deterministic", kBool, "one thread, fixed order: exact resume"},
-          {"train.freeze_batchnorm", kBool, "BatchNorm statistics fixed (small batches)"},
-          {"train.channels_last", kStr,
-           "true | false | auto: NHWC or NCHW backbone (auto: NHWC on AVX-512)"},
-          {"train.precision", kStr,
-           "fp32 | bf16 | auto: the backbone's convolutions while training"},
-          {"train.init_from_naive", kBool, "the decoder starts at the naive prediction"},
-          {"train.checkpoint_every_steps", kInt, "steps between checkpoints (0: per epoch only)"},
-          {"train.checkpoint_every_epochs", kInt, "epochs between checkpoints"},
-          {"train.keep_epoch_checkpoints", kBool, "keep one checkpoint per epoch"},
-          {"train.log_every", kInt, "steps between rows of log_steps.csv"},
-
-          // validation
-          {"validation.mode", kStr, "sequences | fraction | none: which training pairs validate"},
-          {"validation.sequences", kStrs, "sequences mode: held-out sequence names (e.g. seq-10)"},
-          {"validation.holdout", kInt, "sequences mode without names: how many last sequences"},
-          {"validation.fraction", kNum, "fraction mode: share of the pairs held out"},
-          {"validation.max_pairs", kInt, "validation pairs used at most"},
-          {"validation.every_epochs", kInt, "epochs between validations"},
-
-          // distributed
-          {"distributed.timeout_s", kNum, "s: rendezvous and collective timeout"},
-
-          // eval
-          {"eval.thresholds", kNums, "overlap thresholds of the sweep"},
-          {"eval.mase_reference", kStr, "train | evaluated: the pairs the naive mean comes from"},
-          {"eval.within_m", kNums, "m: the \"fraction within\" translation thresholds"},
-          {"eval.within_deg", kNums, "degrees: the matching rotation thresholds"},
-          {"eval.epsilon", kNum, "m: MAPE excludes pairs with ||t|| below it"},
-          {"eval.image_batch", kInt, "images per backbone call"},
-          {"eval.workers", kInt, "image decoding threads"},
-          {"eval.decode_batch", kInt, "pairs per decoder call"},
-          {"eval.skip_missing_images", kBool, "skip frames without an image instead of failing"},
-          {"eval.pairs", kStr, "a test x train pair file instead of mining"},
-          {"eval.naive", kStr,
-           "a naive-model checkpoint (default: the run's naive.pt, else fitted)"},
-          {"eval.csv_max_pairs", kInt, "pairs written to predictions.csv at most"},
-
-          // report
-          {"report.plots", kBool, "draw the figures (gnuplot)"},
-
-          // reloc
-          {"reloc.k", kInt, "anchors retrieved per query"},
-          {"reloc.method", kStr, "exact | faiss_ivf: the retrieval index"},
-          {"reloc.faiss_nlist", kInt, "faiss_ivf: inverted lists (0: sqrt of the map size)"},
-          {"reloc.faiss_nprobe", kInt, "faiss_ivf: lists searched"},
-          {"reloc.fusion", kStr, "top1 | median | trimmed_mean: how k estimates are fused"},
-          {"reloc.trim", kNum, "trimmed_mean: fraction trimmed from each end"},
-          {"reloc.best_overlap", kBool, "also compute each query's best map overlap (the oracle)"},
-
-          // generalize
-          {"generalize.scenes", kStrs, "7-Scenes-layout scene directories"},
-          {"generalize.synthetic_scenes", kInt,
-           "synthetic scenes to make (-1: 3 when no real scene)"},
-          {"generalize.synth_seeds", kNums, "their seeds (default 1, 2, ...)"},
-          {"generalize.scene_dir", kStr,
-           "where synthetic scenes are written (default <out>/scenes)"},
-          {"generalize.mode", kStr,
-           "one_scene (a model per scene) | leave_one_out (per scene, trained on all the others) | "
-           "train_on_all_but (one model, trained on every scene not in held_out)"},
-          {"generalize.held_out", kStrs, "train_on_all_but: the scenes left out of training"},
-          {"generalize.train_scenes", kStrs,
-           "one_scene: scenes with a model, the rows (default the first)"},
-          {"generalize.train", kBool, "train rows without a checkpoint"},
-          {"generalize.threshold", kNum, "the overlap threshold of the scene x scene tables"},
-          {"generalize.similarity_samples", kInt, "images per scene for the similarity matrix"},
-          {"generalize.checkpoints.*", kStr, "the checkpoint of the scene named by the last part"},
-          {"generalize.models.*", kStr,
-           "an extra row named by the last part: a checkpoint trained elsewhere, any architecture"},
-      });
+  for (std::vector<ConfigKey> part : {training_keys(), evaluation_keys()}) {
+    keys.insert(keys.end(), part.begin(), part.end());
+  }
   return keys;
 }
 
