@@ -97,25 +97,44 @@ void PhaseTimer::mark(const std::string& phase) {
   const auto now = std::chrono::steady_clock::now();
   const double seconds = std::chrono::duration<double>(now - last_).count();
   last_ = now;
-  for (auto& [name, total] : phases_) {
-    if (name == phase) {
-      total += seconds;
+  const long peak = peak_resident_kib();
+  for (Phase& p : phases_) {
+    if (p.name == phase) {
+      p.seconds += seconds;
+      p.peak_kib = peak;
       return;
     }
   }
-  phases_.emplace_back(phase, seconds);
+  phases_.push_back({phase, seconds, peak});
 }
 
 std::string PhaseTimer::summary() const {
-  std::string out;
+  std::string times, peaks;
   char buffer[64];
-  for (const auto& [name, seconds] : phases_) {
-    std::snprintf(buffer, sizeof(buffer), "%.2f s", seconds);
-    out += (out.empty() ? "" : ", ") + name + " " + buffer;
+  for (const Phase& p : phases_) {
+    std::snprintf(buffer, sizeof(buffer), "%.2f s", p.seconds);
+    times += (times.empty() ? "" : ", ") + p.name + " " + buffer;
+    if (p.peak_kib >= 0) {
+      std::snprintf(buffer, sizeof(buffer), "%ld MiB", p.peak_kib / 1024);
+      peaks += (peaks.empty() ? "" : ", ") + p.name + " " + buffer;
+    }
   }
   std::snprintf(buffer, sizeof(buffer), "%.2f s",
                 std::chrono::duration<double>(last_ - start_).count());
-  return out + (out.empty() ? "" : ", ") + "total " + buffer;
+  times += (times.empty() ? "" : ", ") + std::string("total ") + buffer;
+  return peaks.empty() ? times : times + "; peak memory after " + peaks;
+}
+
+long peak_resident_kib() {
+  std::FILE* status = std::fopen("/proc/self/status", "r");
+  if (!status) return -1;
+  char line[256];
+  long kib = -1;
+  while (std::fgets(line, sizeof(line), status)) {
+    if (std::sscanf(line, "VmHWM: %ld kB", &kib) == 1) break;
+  }
+  std::fclose(status);
+  return kib;
 }
 
 }  // namespace rpr

@@ -22,13 +22,22 @@ class PhaseTimer {
   // The time since the previous mark (or the construction) is `phase`'s; a phase marked twice
   // adds up.
   void mark(const std::string& phase);
-  // "read 1.20 s, mine 3.40 s, total 4.60 s".
+  // "read 1.20 s, mine 3.40 s, total 4.60 s; peak memory after read 310 MiB, after mine ...".
   std::string summary() const;
 
  private:
+  struct Phase {
+    std::string name;
+    double seconds = 0.0;
+    long peak_kib = -1;  // the process's peak resident memory when the phase ended (-1: unknown)
+  };
   std::chrono::steady_clock::time_point start_, last_;
-  std::vector<std::pair<std::string, double>> phases_;
+  std::vector<Phase> phases_;
 };
+
+// The process's peak resident memory so far in KiB (VmHWM of /proc/self/status); -1 where the
+// system does not say.
+long peak_resident_kib();
 
 class Progress {
  public:
