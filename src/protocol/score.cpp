@@ -190,7 +190,6 @@ ResolvedPredictions resolve_predictions(const PoseFile& file, const std::vector<
         p.anchor_from_query =
             convention == RelativeConvention::kAnchorFromQuery ? e.pose : e.pose.inverse();
         p.confidence = e.confidence;
-        p.where = e.where;
         out.relative.push_back(p);
       } else {
         out.absolute.push_back({q, e.pose, e.confidence});

@@ -105,7 +105,6 @@ struct RelativePrediction {
   uint32_t query = 0;
   Rigid3 anchor_from_query;
   double confidence = NAN;  // the optional last column; NaN when absent
-  std::string where;
 };
 
 // An absolute prediction resolved to a test query.

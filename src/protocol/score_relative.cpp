@@ -21,7 +21,7 @@ constexpr uint32_t kMissing = std::numeric_limits<uint32_t>::max();
 
 // One ground-truth pair of the join, as every row needs it.
 struct PairTerms {
-  double score = 0.0;
+  float score = 0.0f;  // the pair file's float (PairPrediction holds the same value as a double)
   uint32_t prediction = kMissing;  // index into RelativeJoin::predictions; kMissing: a failure
   TruthTerms truth;
   PoseErrorTerms naive;           // the naive pose against the truth
@@ -71,7 +71,8 @@ JoinTerms join_terms(const RelativeJoin& join, const Rigid3& naive_pose,
       const Camera* camera =
           !direction && query < join.query_cameras.size() ? &join.query_cameras[query] : nullptr;
       PairTerms& p = terms.pairs[i];
-      p.score = i < predicted ? join.predictions[i].score : join.missing[i - predicted].score;
+      p.score = i < predicted ? static_cast<float>(join.predictions[i].score)
+                              : join.missing[i - predicted].score;
       p.truth = truth_terms(truth, euler);
       p.naive = pose_error_terms(truth, euler, naive_pose, naive_euler);
       if (direction)
