@@ -124,10 +124,11 @@ double confidence_auc(const std::vector<double>& confidence, const std::vector<b
   return auc;
 }
 
-MapFreeMetrics mapfree_metrics(const std::vector<FieldQuery>& queries, int scenes) {
+MapFreeMetrics mapfree_metrics(const std::vector<FieldQuery>& queries, int scenes,
+                               size_t missing_queries) {
   MapFreeMetrics m;
-  m.queries = queries.size();
-  if (queries.empty()) return m;
+  m.queries = queries.size() + missing_queries;
+  if (m.queries == 0) return m;
   std::vector<std::vector<double>> t(scenes), r(scenes), vcre(scenes);
   std::vector<double> confidence;
   std::vector<bool> pose_ok, vcre_ok;

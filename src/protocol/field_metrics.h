@@ -82,8 +82,10 @@ struct MapFreeMetrics {
 
 // The map-free metrics of a set of queries (see above); `scenes` is the number of scenes the
 // queries may belong to. All NaN for an empty set; the three VCRE metrics are NaN when an
-// estimated query has no VCRE (no intrinsics).
-MapFreeMetrics mapfree_metrics(const std::vector<FieldQuery>& queries, int scenes);
+// estimated query has no VCRE (no intrinsics). `missing` more queries without an estimate count
+// as if they were in `queries` (so that a caller with millions of failures need not list them).
+MapFreeMetrics mapfree_metrics(const std::vector<FieldQuery>& queries, int scenes,
+                               size_t missing = 0);
 
 // The benchmark's average precision over confidence (precision_recall): `confidence` and
 // `correct` of the estimated queries, `missing` more queries without an estimate.

@@ -150,7 +150,7 @@ EntryScore score_entry(const RelativeJoin& join, const JoinTerms& terms, Entry e
   size_t excluded = 0, missing = 0;
   std::vector<FieldQuery> field;
   std::vector<double> pose_errors;
-  if (!direction) field.reserve(expected_pairs);
+  if (!direction) field.reserve(entry == Entry::kModel ? join.predictions.size() : expected_pairs);
   pose_errors.reserve(expected_pairs);
   EntryScore out;
   const PoseErrorTerms failure{kInf, kInf, kInf, kInf, kInf};
@@ -207,8 +207,8 @@ EntryScore score_entry(const RelativeJoin& join, const JoinTerms& terms, Entry e
         sum_naive_t += reference_direction;
         if (m && entry == Entry::kModelPredicted && m->zero_direction) ++out.zero_predictions;
       }
-    } else {
-      field.push_back(query);
+    } else if (query.estimated) {
+      field.push_back(query);  // the missing ones are counted (mapfree_metrics' `missing`)
     }
     pose_errors.push_back(pose_error);
   }
@@ -235,7 +235,7 @@ EntryScore score_entry(const RelativeJoin& join, const JoinTerms& terms, Entry e
     // NaN when t_bar has no direction (sum_naive_t is NaN) or every pair is excluded.
     n.mase_l1 = n.mase_l2 = angle_t.empty() || !(sum_naive_t > 0) ? NAN : sum_t / sum_naive_t;
   } else {
-    out.mapfree = mapfree_metrics(field, 1);
+    out.mapfree = mapfree_metrics(field, 1, missing);
   }
   out.pose_auc = pose_auc_of(pose_errors);
   return out;
