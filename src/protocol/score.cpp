@@ -283,6 +283,7 @@ std::vector<std::pair<double, double>> direction_within(
   std::set<double> degrees;
   for (const auto& [metres, d] : thresholds) degrees.insert(d);
   std::vector<std::pair<double, double>> out;
+  out.reserve(degrees.size());
   for (const double d : degrees) out.emplace_back(d, d);
   return out;
 }

@@ -44,6 +44,7 @@ int independent_count(const Camera& ca, const Rigid3& world_from_a, const Camera
 
 std::vector<double> even_depths(double near, double far, int nd) {
   std::vector<double> depths;
+  depths.reserve(static_cast<size_t>(nd));
   for (int k = 0; k < nd; ++k) depths.push_back(near + (far - near) * k / (nd - 1));
   return depths;
 }
