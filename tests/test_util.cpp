@@ -25,6 +25,10 @@ std::string source_dir() {
 
 std::string real_poses_dir() { return source_dir() + "/data/real_poses"; }
 
+bool python_with_numpy() {
+  return std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0;
+}
+
 TempDir::TempDir() {
   std::string pattern = (std::filesystem::temp_directory_path() / "rpr_test_XXXXXX").string();
   if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");

@@ -23,6 +23,9 @@ std::string source_dir();
 // data/real_poses inside the repository.
 std::string real_poses_dir();
 
+// True when /usr/bin/python3 imports numpy (the independent reference scripts need it).
+bool python_with_numpy();
+
 // A fresh empty directory under the system temp dir, removed when the object dies.
 class TempDir {
  public:

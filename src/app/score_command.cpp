@@ -169,8 +169,6 @@ int run_absolute_score(const ScoreFlags& flags, const TrainConfig& setup,
   AbsoluteScoreOptions score_options;
   score_options.thresholds = options.eval.sweep.thresholds;
   score_options.threads = setup.mining.threads;
-  if (train.frames.empty()) throw InputError("rpr score: the map (train split) has no frames");
-  if (test.frames.empty()) throw InputError("rpr score: the test split has no frames");
   const std::vector<std::pair<double, size_t>> best =
       best_map_overlap(train.frames, test.frames, setup.mining.overlap, score_options.threads);
   timer->mark("overlap");

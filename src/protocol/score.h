@@ -274,7 +274,8 @@ struct AbsoluteScore {
   double inverted_median_t = NAN, inverted_median_r = NAN;  // read as camera-to-world
 };
 
-// Each query's highest overlap score(map frame, query) (culled as pair mining culls).
+// Each query's highest overlap score(map frame, query) (culled as pair mining culls), and the
+// map frame that has it. Throws InputError when the map or the queries are empty.
 std::vector<std::pair<double, size_t>> best_map_overlap(const std::vector<Frame>& map,
                                                         const std::vector<Frame>& queries,
                                                         const OverlapOptions& overlap, int threads);

@@ -24,6 +24,8 @@ std::vector<std::pair<double, size_t>> best_map_overlap(const std::vector<Frame>
                                                         const std::vector<Frame>& queries,
                                                         const OverlapOptions& overlap,
                                                         int threads) {
+  if (map.empty()) throw InputError("rpr score: the map (train split) has no frames");
+  if (queries.empty()) throw InputError("rpr score: the test split has no frames");
   const FrustumOverlap scorer(overlap);
   std::vector<PreparedCamera> prepared(map.size());
   parallel_for(map.size(), threads, 256, [&](size_t begin, size_t end, int) {
@@ -240,8 +242,6 @@ AbsoluteRow absolute_row(const AbsoluteScore& score, const std::vector<QueryTerm
 AbsoluteScore score_absolute(const std::vector<AbsolutePrediction>& predicted,
                              const std::vector<Frame>& map, const std::vector<Frame>& queries,
                              const OverlapOptions& overlap, const AbsoluteScoreOptions& options) {
-  if (map.empty()) throw InputError("rpr score: the map (train split) has no frames");
-  if (queries.empty()) throw InputError("rpr score: the test split has no frames");
   return score_absolute(predicted, map, queries,
                         best_map_overlap(map, queries, overlap, options.threads), options);
 }

@@ -113,7 +113,7 @@ TEST_F(EvalCommandTest, EvalWritesTablesPredictionsAndReport) {
   if (gnuplot_available()) {
     EXPECT_TRUE(is_file(join_path(out, "plots/auc.png")));
   }
-  if (std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0) {
+  if (test::python_with_numpy()) {
     const std::string command =
         "/usr/bin/python3 " + test::source_dir() + "/tools/recompute_metrics.py --quiet " + out;
     EXPECT_EQ(std::system(command.c_str()), 0);

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "metrics/metrics.h"
+#include "protocol/field_metrics_reference.h"
 #include "test_util.h"
 #include "util/error.h"
 
@@ -23,10 +24,6 @@ namespace {
 using nlohmann::json;
 
 constexpr double kTolerance = 1e-9;
-
-bool python_with_numpy() {
-  return std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") == 0;
-}
 
 TEST(FieldMetrics, ConfidenceAucWithTiesIsTheHandWorkedAveragePrecision) {
   // Confidences 0.9, 0.9, 0.5, 0.1 (a tie at the top), correct 1 0 1 1, one missing query:
@@ -157,7 +154,7 @@ void expect_near_json(double value, const json& expected, const std::string& wha
 }
 
 TEST(FieldMetrics, MapFreeAndPoseAucEqualTheNumpyReference) {
-  if (!python_with_numpy()) GTEST_SKIP() << "/usr/bin/python3 with numpy is not available";
+  if (!test::python_with_numpy()) GTEST_SKIP() << "/usr/bin/python3 with numpy is not available";
   std::mt19937_64 rng(32);
   const auto tie_confidence = [&](size_t i) { return std::round(((i * 37) % 11) * 0.1 * 10) / 10; };
   std::vector<MapFreeCase> cases;
@@ -197,14 +194,8 @@ TEST(FieldMetrics, MapFreeAndPoseAucEqualTheNumpyReference) {
   for (const MapFreeCase& c : cases) {
     input["mapfree"].push_back({{"name", c.name}, {"scenes", c.scenes}, {"queries", c.python}});
   }
-  test::TempDir dir;
-  test::write_file(dir.file("in.json"), input.dump());
-  const std::string command = "/usr/bin/python3 " + test::source_dir() +
-                              "/tests/protocol/field_metrics_reference.py " + dir.file("in.json") +
-                              " " + dir.file("out.json");
-  ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  std::ifstream in(dir.file("out.json"));
-  const json reference = json::parse(in);
+  const json reference = test::field_metrics_reference(input);
+  ASSERT_TRUE(reference.is_object());
 
   for (const MapFreeCase& c : cases) {
     const MapFreeMetrics m = mapfree_metrics(c.cpp, c.scenes);

@@ -17,6 +17,7 @@
 #include "data/pose_line.h"
 #include "model/model.h"
 #include "protocol/field_metrics.h"
+#include "protocol/field_metrics_reference.h"
 #include "test_util.h"
 #include "util/files.h"
 
@@ -55,9 +56,7 @@ std::map<std::string, double> similarities(const std::string& csv) {
 }
 
 TEST(ScoreReloc, RelocPosesWithConfidenceMatchTheNumpyReference) {
-  if (std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") != 0) {
-    GTEST_SKIP() << "/usr/bin/python3 with numpy is not available";
-  }
+  if (!test::python_with_numpy()) GTEST_SKIP() << "/usr/bin/python3 with numpy is not available";
   test::TempDir dir;
   const std::string scene = dir.file("scene");
   ASSERT_EQ(run(synth_main, "synth",
@@ -134,12 +133,9 @@ TEST(ScoreReloc, RelocPosesWithConfidenceMatchTheNumpyReference) {
   }
   const json input = {{"mapfree", {{{"name", "all"}, {"scenes", 1}, {"queries", queries}}}},
                       {"pose_auc", json::array()}};
-  test::write_file(dir.file("in.json"), input.dump());
-  const std::string command = "/usr/bin/python3 " + test::source_dir() +
-                              "/tests/protocol/field_metrics_reference.py " + dir.file("in.json") +
-                              " " + dir.file("out.json");
-  ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  const json expected = json::parse(read(dir.file("out.json")))["mapfree"]["all"];
+  const json output = test::field_metrics_reference(input);
+  ASSERT_TRUE(output.is_object());
+  const json expected = output["mapfree"]["all"];
   const json& all = metrics["rows"][0];
   ASSERT_EQ(all["threshold"], 0.0);
   ASSERT_EQ(all["queries"], test.frames.size());
