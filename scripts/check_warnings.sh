@@ -5,7 +5,9 @@
 set -euo pipefail
 log="$1"
 top="$(cd "$(dirname "$0")/.." && pwd)"
-ours=$(grep -E "^(${top}/)?(src|tests|tools|bench)/[^:]+:[0-9]+:[0-9]+: warning:" "$log" | sort -u || true)
+# Paths as the compiler prints them: absolute, from the top, or from the build directory ("../").
+ours=$(grep -E "^(${top}/|\.\./)?(src|tests|tools|bench)/[^:]+:[0-9]+:[0-9]+: warning:" "$log" |
+  sort -u || true)
 others=$(grep -cE ": warning:" "$log" || true)
 if [ -n "$ours" ]; then
   echo "check_warnings: compiler warnings in our files (fix them; the build must stay warning-free):" >&2

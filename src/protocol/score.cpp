@@ -18,8 +18,6 @@ namespace rpr {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 std::vector<std::string> path_components(const std::string& path) {
   std::vector<std::string> out;
   size_t start = 0;

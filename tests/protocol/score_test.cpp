@@ -15,6 +15,7 @@
 
 #include "data/pose_file.h"
 #include "protocol/field_metrics.h"
+#include "protocol/field_metrics_reference.h"
 #include "test_util.h"
 #include "util/error.h"
 
@@ -124,7 +125,9 @@ TEST(Score, TruthIsZeroAndTheClosestMapFrameIsTheMostOverlappingOne) {
       }
     }
     EXPECT_DOUBLE_EQ(s.queries[q].overlap, best) << query.name;
-    if (best > 0) EXPECT_EQ(s.queries[q].closest_map, frame) << query.name;
+    if (best > 0) {
+      EXPECT_EQ(s.queries[q].closest_map, frame) << query.name;
+    }
   }
 }
 
@@ -157,8 +160,9 @@ TEST(Score, BestMapOverlapIsTheBruteForceBestInEverySymmetry) {
         }
       }
       EXPECT_EQ(best[q].first, top) << queries[q].name << " " << to_string(symmetry);
-      if (top > 0)
+      if (top > 0) {
         EXPECT_EQ(best[q].second, frame) << queries[q].name << " " << to_string(symmetry);
+      }
     }
   }
 }
@@ -611,9 +615,7 @@ TEST(ScoreAuc, MetricNamesAreAConstListAndUnknownNamesAreErrors) {
 // threshold; every map-free metric of the rows equals the numpy reference of the published
 // definitions on the same queries (tests/protocol/field_metrics_reference.py).
 TEST(ScoreMapFree, AbsoluteRowsEqualTheNumpyReference) {
-  if (std::system("/usr/bin/python3 -c 'import numpy' >/dev/null 2>&1") != 0) {
-    GTEST_SKIP() << "/usr/bin/python3 with numpy is not available";
-  }
+  if (!test::python_with_numpy()) GTEST_SKIP() << "/usr/bin/python3 with numpy is not available";
   const std::vector<Frame>& frames = data().test.frames;
   std::string text = "# name qw qx qy qz tx ty tz confidence\n";
   std::vector<nlohmann::json> queries(frames.size());
@@ -658,14 +660,9 @@ TEST(ScoreMapFree, AbsoluteRowsEqualTheNumpyReference) {
     if (kept.empty()) continue;
     input["mapfree"].push_back({{"name", std::to_string(r)}, {"scenes", 1}, {"queries", kept}});
   }
-  test::TempDir dir;
-  test::write_file(dir.file("in.json"), input.dump());
-  const std::string command = "/usr/bin/python3 " + test::source_dir() +
-                              "/tests/protocol/field_metrics_reference.py " + dir.file("in.json") +
-                              " " + dir.file("out.json");
-  ASSERT_EQ(std::system(command.c_str()), 0) << command;
-  std::ifstream in(dir.file("out.json"));
-  const nlohmann::json reference = nlohmann::json::parse(in)["mapfree"];
+  const nlohmann::json output = test::field_metrics_reference(input);
+  ASSERT_TRUE(output.is_object());
+  const nlohmann::json reference = output["mapfree"];
   ASSERT_GE(reference.size(), 2u);
   for (size_t r = 0; r < s.rows.size(); ++r) {
     if (!reference.contains(std::to_string(r))) continue;
