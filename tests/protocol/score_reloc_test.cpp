@@ -135,7 +135,7 @@ TEST(ScoreReloc, RelocPosesWithConfidenceMatchTheNumpyReference) {
                       {"pose_auc", json::array()}};
   const json output = test::field_metrics_reference(input);
   ASSERT_TRUE(output.is_object());
-  const json expected = output["mapfree"]["all"];
+  const json& expected = output["mapfree"]["all"];
   const json& all = metrics["rows"][0];
   ASSERT_EQ(all["threshold"], 0.0);
   ASSERT_EQ(all["queries"], test.frames.size());

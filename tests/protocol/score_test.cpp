@@ -662,7 +662,7 @@ TEST(ScoreMapFree, AbsoluteRowsEqualTheNumpyReference) {
   }
   const nlohmann::json output = test::field_metrics_reference(input);
   ASSERT_TRUE(output.is_object());
-  const nlohmann::json reference = output["mapfree"];
+  const nlohmann::json& reference = output["mapfree"];
   ASSERT_GE(reference.size(), 2u);
   for (size_t r = 0; r < s.rows.size(); ++r) {
     if (!reference.contains(std::to_string(r))) continue;
