@@ -24,8 +24,16 @@ function(rpr_apply_common target)
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
-  if(RPR_FUZZ)  # libFuzzer's coverage instrumentation; fuzz/ links the fuzzer's main
-    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+endfunction()
+
+# libFuzzer's coverage instrumentation (RPR_FUZZ), for the libraries only: the harnesses in fuzz/
+# link the fuzzer's main, and the test executables need no coverage. The numeric kernels that no
+# harness reaches are left out (fuzz/coverage_ignore.txt): their comparison tracing made the
+# sanitizer suite's brute-force checks over 30 times slower.
+function(rpr_apply_fuzz_coverage target)
+  if(RPR_FUZZ)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link
+      -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/fuzz/coverage_ignore.txt)
   endif()
 endfunction()
 
@@ -36,6 +44,7 @@ function(rpr_add_library)
   target_include_directories(${ARG_NAME} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${ARG_NAME} PUBLIC ${ARG_PUBLIC_LINK} PRIVATE ${ARG_PRIVATE_LINK})
   rpr_apply_common(${ARG_NAME})
+  rpr_apply_fuzz_coverage(${ARG_NAME})
   if(RPR_SANITIZE)
     target_link_options(${ARG_NAME} INTERFACE -fsanitize=address,undefined)
   endif()
@@ -75,5 +84,68 @@ function(rpr_add_tests)
     add_test(NAME ${ARG_LAYER}/${name} COMMAND ${target} --gtest_filter=${filter})
     set_tests_properties(${ARG_LAYER}/${name} PROPERTIES
       ENVIRONMENT "RPR_SOURCE_DIR=${PROJECT_SOURCE_DIR};RPR_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  endforeach()
+endfunction()
+
+# Whether FILE includes a libtorch header (<torch/...>, <ATen/...>, <c10/...>) itself or through
+# the project's own headers ("room/name.h" under src/, or beside FILE, or under tests/), read at
+# configure time; sets OUT to
+# TRUE or FALSE. A wrong answer costs only compile time: the precompiled header is an
+# optimisation, every file includes what it uses.
+function(rpr_includes_torch file out)
+  get_property(done GLOBAL PROPERTY "rpr_torch:${file}" SET)
+  if(done)
+    get_property(result GLOBAL PROPERTY "rpr_torch:${file}")
+    set(${out} ${result} PARENT_SCOPE)
+    return()
+  endif()
+  set_property(GLOBAL PROPERTY "rpr_torch:${file}" FALSE)  # include cycles end here
+  set(result FALSE)
+  file(STRINGS ${file} includes REGEX "^#include [<\"]")
+  foreach(line ${includes})
+    if(line MATCHES "^#include <(torch|ATen|c10)/")
+      set(result TRUE)
+      break()
+    endif()
+    if(line MATCHES "^#include \"([A-Za-z0-9_/]+\\.h)\"")
+      set(name ${CMAKE_MATCH_1})
+      get_filename_component(here ${file} DIRECTORY)
+      foreach(base ${PROJECT_SOURCE_DIR}/src ${here} ${PROJECT_SOURCE_DIR}/tests)
+        if(EXISTS ${base}/${name})
+          rpr_includes_torch(${base}/${name} nested)
+          if(nested)
+            set(result TRUE)
+          endif()
+          break()
+        endif()
+      endforeach()
+      if(result)
+        break()
+      endif()
+    endif()
+  endforeach()
+  set_property(GLOBAL PROPERTY "rpr_torch:${file}" ${result})
+  set(${out} ${result} PARENT_SCOPE)
+endfunction()
+
+# rpr_skip_pch_without_torch(TARGET): the target's sources that include no libtorch header are
+# compiled without its precompiled torch header, whose load alone costs a few seconds a file.
+function(rpr_skip_pch_without_torch target)
+  get_target_property(sources ${target} SOURCES)
+  get_target_property(dir ${target} SOURCE_DIR)
+  foreach(src ${sources})
+    if(NOT src MATCHES "\\.cpp$")
+      continue()
+    endif()
+    if(IS_ABSOLUTE ${src})
+      set(path ${src})
+    else()
+      set(path ${dir}/${src})
+    endif()
+    rpr_includes_torch(${path} torch)
+    if(NOT torch)
+      set_source_files_properties(${src} TARGET_DIRECTORY ${target} PROPERTIES
+                                  SKIP_PRECOMPILE_HEADERS ON)
+    endif()
   endforeach()
 endfunction()

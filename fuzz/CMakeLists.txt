@@ -1,5 +1,6 @@
 # libFuzzer harnesses, one per parser (RPR_FUZZ=ON, clang; scripts/fuzz.sh builds and runs them).
-# The libraries are built with -fsanitize=fuzzer-no-link plus ASan and UBSan (cmake/Helpers.cmake,
+# The libraries are built with -fsanitize=fuzzer-no-link (but for the sources in
+# coverage_ignore.txt) plus ASan and UBSan (cmake/Helpers.cmake,
 # RPR_FUZZ implies RPR_SANITIZE); each harness links libFuzzer's main with -fsanitize=fuzzer.
 
 add_library(rpr_fuzz_util STATIC fuzz_util.cpp)

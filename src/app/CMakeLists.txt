@@ -11,10 +11,13 @@ if(RPR_WITH_TORCH)
   target_link_libraries(rpr_app PUBLIC rpr_config_train rpr_inference rpr_train)
   target_compile_definitions(rpr_app PUBLIC RPR_WITH_TRAIN RPR_WITH_EVAL)
 endif()
-# Every command includes CLI11 and spdlog, and most the torch headers: one precompiled header for
-# all of them (CLI11's header alone takes several seconds per file).
+# Every command includes CLI11 and spdlog, and some the torch headers: one precompiled header for
+# the commands that include torch (CLI11's header alone takes several seconds per file); the
+# others compile without it, as loading the torch header costs more than parsing CLI11. Without
+# the torch rooms, one of CLI11 and spdlog for all.
 if(RPR_WITH_TORCH)
   target_precompile_headers(rpr_app PRIVATE <torch/torch.h> <CLI/CLI.hpp> <spdlog/spdlog.h>)
+  rpr_skip_pch_without_torch(rpr_app)
 else()
   target_precompile_headers(rpr_app PRIVATE <CLI/CLI.hpp> <spdlog/spdlog.h>)
 endif()

@@ -19,6 +19,7 @@
 #include "config/train_options_io.h"
 #include "data/pair_mining.h"
 #include "train/train_data.h"
+#include "train/train_setup.h"  // make_train_job
 #include "train/trainer.h"
 #include "util/error.h"
 #include "util/files.h"

@@ -12,5 +12,4 @@ if(RPR_WITH_TORCH)
     SRCS train_options_io.cpp
     PUBLIC_LINK rpr_config rpr_train rpr_model
     PRIVATE_LINK yaml-cpp)
-  target_precompile_headers(rpr_config_train REUSE_FROM rpr_model)
 endif()

@@ -1,20 +1,17 @@
 #pragma once
-// Reads the model, loss and training option structs from a Config (the torch side of
-// config/options_io.h; built only with RPR_WITH_TORCH). Range errors name the full key path
+// Reads the model, loss and training option structs from a Config (the training side of
+// config/options_io.h; built only with RPR_WITH_TORCH, but without the torch headers). Range errors
+// name the full key path
 // ("train.lr must be > 0 (got 0)").
 
 #include <string>
 
 #include "config/config.h"
-#include "data/image.h"
-#include "data/pair_loader.h"
-#include "data/pair_mining.h"
-#include "model/loss.h"
-#include "model/model.h"
+#include "data/dataset.h"
+#include "model/model_options.h"
+#include "train/train_config.h"  // TrainConfig, SceneSetup
 #include "train/train_data.h"
 #include "train/train_options.h"
-#include "train/train_setup.h"  // TrainConfig, SceneSetup, make_train_job
-#include "train/trainer.h"
 
 namespace rpr {
 

@@ -25,7 +25,7 @@
 #include "eval/generalize.h"
 #include "report/report_writer.h"
 #include "synth/synth.h"
-#include "train/train_setup.h"
+#include "train/train_config.h"
 
 namespace rpr {
 

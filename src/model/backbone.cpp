@@ -81,23 +81,6 @@ const BackboneOptions& checked(const BackboneOptions& options) {
 
 }  // namespace
 
-std::string to_string(StemType stem) { return stem == StemType::kStandard ? "standard" : "light"; }
-
-StemType parse_stem_type(const std::string& text) {
-  if (text == "standard") return StemType::kStandard;
-  if (text == "light") return StemType::kLight;
-  throw ConfigError(str_cat("stem must be 'standard' or 'light' (got '", text, "')"));
-}
-
-void BackboneOptions::check() const {
-  if (depth != 18 && depth != 34 && depth != 50) {
-    throw ConfigError(str_cat("depth must be 18, 34 or 50 (got ", depth, ")"));
-  }
-  if (width < 1 || width > 1024) {
-    throw ConfigError(str_cat("width must be in [1, 1024] (got ", width, ")"));
-  }
-}
-
 BasicBlockImpl::BasicBlockImpl(int in_channels, int planes, int stride)
     : conv1_(register_module("conv1", conv(in_channels, planes, 3, stride))),
       bn1_(register_module("bn1", nn::BatchNorm2d(planes))),

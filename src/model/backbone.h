@@ -10,28 +10,9 @@
 
 #include <string>
 
+#include "model/model_options.h"
+
 namespace rpr {
-
-// The first layers before the residual stages.
-enum class StemType {
-  kStandard,  // "standard": 7x7 stride-2 conv, BN, ReLU, 3x3 stride-2 max pool (output stride 32)
-  kLight,     // "light": 3x3 stride-2 conv, BN, ReLU, no max pool (output stride 16), for
-              // small inputs (e.g. 64..160 pixels); its conv1 does not take ImageNet weights
-};
-
-// "standard" / "light"; parse_stem_type throws ConfigError naming the accepted values.
-std::string to_string(StemType stem);
-StemType parse_stem_type(const std::string& text);
-
-struct BackboneOptions {
-  int depth = 18;                       // 18, 34 (BasicBlock) or 50 (Bottleneck)
-  int width = 64;                       // channels of the stem and first stage (torchvision:
-                                        // 64); stage i has width * 2^i (x4 after Bottleneck)
-  StemType stem = StemType::kStandard;  // see StemType
-
-  // Throws ConfigError naming the field ("depth must be 18, 34 or 50 (got 20)").
-  void check() const;
-};
 
 // conv3x3 -> BN -> ReLU -> conv3x3 -> BN, plus the (downsampled) input, ReLU. Expansion 1.
 class BasicBlockImpl : public torch::nn::Module {

@@ -14,25 +14,6 @@ const LossOptions& checked(const LossOptions& options) {
 
 }  // namespace
 
-std::string to_string(LossForm form) { return form == LossForm::kSquared ? "squared" : "kendall"; }
-
-LossForm parse_loss_form(const std::string& text) {
-  if (text == "squared") return LossForm::kSquared;
-  if (text == "kendall") return LossForm::kKendall;
-  throw ConfigError(str_cat("form must be 'squared' or 'kendall' (got '", text, "')"));
-}
-
-void LossOptions::check() const {
-  if (!std::isfinite(init_alpha) || std::abs(init_alpha) > 20) {
-    throw ConfigError(
-        str_cat("init_alpha must be finite with |init_alpha| <= 20 (got ", init_alpha, ")"));
-  }
-  if (!std::isfinite(init_beta) || std::abs(init_beta) > 20) {
-    throw ConfigError(
-        str_cat("init_beta must be finite with |init_beta| <= 20 (got ", init_beta, ")"));
-  }
-}
-
 PoseLossImpl::PoseLossImpl(const LossOptions& options)
     : options_(checked(options)),
       alpha_(register_parameter("alpha", torch::tensor(static_cast<float>(options.init_alpha)))),

@@ -16,27 +16,10 @@
 
 #include <string>
 
+#include "model/model_options.h"
 #include "model/rpr_model.h"
 
 namespace rpr {
-
-enum class LossForm {
-  kSquared,  // "squared": alpha^2 + beta^2 + exp(-alpha^2) L_t + exp(-beta^2) L_q
-  kKendall,  // "kendall": s_t + s_q + exp(-s_t) L_t + exp(-s_q) L_q (unconstrained s)
-};
-
-// "squared" / "kendall"; parse_loss_form throws ConfigError naming the accepted values.
-std::string to_string(LossForm form);
-LossForm parse_loss_form(const std::string& text);
-
-struct LossOptions {
-  LossForm form = LossForm::kSquared;  // see LossForm
-  double init_alpha = 1.0;             // initial alpha (s_t in Kendall's form)
-  double init_beta = 1.0;              // initial beta (s_q in Kendall's form)
-
-  // Throws ConfigError naming the field (the initial values must be finite, |value| <= 20).
-  void check() const;
-};
 
 // Everything a trainer logs. All are scalar tensors; total carries the graph for backward(),
 // the others are detached.

@@ -21,37 +21,12 @@
 #include <memory>
 #include <string>
 
+#include "model/model_options.h"
 #include "model/naive_model.h"
 #include "model/pretrained.h"
 #include "model/rpr_model.h"
 
 namespace rpr {
-
-enum class ModelType {
-  kSiamese,  // "siamese": RprModel, trained by gradient descent
-  kNaive,    // "naive": NaiveModel, fit to the mean training label
-};
-
-// "siamese" / "naive"; parse_model_type throws ConfigError naming the accepted values.
-std::string to_string(ModelType type);
-ModelType parse_model_type(const std::string& text);
-
-struct ModelOptions {
-  ModelType type = ModelType::kSiamese;  // which model
-  RprModelOptions siamese;               // architecture of the Siamese model (unused for naive)
-  std::string pretrained;                // TorchScript file of a torchvision ResNet loaded into
-                                         // the backbone by build_model (model/pretrained.h);
-                                         // empty: random initialisation. Not stored in
-                                         // checkpoints (their weights already include it)
-
-  // Throws ConfigError naming the field (siamese fields without a prefix, as in the config).
-  void check() const;
-};
-
-// The architecture (everything but `pretrained`) as one line of JSON, and back. The parser
-// throws InputError naming `where` for malformed text or invalid values.
-std::string model_options_json(const ModelOptions& options);
-ModelOptions model_options_from_json(const std::string& json, const std::string& where);
 
 // A built model: exactly one of `siamese` and `naive` is set, as options.type says.
 struct Model {

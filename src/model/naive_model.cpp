@@ -28,11 +28,24 @@ void NaiveModelImpl::fit(const torch::Tensor& translation, const torch::Tensor& 
                              translation.sizes(), " and ", rotation.sizes()));
   }
   torch::NoGradGuard no_grad;
-  const torch::Tensor q = rotation.to(torch::kFloat64).contiguous();
-  const auto qa = q.accessor<double, 2>();
+  // Float labels are read as they are (each value converted to double, as a float64 copy of
+  // the tensor would hold, without the copy: 32 bytes a pair).
+  const bool single = rotation.scalar_type() == torch::kFloat32;
+  const torch::Tensor q =
+      single ? rotation.contiguous() : rotation.to(torch::kFloat64).contiguous();
   std::vector<Eigen::Quaterniond> rotations(static_cast<size_t>(n));
-  for (int64_t i = 0; i < n; ++i) {
-    rotations[static_cast<size_t>(i)] = Eigen::Quaterniond(qa[i][0], qa[i][1], qa[i][2], qa[i][3]);
+  if (single) {
+    const auto qa = q.accessor<float, 2>();
+    for (int64_t i = 0; i < n; ++i) {
+      rotations[static_cast<size_t>(i)] =
+          Eigen::Quaterniond(qa[i][0], qa[i][1], qa[i][2], qa[i][3]);
+    }
+  } else {
+    const auto qa = q.accessor<double, 2>();
+    for (int64_t i = 0; i < n; ++i) {
+      rotations[static_cast<size_t>(i)] =
+          Eigen::Quaterniond(qa[i][0], qa[i][1], qa[i][2], qa[i][3]);
+    }
   }
   const Eigen::Quaterniond mean_q = chordal_mean(rotations);
   translation_.copy_(translation.to(torch::kFloat64).mean(0));

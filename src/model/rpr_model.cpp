@@ -125,55 +125,6 @@ const RprModelOptions& checked(const RprModelOptions& options) {
 
 }  // namespace
 
-std::string to_string(DecoderInput input) {
-  return input == DecoderInput::kDescriptors ? "descriptors" : "correlation";
-}
-
-DecoderInput parse_decoder_input(const std::string& text) {
-  if (text == "descriptors") return DecoderInput::kDescriptors;
-  if (text == "correlation") return DecoderInput::kCorrelation;
-  throw ConfigError(
-      str_cat("decoder_input must be 'descriptors' or 'correlation' (got '", text, "')"));
-}
-
-void RprModelOptions::check() const {
-  try {
-    backbone.check();
-  } catch (const ConfigError& e) {
-    throw ConfigError(str_cat("backbone.", e.what()));
-  }
-  if (descriptor_dim < 1 || descriptor_dim > 65536) {
-    throw ConfigError(str_cat("descriptor_dim must be in [1, 65536] (got ", descriptor_dim, ")"));
-  }
-  for (size_t i = 0; i < pool_grid.size(); ++i) {
-    if (pool_grid[i] < 1 || pool_grid[i] > 16) {
-      throw ConfigError(str_cat("pool_grid[", i, "] must be in [1, 16] (got ", pool_grid[i], ")"));
-    }
-  }
-  if (correlation_dim < 1 || correlation_dim > 4096) {
-    throw ConfigError(str_cat("correlation_dim must be in [1, 4096] (got ", correlation_dim, ")"));
-  }
-  if (correlation_context < 0 || correlation_context > 1024) {
-    throw ConfigError(
-        str_cat("correlation_context must be in [0, 1024] (got ", correlation_context, ")"));
-  }
-  if (correlation_stage != 3 && correlation_stage != 4) {
-    throw ConfigError(str_cat("correlation_stage must be 3 or 4 (got ", correlation_stage, ")"));
-  }
-  for (size_t i = 0; i < correlation_grid.size(); ++i) {
-    if (correlation_grid[i] < 1 || correlation_grid[i] > 32) {
-      throw ConfigError(
-          str_cat("correlation_grid[", i, "] must be in [1, 32] (got ", correlation_grid[i], ")"));
-    }
-  }
-  for (size_t i = 0; i < decoder_hidden.size(); ++i) {
-    if (decoder_hidden[i] < 1 || decoder_hidden[i] > 65536) {
-      throw ConfigError(
-          str_cat("decoder_hidden[", i, "] must be in [1, 65536] (got ", decoder_hidden[i], ")"));
-    }
-  }
-}
-
 torch::Tensor normalize_quaternion(const torch::Tensor& rotation) {
   return rotation / rotation.norm(2, {-1}, /*keepdim=*/true).clamp_min(1e-12);
 }

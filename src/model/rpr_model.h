@@ -38,52 +38,9 @@
 #include <vector>
 
 #include "model/backbone.h"
+#include "model/model_options.h"
 
 namespace rpr {
-
-// What the pose decoder sees of a pair.
-enum class DecoderInput {
-  // "descriptors": the MLP on the two retrieval descriptors [d_anchor, d_query] (PoseDecoder).
-  kDescriptors,
-  // "correlation": the cosine similarities between every cell of the anchor's feature map and
-  // every cell of the query's (CorrelationDecoder): where each part of one image went in the
-  // other, not what the room looks like.
-  kCorrelation,
-};
-
-// "descriptors" / "correlation"; parse_decoder_input throws ConfigError naming the values.
-std::string to_string(DecoderInput input);
-DecoderInput parse_decoder_input(const std::string& text);
-
-struct RprModelOptions {
-  BackboneOptions backbone;  // the shared feature extractor
-  int descriptor_dim = 256;  // D: descriptor length (the decoder sees 2D)
-  // Rows and columns of the average-pooling grid over the backbone's last feature map (adaptive
-  // pooling, so any input size works). {1, 1}: global average pooling, which keeps what the
-  // image shows but not where; a grid keeps the layout, which the relative pose between two
-  // views of a room the model has never seen depends on.
-  std::array<int, 2> pool_grid = {1, 1};
-  std::vector<int> decoder_hidden = {512, 256};  // hidden widths of the decoder MLP, each
-                                                 // Linear + ReLU; empty: heads on the 2D input
-  DecoderInput decoder_input = DecoderInput::kDescriptors;
-  // Correlation decoder only: channels of the per-cell features (a 1 x 1 projection of the
-  // backbone's map, L2-normalised per cell) and the grid of cells the map is average-pooled to
-  // (adaptive, so any input size gives the same decoder; 5 x 6 is the map of a 72 x 96 input
-  // with the light stem).
-  int correlation_dim = 64;
-  std::array<int, 2> correlation_grid = {5, 6};
-  // Which backbone stage's map is correlated: 4 (the last, output stride 16 with the light stem)
-  // or 3 (twice as fine: [9, 12] cells for a 72 x 96 input).
-  int correlation_stage = 4;
-  // Correlation decoder only: channels of each image's own features per cell (a 1 x 1
-  // projection of the same map, ReLU) stacked on the volume beside the cosines; 0: none. The
-  // cosines say where each cell went, not how far away it is; these say what each cell shows,
-  // e.g. how far a wall is, which the translation's length depends on.
-  int correlation_context = 0;
-
-  // Throws ConfigError naming the field; checks backbone with the "backbone." prefix.
-  void check() const;
-};
 
 // The decoder's output; see the tensor conventions above.
 struct PosePrediction {

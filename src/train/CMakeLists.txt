@@ -7,6 +7,7 @@ rpr_add_library(NAME rpr_train
   PUBLIC_LINK rpr_model rpr_metrics rpr_data rpr_geometry rpr_util ${TORCH_LIBRARIES}
   PRIVATE_LINK spdlog::spdlog)
 target_precompile_headers(rpr_train PRIVATE <torch/torch.h>)
+rpr_skip_pch_without_torch(rpr_train)
 if(RPR_GLOO_INCLUDE_DIR)
   # ProcessGroupGloo.hpp compiles only with USE_C10D_GLOO; only distributed.cpp includes it.
   set_source_files_properties(distributed.cpp PROPERTIES

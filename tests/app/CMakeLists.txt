@@ -7,4 +7,5 @@ rpr_add_tests(LAYER app LINK rpr_app opencv_core opencv_imgcodecs nlohmann_json:
   SRCS ${app_tests})
 if(RPR_WITH_TORCH)
   target_precompile_headers(app_tests REUSE_FROM rpr_model)
+  rpr_skip_pch_without_torch(app_tests)
 endif()

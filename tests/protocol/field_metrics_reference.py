@@ -113,6 +113,29 @@ def none_if_nan(x):
     return None if x is None or not np.isfinite(x) else float(x)
 
 
+_ERRORS = {}  # a query's errors by its JSON text: cases (thresholds) repeat the same queries
+
+
+def query_errors(q):
+    """(translation error, rotation error, VCRE) of one estimated query."""
+    key = json.dumps(q, sort_keys=True)
+    if key in _ERRORS:
+        return _ERRORS[key]
+    q_gt, t_gt = np.array(q["true_q_c2w"]), np.array(q["true_c"])
+    if "est_q_w2c" in q:
+        q_est, t_est = world2cam_to_cam2world(np.array(q["est_q_w2c"]),
+                                              np.array(q["est_t_w2c"]))
+    else:
+        q_est, t_est = np.array(q["est_q_c2w"]), np.array(q["est_c"])
+    fx, fy, cx, cy, W, H = q["K"]
+    K = np.array([[fx, 0, cx], [0, fy, cy], [0, 0, 1]], dtype=np.float64)
+    te = float(np.linalg.norm(t_est - t_gt))
+    re = rot_err_sin(q_est, q_gt)
+    ve = vcre(q_est, t_est, q_gt, t_gt, K, W, H)
+    _ERRORS[key] = (te, re, ve)
+    return _ERRORS[key]
+
+
 def mapfree(case):
     scenes = case["scenes"]
     per_scene = [{"t": [], "r": [], "v": []} for _ in range(scenes)]
@@ -122,17 +145,7 @@ def mapfree(case):
         if not q["estimated"]:
             failures += 1
             continue
-        q_gt, t_gt = np.array(q["true_q_c2w"]), np.array(q["true_c"])
-        if "est_q_w2c" in q:
-            q_est, t_est = world2cam_to_cam2world(np.array(q["est_q_w2c"]),
-                                                  np.array(q["est_t_w2c"]))
-        else:
-            q_est, t_est = np.array(q["est_q_c2w"]), np.array(q["est_c"])
-        fx, fy, cx, cy, W, H = q["K"]
-        K = np.array([[fx, 0, cx], [0, fy, cy], [0, 0, 1]], dtype=np.float64)
-        te = float(np.linalg.norm(t_est - t_gt))
-        re = rot_err_sin(q_est, q_gt)
-        ve = vcre(q_est, t_est, q_gt, t_gt, K, W, H)
+        te, re, ve = query_errors(q)
         s = per_scene[q["scene"]]
         s["t"].append(te)
         s["r"].append(re)
