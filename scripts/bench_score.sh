@@ -5,11 +5,13 @@
 # memory (GNU time) and the phases rpr score logs (read, naive fit, pairs, join, score, write;
 # absolute: read, best map overlap, score, write).
 # usage: scripts/bench_score.sh [RELATIVE_PAIRS] [ABSOLUTE_QUERIES]
+#   RPR=PATH            the rpr binary (default build/tools/rpr), e.g. an older build to compare
+#   RPR_BENCH_OUT=DIR   keep each run's output directory as DIR/relative and DIR/absolute
 set -euo pipefail
 cd "$(dirname "$0")/.."
 pairs="${1:-1000000}"
 queries="${2:-100000}"
-rpr=build/tools/rpr
+rpr="${RPR:-build/tools/rpr}"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 root="$PWD/data/real_poses/7scenes/chess/pgt_dslam"
@@ -65,4 +67,9 @@ for kind in relative absolute; do
   entries=$(grep -vc '^#' "$work/$kind.txt")
   phases=$(grep -o 'phases: .*' "$work/err_$kind" | sed 's/^phases: //')
   echo "| $kind | $entries | $seconds | $((kib / 1024)) | $phases |"
+  if [ -n "${RPR_BENCH_OUT:-}" ]; then
+    mkdir -p "$RPR_BENCH_OUT"
+    rm -rf "${RPR_BENCH_OUT:?}/$kind"
+    cp -r "$work/out_$kind" "$RPR_BENCH_OUT/$kind"
+  fi
 done

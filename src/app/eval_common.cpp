@@ -162,7 +162,7 @@ Model resolve_naive(const std::string& explicit_path, const std::string& checkpo
   *source = str_cat("fit on ", pairs.pairs.size(), " training pairs (overlap in [",
                     setup.selection.min_overlap, ", ", setup.selection.max_overlap, "])");
   spdlog::info("no naive.pt beside {}: naive model {}", checkpoint, *source);
-  return fit_naive_model(pair_labels(pairs));
+  return fit_naive_model(pairs);
 }
 
 std::vector<Frame> frames_with_images(const SplitFrames& split, bool skip,

@@ -67,7 +67,7 @@ NaivePrediction relative_naive(const ScoreFlags& flags, const TrainConfig& setup
   const PairSet training = training_pairs(setup, train, progress);
   *source = str_cat("fit on ", training.pairs.size(), " training pairs (overlap in [",
                     setup.selection.min_overlap, ", ", setup.selection.max_overlap, "])");
-  return naive_prediction(fit_naive_model(pair_labels(training)));
+  return naive_prediction(fit_naive_model(training));
 }
 
 // The convention check of a relative score.

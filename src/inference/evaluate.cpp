@@ -271,6 +271,23 @@ Model fit_naive_model(const std::vector<Rigid3>& labels) {
   return model;
 }
 
+Model fit_naive_model(const PairSet& pairs) {
+  // pose_tensors(pair_labels(pairs)) without the vector of poses between them (56 bytes a pair:
+  // 670 MB for the 12M training pairs of a 7-Scenes scene): the same values, the same bits.
+  const int64_t n = static_cast<int64_t>(pairs.pairs.size());
+  torch::Tensor rows = torch::empty({n, kPoseValues}, torch::kFloat32);
+  float* data = rows.data_ptr<float>();
+  for (size_t i = 0; i < pairs.pairs.size(); ++i) {
+    encode_pose(pairs.pairs[i].anchor_from_query(), data + i * kPoseValues);
+  }
+  ModelOptions options;
+  options.type = ModelType::kNaive;
+  Model model = build_model(options);
+  model.naive->fit(rows.narrow(1, kTranslationOffset, 3).contiguous(),
+                   rows.narrow(1, kRotationOffset, 4).contiguous());
+  return model;
+}
+
 std::vector<size_t> frames_without_images(const std::vector<Frame>& frames) {
   std::vector<size_t> missing;
   for (size_t i = 0; i < frames.size(); ++i) {

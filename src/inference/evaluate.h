@@ -65,6 +65,8 @@ NaivePrediction naive_prediction(const Model& naive);
 
 // A naive model fit to the labels (anchor_from_query of the training pairs).
 Model fit_naive_model(const std::vector<Rigid3>& labels);
+// The same fit on the labels of `pairs`, without a copy of them as poses.
+Model fit_naive_model(const PairSet& pairs);
 
 // Indices of the frames whose colour image is not on disk (no path, or no such file).
 std::vector<size_t> frames_without_images(const std::vector<Frame>& frames);

@@ -14,6 +14,7 @@
 #include "inference/driver_support.h"
 #include "synth/synth.h"
 #include "train/run_status.h"
+#include "train/train_setup.h"  // make_train_job
 #include "train/trainer.h"
 #include "util/error.h"
 #include "util/files.h"
@@ -161,7 +162,7 @@ std::vector<Scene> make_scenes(GeneralizePlan& plan, bool progress) {
     }
     s.training = split_train_validation(train_pairs, s.train.frames, settings.selection,
                                         settings.validation, settings.train.seed, s.name);
-    s.naive = fit_naive_model(pair_labels(s.training.train));
+    s.naive = fit_naive_model(s.training.train);
     PairMiningOptions test_mining = mining;
     test_mining.min_score = eval.eval.sweep.thresholds.front();
     test_mining.max_score = 1.0;

@@ -2,12 +2,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "data/pair_stats.h"
 #include "geometry/rotation.h"
 #include "util/error.h"
 
 namespace rpr {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
 
 NaivePrediction fit_naive(const std::vector<Rigid3>& labels) {
   NaivePrediction naive;
@@ -57,6 +63,26 @@ double mean(const std::vector<double>& values) {
   double sum = 0.0;
   for (double v : values) sum += v;
   return sum / values.size();
+}
+
+double median_with_infinities(std::vector<double> values, size_t infinities) {
+  const size_t n = values.size() + infinities;
+  if (n == 0) return NAN;
+  const size_t mid = n / 2;
+  if (mid >= values.size()) return kInf;  // the upper middle is +inf, so is the mean of two
+  std::nth_element(values.begin(), values.begin() + mid, values.end());
+  const double upper = values[mid];
+  if (n % 2 == 1) return upper;
+  const double lower = *std::max_element(values.begin(), values.begin() + mid);
+  return 0.5 * (lower + upper);
+}
+
+double mean_with_infinities(const std::vector<double>& values, size_t infinities) {
+  if (infinities == 0) return mean(values);
+  for (const double v : values) {
+    if (std::isnan(v)) return NAN;
+  }
+  return kInf;
 }
 
 Eigen::Vector3d euler_difference_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -140,8 +166,17 @@ NormalisedMetrics MetricAccumulator::Sums::metrics() const {
 
 void MetricAccumulator::add(const TruthTerms& truth, const PoseErrorTerms& model,
                             const PoseErrorTerms& naive) {
-  e_t_.push_back(model.e_t);
-  e_r_.push_back(model.e_r);
+  ++count_;
+  if (model.e_t == kInf) {
+    ++infinite_t_;
+  } else {
+    e_t_.push_back(model.e_t);
+  }
+  if (model.e_r == kInf) {
+    ++infinite_r_;
+  } else {
+    e_r_.push_back(model.e_r);
+  }
   norms_.push_back(truth.t_l2);
   for (size_t k = 0; k < options_.thresholds.size(); ++k) {
     const auto& [metres, degrees] = options_.thresholds[k];
@@ -155,13 +190,13 @@ void MetricAccumulator::add(const TruthTerms& truth, const PoseErrorTerms& model
 
 MetricReport MetricAccumulator::report() const {
   MetricReport report;
-  report.count = e_t_.size();
-  report.median_t = median(e_t_);
-  report.mean_t = mean(e_t_);
-  report.median_r = median(e_r_);
-  report.mean_r = mean(e_r_);
+  report.count = count_;
+  report.median_t = median_with_infinities(e_t_, infinite_t_);
+  report.mean_t = mean_with_infinities(e_t_, infinite_t_);
+  report.median_r = median_with_infinities(e_r_, infinite_r_);
+  report.mean_r = mean_with_infinities(e_r_, infinite_r_);
   for (const size_t inside : inside_) {
-    report.within.push_back(e_t_.empty() ? NAN : static_cast<double>(inside) / e_t_.size());
+    report.within.push_back(count_ == 0 ? NAN : static_cast<double>(inside) / count_);
   }
   report.translation = translation_.metrics();
   report.rotation = rotation_.metrics();

@@ -66,6 +66,11 @@ double rotation_error_deg(const Rigid3& truth, const Rigid3& predicted);  // deg
 // Median (mean of the two middle values for an even count); NaN for an empty set.
 double median(std::vector<double> values);
 double mean(const std::vector<double>& values);
+// The same of `values` followed by `infinities` copies of +inf, without storing them (the
+// failures of missing pairs): +inf when the middle reaches them, or for the mean when there are
+// any (NaN when a value is NaN).
+double median_with_infinities(std::vector<double> values, size_t infinities);
+double mean_with_infinities(const std::vector<double>& values, size_t infinities);
 
 // Every metric over the pairs (truth[i], predicted[i]); `naive` is the naive model's prediction
 // used for MASE and MAPSE. Throws InputError if the sizes differ; an empty set gives count 0
@@ -120,7 +125,10 @@ class MetricAccumulator {
   };
 
   MetricOptions options_;
+  size_t count_ = 0;
+  // The finite (and NaN) errors; the +inf ones (failures) are only counted.
   std::vector<double> e_t_, e_r_, norms_;
+  size_t infinite_t_ = 0, infinite_r_ = 0;
   std::vector<size_t> inside_;  // per options_.thresholds entry
   Sums translation_, rotation_;
 };

@@ -124,35 +124,44 @@ double confidence_auc(const std::vector<double>& confidence, const std::vector<b
   return auc;
 }
 
-MapFreeMetrics mapfree_metrics(const std::vector<FieldQuery>& queries, int scenes,
-                               size_t missing_queries) {
-  MapFreeMetrics m;
-  m.queries = queries.size() + missing_queries;
-  if (m.queries == 0) return m;
-  std::vector<std::vector<double>> t(scenes), r(scenes), vcre(scenes);
-  std::vector<double> confidence;
-  std::vector<bool> pose_ok, vcre_ok;
-  size_t accepted_pose = 0, accepted_vcre = 0;
-  bool vcre_known = true;
-  for (const FieldQuery& q : queries) {
-    if (!q.estimated) continue;
-    vcre_known = vcre_known && !std::isnan(q.vcre);
-    if (q.scene < 0 || q.scene >= scenes) {
-      throw InputError(str_cat("mapfree_metrics: scene ", q.scene, " outside [0, ", scenes, ")"));
-    }
-    ++m.estimated;
-    t[q.scene].push_back(q.e_t);
-    r[q.scene].push_back(q.e_r);
-    vcre[q.scene].push_back(q.vcre);
-    const bool good_pose =
-        q.e_t < kMapFreeTranslationThreshold && q.e_r < kMapFreeRotationThreshold;
-    const bool good_vcre = q.vcre < kMapFreeVcreThreshold;
-    accepted_pose += good_pose ? 1 : 0;
-    accepted_vcre += good_vcre ? 1 : 0;
-    confidence.push_back(q.confidence);
-    pose_ok.push_back(good_pose);
-    vcre_ok.push_back(good_vcre);
+MapFreeAccumulator::MapFreeAccumulator(int scenes)
+    : scenes_(scenes), t_(scenes), r_(scenes), vcre_(scenes) {}
+
+void MapFreeAccumulator::add(const FieldQuery& q) {
+  if (!q.estimated) {
+    ++missing_;
+    return;
   }
+  if (q.scene < 0 || q.scene >= scenes_) {
+    throw InputError(str_cat("mapfree_metrics: scene ", q.scene, " outside [0, ", scenes_, ")"));
+  }
+  vcre_known_ = vcre_known_ && !std::isnan(q.vcre);
+  ++estimated_;
+  t_[q.scene].push_back(q.e_t);
+  r_[q.scene].push_back(q.e_r);
+  vcre_[q.scene].push_back(q.vcre);
+  const bool good_pose = q.e_t < kMapFreeTranslationThreshold && q.e_r < kMapFreeRotationThreshold;
+  const bool good_vcre = q.vcre < kMapFreeVcreThreshold;
+  accepted_pose_ += good_pose ? 1 : 0;
+  accepted_vcre_ += good_vcre ? 1 : 0;
+  if (confidence_known_ && std::isnan(q.confidence)) {  // the AUCs are NaN from now on
+    confidence_known_ = false;
+    confidence_ = {};
+    pose_ok_ = {};
+    vcre_ok_ = {};
+  }
+  if (confidence_known_) {
+    confidence_.push_back(q.confidence);
+    pose_ok_.push_back(good_pose);
+    vcre_ok_.push_back(good_vcre);
+  }
+}
+
+MapFreeMetrics MapFreeAccumulator::metrics() const {
+  MapFreeMetrics m;
+  m.queries = estimated_ + missing_;
+  m.estimated = estimated_;
+  if (m.queries == 0) return m;
   const auto average_median = [](const std::vector<std::vector<double>>& per_scene) {
     std::vector<double> medians;
     for (const std::vector<double>& values : per_scene) {
@@ -161,33 +170,35 @@ MapFreeMetrics mapfree_metrics(const std::vector<FieldQuery>& queries, int scene
     return mean(medians);
   };
   const double total = static_cast<double>(m.queries);
-  const size_t missing = m.queries - m.estimated;
-  m.avg_median_t = average_median(t);
-  m.avg_median_r = average_median(r);
-  m.precision_25cm_5deg = static_cast<double>(accepted_pose) / total;
-  m.auc_25cm_5deg = confidence_auc(confidence, pose_ok, missing);
-  if (vcre_known) {
-    m.median_vcre_px = average_median(vcre);
-    m.precision_vcre_90px = static_cast<double>(accepted_vcre) / total;
-    m.auc_vcre_90px = confidence_auc(confidence, vcre_ok, missing);
+  m.avg_median_t = average_median(t_);
+  m.avg_median_r = average_median(r_);
+  m.precision_25cm_5deg = static_cast<double>(accepted_pose_) / total;
+  m.auc_25cm_5deg = confidence_known_ ? confidence_auc(confidence_, pose_ok_, missing_) : NAN;
+  if (vcre_known_) {
+    m.median_vcre_px = average_median(vcre_);
+    m.precision_vcre_90px = static_cast<double>(accepted_vcre_) / total;
+    m.auc_vcre_90px = confidence_known_ ? confidence_auc(confidence_, vcre_ok_, missing_) : NAN;
   }
   m.frames_estimated = static_cast<double>(m.estimated) / total;
   return m;
 }
 
-std::vector<double> pose_auc(const std::vector<double>& errors_deg,
-                             const std::vector<double>& thresholds_deg) {
+MapFreeMetrics mapfree_metrics(const std::vector<FieldQuery>& queries, int scenes,
+                               size_t missing_queries) {
+  MapFreeAccumulator sums(scenes);
+  for (const FieldQuery& q : queries) sums.add(q);
+  sums.add_missing(missing_queries);
+  return sums.metrics();
+}
+
+namespace {
+
+// The pose AUC at each threshold of `n` errors of which `sorted` (ascending) are the ones below
+// the largest threshold.
+std::vector<double> pose_auc_sorted(const std::vector<double>& sorted, size_t count,
+                                    const std::vector<double>& thresholds_deg) {
   std::vector<double> out;
-  if (errors_deg.empty()) return std::vector<double>(thresholds_deg.size(), NAN);
-  if (thresholds_deg.empty()) return out;
-  // Only the errors below the largest threshold enter an area: sort just those.
-  const double largest = *std::max_element(thresholds_deg.begin(), thresholds_deg.end());
-  std::vector<double> sorted;
-  for (const double e : errors_deg) {
-    if (e < largest) sorted.push_back(e);
-  }
-  std::sort(sorted.begin(), sorted.end());
-  const double n = static_cast<double>(errors_deg.size());
+  const double n = static_cast<double>(count);
   for (const double limit : thresholds_deg) {
     double area = 0.0, e_prev = 0.0, r_prev = 0.0;
     for (size_t k = 0; k < sorted.size() && sorted[k] < limit; ++k) {
@@ -200,6 +211,22 @@ std::vector<double> pose_auc(const std::vector<double>& errors_deg,
     out.push_back(area / limit);
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<double> pose_auc(const std::vector<double>& errors_deg,
+                             const std::vector<double>& thresholds_deg) {
+  if (errors_deg.empty()) return std::vector<double>(thresholds_deg.size(), NAN);
+  if (thresholds_deg.empty()) return {};
+  // Only the errors below the largest threshold enter an area: sort just those.
+  const double largest = *std::max_element(thresholds_deg.begin(), thresholds_deg.end());
+  std::vector<double> sorted;
+  for (const double e : errors_deg) {
+    if (e < largest) sorted.push_back(e);
+  }
+  std::sort(sorted.begin(), sorted.end());
+  return pose_auc_sorted(sorted, errors_deg.size(), thresholds_deg);
 }
 
 double pose_auc_error_deg(const Rigid3& truth, const Rigid3& estimate, double epsilon) {
@@ -223,23 +250,39 @@ FieldQuery field_query(const Rigid3& truth, const Rigid3* estimate, const Camera
   return q;
 }
 
-PoseAuc pose_auc_of(const std::vector<double>& errors_deg) {
-  PoseAuc out;
-  std::vector<double> kept;
-  for (const double e : errors_deg) {
-    if (std::isnan(e)) {
-      ++out.excluded;
-    } else {
-      kept.push_back(e);
-    }
+static_assert(kPoseAucThresholds[0] < kPoseAucThresholds[1] &&
+                  kPoseAucThresholds[1] < kPoseAucThresholds[2],
+              "PoseAucAccumulator keeps the errors below the last threshold");
+
+void PoseAucAccumulator::add(double error_deg) {
+  if (std::isnan(error_deg)) {
+    ++excluded_;
+    return;
   }
-  const std::vector<double> thresholds(std::begin(kPoseAucThresholds),
-                                       std::end(kPoseAucThresholds));
-  const std::vector<double> aucs = pose_auc(kept, thresholds);
+  ++count_;
+  if (error_deg < kPoseAucThresholds[std::size(kPoseAucThresholds) - 1]) {
+    below_.push_back(error_deg);
+  }
+}
+
+PoseAuc PoseAucAccumulator::result() const {
+  PoseAuc out;
+  out.excluded = excluded_;
+  if (count_ == 0) return out;
+  std::vector<double> sorted = below_;
+  std::sort(sorted.begin(), sorted.end());
+  const std::vector<double> aucs = pose_auc_sorted(
+      sorted, count_, {std::begin(kPoseAucThresholds), std::end(kPoseAucThresholds)});
   out.at_5deg = aucs[0];
   out.at_10deg = aucs[1];
   out.at_20deg = aucs[2];
   return out;
+}
+
+PoseAuc pose_auc_of(const std::vector<double>& errors_deg) {
+  PoseAucAccumulator sums;
+  for (const double e : errors_deg) sums.add(e);
+  return sums.result();
 }
 
 const std::vector<FieldMetricDefinition>& mapfree_definitions() {

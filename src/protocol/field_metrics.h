@@ -87,6 +87,26 @@ struct MapFreeMetrics {
 MapFreeMetrics mapfree_metrics(const std::vector<FieldQuery>& queries, int scenes,
                                size_t missing = 0);
 
+// The same metrics of queries given one at a time (mapfree_metrics is this over its list): each
+// estimated query's three errors are kept for the medians, its confidence and outcomes only
+// while every estimated query has a confidence (without, the two AUCs are NaN).
+class MapFreeAccumulator {
+ public:
+  explicit MapFreeAccumulator(int scenes);
+  void add(const FieldQuery& query);  // throws InputError for a scene outside [0, scenes)
+  void add_missing(size_t count) { missing_ += count; }
+  MapFreeMetrics metrics() const;
+
+ private:
+  int scenes_;
+  size_t estimated_ = 0, missing_ = 0;
+  std::vector<std::vector<double>> t_, r_, vcre_;  // per scene
+  bool vcre_known_ = true, confidence_known_ = true;
+  std::vector<double> confidence_;
+  std::vector<bool> pose_ok_, vcre_ok_;
+  size_t accepted_pose_ = 0, accepted_vcre_ = 0;
+};
+
 // The benchmark's average precision over confidence (precision_recall): `confidence` and
 // `correct` of the estimated queries, `missing` more queries without an estimate.
 double confidence_auc(const std::vector<double>& confidence, const std::vector<bool>& correct,
@@ -110,6 +130,19 @@ struct PoseAuc {
 // The pose AUC of pose_auc_error_deg values (+inf: failures; NaN: no true direction, left out
 // and counted in `excluded`).
 PoseAuc pose_auc_of(const std::vector<double>& errors_deg);
+
+// The same of errors given one at a time (pose_auc_of is this over its list): only the errors
+// below the largest threshold are kept, the others (failures included) are counted.
+class PoseAucAccumulator {
+ public:
+  void add(double error_deg);
+  PoseAuc result() const;
+
+ private:
+  std::vector<double> below_;  // the errors < the largest threshold
+  size_t count_ = 0;           // every error but NaN
+  size_t excluded_ = 0;        // NaN
+};
 
 // The FieldQuery of one query: e_t, e_R and (with a camera) the VCRE of `estimate` against
 // `truth` (both world_from_cam, or both anchor_from_query); not estimated when `estimate` is

@@ -148,10 +148,8 @@ EntryScore score_entry(const RelativeJoin& join, const JoinTerms& terms, Entry e
   std::vector<std::pair<double, double>> angle_errors;  // (angle t, e_R) of those pairs
   double sum_t = 0.0, sum_naive_t = 0.0;
   size_t excluded = 0, missing = 0;
-  std::vector<FieldQuery> field;
-  std::vector<double> pose_errors;
-  if (!direction) field.reserve(entry == Entry::kModel ? join.predictions.size() : expected_pairs);
-  pose_errors.reserve(expected_pairs);
+  MapFreeAccumulator field(1);  // the missing pairs are counted (add_missing)
+  PoseAucAccumulator pose_errors;
   EntryScore out;
   const PoseErrorTerms failure{kInf, kInf, kInf, kInf, kInf};
   for (size_t i = 0; i < terms.pairs.size(); ++i) {
@@ -208,9 +206,9 @@ EntryScore score_entry(const RelativeJoin& join, const JoinTerms& terms, Entry e
         if (m && entry == Entry::kModelPredicted && m->zero_direction) ++out.zero_predictions;
       }
     } else if (query.estimated) {
-      field.push_back(query);  // the missing ones are counted (mapfree_metrics' `missing`)
+      field.add(query);
     }
-    pose_errors.push_back(pose_error);
+    pose_errors.add(pose_error);
   }
   MetricReport& r = out.metrics;
   r = sums.report();
@@ -235,9 +233,10 @@ EntryScore score_entry(const RelativeJoin& join, const JoinTerms& terms, Entry e
     // NaN when t_bar has no direction (sum_naive_t is NaN) or every pair is excluded.
     n.mase_l1 = n.mase_l2 = angle_t.empty() || !(sum_naive_t > 0) ? NAN : sum_t / sum_naive_t;
   } else {
-    out.mapfree = mapfree_metrics(field, 1, missing);
+    field.add_missing(missing);
+    out.mapfree = field.metrics();
   }
-  out.pose_auc = pose_auc_of(pose_errors);
+  out.pose_auc = pose_errors.result();
   return out;
 }
 

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
 
 #include "test_util.h"
 #include "util/error.h"
@@ -128,6 +131,42 @@ TEST(Metrics, AreaUnderCurveTrapezoid) {
   EXPECT_NEAR(area_under_curve({0.1, 0.2, 0.3}, {1, 2, NAN}), 0.15, 1e-12);
   EXPECT_DOUBLE_EQ(area_under_curve({0.5}, {1}), 0.0);
   EXPECT_NEAR(median({3, 1, 2, 10}), 2.5, 1e-15);
+}
+
+TEST(Metrics, MedianAndMeanWithInfinitiesEqualThoseOfTheListedInfinities) {
+  // The failures of missing pairs are counted, not stored: the statistics must equal those of the
+  // list with every +inf written out, for odd and even counts, and with the middle on either side.
+  const double inf = std::numeric_limits<double>::infinity();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> value(0.0, 10.0);
+  for (size_t finite = 0; finite <= 7; ++finite) {
+    for (size_t infinities = 0; infinities <= 9; ++infinities) {
+      std::vector<double> values;
+      for (size_t i = 0; i < finite; ++i) values.push_back(value(rng));
+      std::vector<double> listed = values;
+      listed.insert(listed.end(), infinities, inf);
+      const double m = median_with_infinities(values, infinities);
+      const double expected = median(listed);
+      if (std::isnan(expected)) {
+        EXPECT_TRUE(std::isnan(m)) << finite << " " << infinities;
+      } else {
+        EXPECT_EQ(m, expected) << finite << " " << infinities;
+      }
+      const double mu = mean_with_infinities(values, infinities);
+      const double expected_mean = mean(listed);
+      if (std::isnan(expected_mean)) {
+        EXPECT_TRUE(std::isnan(mu)) << finite << " " << infinities;
+      } else {
+        EXPECT_EQ(mu, expected_mean) << finite << " " << infinities;
+      }
+    }
+  }
+  // A NaN error keeps the mean NaN with failures, as in the listed sum.
+  EXPECT_TRUE(std::isnan(mean_with_infinities({1.0, NAN}, 2)));
+  // Hand-worked: {1, 2, 3} and two failures: the middle of 5 is 3; with three, (3 + inf) / 2.
+  EXPECT_EQ(median_with_infinities({3.0, 1.0, 2.0}, 2), 3.0);
+  EXPECT_EQ(median_with_infinities({3.0, 1.0, 2.0}, 3), inf);
+  EXPECT_EQ(median_with_infinities({3.0, 1.0, 2.0}, 1), 2.5);
 }
 
 }  // namespace

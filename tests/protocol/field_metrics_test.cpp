@@ -50,6 +50,52 @@ TEST(FieldMetrics, PoseAucIsTheHandWorkedTrapezoid) {
   EXPECT_TRUE(std::isnan(pose_auc({}, {5.0})[0]));
 }
 
+TEST(FieldMetrics, PoseAucAccumulatorKeepsOnlyTheErrorsThatEnterAnArea) {
+  // Hand-worked as above at kPoseAucThresholds, with NaNs (no true direction) left out and
+  // errors of 20 degrees and more (as failures) only counted: errors 1, 3, 25, inf and two NaN,
+  // so recall 1/4 at 1 and 2/4 at 3.
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+  const std::vector<double> errors = {3.0, nan, 25.0, inf, 1.0, nan};
+  PoseAucAccumulator sums;
+  for (const double e : errors) sums.add(e);
+  const PoseAuc a = sums.result();
+  EXPECT_EQ(a.excluded, 2u);
+  // Over [0, 5]: 1/2 * 1/4 * 1 + 1/2 * (1/4 + 2/4) * 2 + 2/4 * 2 = 1.875, divided by 5.
+  EXPECT_NEAR(a.at_5deg, 0.375, 1e-15);
+  // Over [0, 20]: 0.125 + 0.75 + 2/4 * 17 = 9.375, divided by 20.
+  EXPECT_NEAR(a.at_20deg, 9.375 / 20, 1e-15);
+  const PoseAuc listed = pose_auc_of(errors);
+  EXPECT_EQ(listed.at_10deg, a.at_10deg);
+  EXPECT_TRUE(std::isnan(PoseAucAccumulator().result().at_5deg));
+}
+
+TEST(FieldMetrics, MapFreeAccumulatorDropsTheAucsAtTheFirstQueryWithoutConfidence) {
+  MapFreeAccumulator sums(1);
+  FieldQuery q;
+  q.estimated = true;
+  q.e_t = 0.1;
+  q.e_r = 1.0;
+  q.vcre = 10.0;
+  q.confidence = 2.0;
+  sums.add(q);
+  sums.add_missing(1);
+  const MapFreeMetrics with = sums.metrics();
+  EXPECT_EQ(with.queries, 2u);
+  // One correct query at the top of the ranking, one missing: recall 1/2 at precision 1.
+  EXPECT_DOUBLE_EQ(with.auc_25cm_5deg, 0.5);
+  q.confidence = NAN;
+  sums.add(q);
+  q.confidence = 3.0;
+  sums.add(q);
+  const MapFreeMetrics without = sums.metrics();
+  EXPECT_TRUE(std::isnan(without.auc_25cm_5deg));
+  EXPECT_TRUE(std::isnan(without.auc_vcre_90px));
+  EXPECT_DOUBLE_EQ(without.precision_25cm_5deg, 3.0 / 4.0);
+  EXPECT_DOUBLE_EQ(without.frames_estimated, 3.0 / 4.0);
+  q.scene = 1;
+  EXPECT_THROW(sums.add(q), InputError);
+}
+
 TEST(FieldMetrics, VirtualPointsAreTheBenchmarksGrid) {
   const std::vector<Eigen::Vector3d>& points = mapfree_virtual_points();
   ASSERT_EQ(points.size(), 196u);
