@@ -149,3 +149,11 @@ function(rpr_skip_pch_without_torch target)
     endif()
   endforeach()
 endfunction()
+
+# rpr_unity_build(TARGET BATCH): the target's sources compile BATCH at a time as one unity file
+# (CMake's UNITY_BUILD), so that the torch, gtest, json and CLI11 code they share is
+# instantiated once per batch instead of once per file: for the torch commands 62 -> 23 s on
+# two cores. Sources with their own compile definitions stay alone (CMake's rule).
+function(rpr_unity_build target batch)
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
+endfunction()

@@ -21,3 +21,12 @@ if(RPR_WITH_TORCH)
 else()
   target_precompile_headers(rpr_app PRIVATE <CLI/CLI.hpp> <spdlog/spdlog.h>)
 endif()
+if(RPR_WITH_TORCH)
+  # The torch commands compile as two unity files of three: the torch, json and CLI11 code they
+  # share is instantiated once per group instead of once per file.
+  set_target_properties(rpr_app PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set_source_files_properties(eval_common.cpp eval_command.cpp reloc_command.cpp
+                              TARGET_DIRECTORY rpr_app PROPERTIES UNITY_GROUP evaluation)
+  set_source_files_properties(score_command.cpp train_command.cpp export_command.cpp
+                              TARGET_DIRECTORY rpr_app PROPERTIES UNITY_GROUP training)
+endif()

@@ -8,3 +8,4 @@ rpr_add_library(NAME rpr_inference
 # rpr_train's precompiled header: built with spdlog's definitions, as this target compiles.
 target_precompile_headers(rpr_inference REUSE_FROM rpr_train)
 rpr_skip_pch_without_torch(rpr_inference)
+rpr_unity_build(rpr_inference 4)

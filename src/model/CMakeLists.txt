@@ -9,3 +9,4 @@ rpr_add_library(NAME rpr_model
   PRIVATE_LINK rpr_data nlohmann_json::nlohmann_json)
 target_precompile_headers(rpr_model PRIVATE <torch/torch.h>)
 rpr_skip_pch_without_torch(rpr_model)
+rpr_unity_build(rpr_model 4)

@@ -128,6 +128,7 @@ TrainValidationPairs split_train_validation(const PairSet& pairs, const std::vec
 
   TrainValidationPairs out;
   std::vector<PairRecord> in_range;
+  in_range.reserve(pairs.pairs.size());  // usually all of them: no copies while growing
   for (const PairRecord& record : pairs.pairs) {
     if (record.score >= selection.min_overlap && record.score <= selection.max_overlap) {
       in_range.push_back(record);
@@ -142,6 +143,7 @@ TrainValidationPairs split_train_validation(const PairSet& pairs, const std::vec
     out.held_out = held_out_sequences(frames, validation, pair_file);
     hold_out_sequences(in_range, frames, out.held_out, &train, &held, &out.dropped);
   } else if (validation.mode == ValidationMode::kFraction) {
+    train.reserve(in_range.size());
     for (size_t i = 0; i < in_range.size(); ++i) {
       Rng rng(mix_seed(seed, kFractionStream, in_range[i].anchor, in_range[i].query));
       (rng.uniform() < validation.fraction ? held : train).push_back(in_range[i]);

@@ -22,29 +22,18 @@ namespace {
 using ::testing::HasSubstr;
 using Result = test::CommandResult;
 
-Result run_pairs(std::vector<std::string> args) {
-  return test::run_command(pairs_main, "pairs", std::move(args));
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // `rpr pairs` on heads (all 1000 train frames, far 2.5 m) and `rpr pairs stats` at the paper's
 // thresholds; the diameter row rewritten in the target layout.
 std::string mine_target_table(const test::TempDir& dir) {
   const std::string root = test::real_poses_dir() + "/7scenes/heads/pgt_dslam";
   const Result mined =
-      run_pairs({"-q", "--out", dir.file("heads"), "--set", "dataset.format=pose_list", "--set",
-                 "dataset.root=" + root, "--set", "dataset.name=heads", "--set",
-                 "dataset.train_file=heads_train.txt", "--set", "dataset.test_file=heads_test.txt",
-                 "--set", "overlap.far=2.5"});
+      test::run_pairs({"-q", "--out", dir.file("heads"), "--set", "dataset.format=pose_list",
+                       "--set", "dataset.root=" + root, "--set", "dataset.name=heads", "--set",
+                       "dataset.train_file=heads_train.txt", "--set",
+                       "dataset.test_file=heads_test.txt", "--set", "overlap.far=2.5"});
   EXPECT_EQ(mined.code, 0) << mined.err;
-  const Result stats = run_pairs({"stats", dir.file("heads/pairs_train_train.npy"), "--out",
-                                  dir.file("stats"), "--thresholds", "0.2,0.4,0.6,0.8,0.9"});
+  const Result stats = test::run_pairs({"stats", dir.file("heads/pairs_train_train.npy"), "--out",
+                                        dir.file("stats"), "--thresholds", "0.2,0.4,0.6,0.8,0.9"});
   EXPECT_EQ(stats.code, 0) << stats.err;
   const std::vector<std::string> lines = read_lines(dir.file("stats/subspace_diameter.csv"));
   EXPECT_EQ(lines[0], "scene,quantity,tau_0.20,tau_0.40,tau_0.60,tau_0.80,tau_0.90");
@@ -59,10 +48,10 @@ TEST(PairsCalibrate, RecoversTheFarPlaneOfItsOwnTable) {
   test::TempDir dir;
   const std::string table = mine_target_table(dir);
   const std::string out = dir.file("calibration");
-  const Result r = run_pairs({"calibrate", "-q", "--target", table, "--search", "far=1.5,2.5,3.5",
-                              "--search", "overlap.symmetric=none,mean", "--set",
-                              "pairs.calibrate.root=" + test::real_poses_dir(), "--set",
-                              "pairs.calibrate.max_frames=0", "--out", out, "--no-plot"});
+  const Result r = test::run_pairs(
+      {"calibrate", "-q", "--target", table, "--search", "far=1.5,2.5,3.5", "--search",
+       "overlap.symmetric=none,mean", "--set", "pairs.calibrate.root=" + test::real_poses_dir(),
+       "--set", "pairs.calibrate.max_frames=0", "--out", out, "--no-plot"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("7scenes: best of 6 settings: worst factor 1.000"));
   const std::string overlay = read_file(out + "/best_7scenes.yaml");
@@ -79,14 +68,14 @@ TEST(PairsCalibrate, RecoversTheFarPlaneOfItsOwnTable) {
 
   // The overlay is a config: mining with it reproduces the table's diameters.
   const Result again =
-      run_pairs({"-q", "--config", out + "/best_7scenes.yaml", "--out", dir.file("again"), "--set",
-                 "dataset.format=pose_list", "--set",
-                 "dataset.root=" + test::real_poses_dir() + "/7scenes/heads/pgt_dslam", "--set",
-                 "dataset.name=heads", "--set", "dataset.train_file=heads_train.txt", "--set",
-                 "dataset.test_file=heads_test.txt"});
+      test::run_pairs({"-q", "--config", out + "/best_7scenes.yaml", "--out", dir.file("again"),
+                       "--set", "dataset.format=pose_list", "--set",
+                       "dataset.root=" + test::real_poses_dir() + "/7scenes/heads/pgt_dslam",
+                       "--set", "dataset.name=heads", "--set", "dataset.train_file=heads_train.txt",
+                       "--set", "dataset.test_file=heads_test.txt"});
   ASSERT_EQ(again.code, 0) << again.err;
-  const Result ratio = run_pairs({"stats", dir.file("again/pairs_train_train.npy"), "--target",
-                                  table, "--out", dir.file("again_stats")});
+  const Result ratio = test::run_pairs({"stats", dir.file("again/pairs_train_train.npy"),
+                                        "--target", table, "--out", dir.file("again_stats")});
   ASSERT_EQ(ratio.code, 0) << ratio.err;
   EXPECT_THAT(ratio.out, HasSubstr("Worst factor max(r, 1/r) over the scenes in the table: 1.000"));
   EXPECT_TRUE(is_file(dir.file("again_stats/target_ratio.csv")));
@@ -101,7 +90,7 @@ TEST(PairsCalibrate, BadInputsAreOneClearErrorEach) {
     std::vector<std::string> args = {"calibrate",     "-q",       "--set", root, "--out",
                                      dir.file("out"), "--no-plot"};
     args.insert(args.end(), extra.begin(), extra.end());
-    return run_pairs(args);
+    return test::run_pairs(args);
   };
   Result r = run({"--target", dir.file("missing.csv"), "--search", "far=2,3"});
   EXPECT_NE(r.code, 0);

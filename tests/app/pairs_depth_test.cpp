@@ -26,10 +26,6 @@ namespace {
 
 using Result = test::CommandResult;
 
-Result run_pairs(std::vector<std::string> args) {
-  return test::run_command(pairs_main, "pairs", std::move(args));
-}
-
 // seq-01 with 6 frames at z = -0.25 k facing a wall at z = 2.5; 64x48 camera, f = 32.
 std::string write_scene(const test::TempDir& dir) {
   const std::string root = dir.file("scene");
@@ -60,9 +56,9 @@ std::vector<std::string> join(std::vector<std::string> a, const std::vector<std:
 TEST(PairsDepth, MinesComparesAndPlots) {
   test::TempDir dir;
   const std::string root = write_scene(dir);
-  const Result frustum = run_pairs(join(scene_flags(root), {"--out", dir.file("frustum")}));
+  const Result frustum = test::run_pairs(join(scene_flags(root), {"--out", dir.file("frustum")}));
   ASSERT_EQ(frustum.code, 0) << frustum.err;
-  const Result depth = run_pairs(
+  const Result depth = test::run_pairs(
       join(scene_flags(root), {"--out", dir.file("depth"), "--set", "overlap.method=depth", "--set",
                                "overlap.depth.stride=1"}));
   ASSERT_EQ(depth.code, 0) << depth.err;
@@ -91,7 +87,7 @@ TEST(PairsDepth, MinesComparesAndPlots) {
                                            dir.file("compare"),
                                            "--csv"};
   if (!gnuplot_available()) compare_args.push_back("--no-plot");
-  const Result compare = run_pairs(compare_args);
+  const Result compare = test::run_pairs(compare_args);
   ASSERT_EQ(compare.code, 0) << compare.err;
   EXPECT_NE(compare.out.find("A = frustum, B = depth"), std::string::npos) << compare.out;
   EXPECT_NE(compare.out.find("Spearman rho"), std::string::npos);
@@ -101,13 +97,14 @@ TEST(PairsDepth, MinesComparesAndPlots) {
     EXPECT_TRUE(is_file(dir.file("compare/score_scatter.png")));
   }
 
-  const Result no_out = run_pairs({"stats", dir.file("depth/pairs_train_train.npy"), "--plot"});
+  const Result no_out =
+      test::run_pairs({"stats", dir.file("depth/pairs_train_train.npy"), "--plot"});
   EXPECT_EQ(no_out.code, kExitConfigError);
   EXPECT_NE(no_out.err.find("--plot needs --out"), std::string::npos) << no_out.err;
   if (gnuplot_available()) {
-    const Result plot =
-        run_pairs({"stats", dir.file("frustum/pairs_train_train.npy"),
-                   dir.file("depth/pairs_train_train.npy"), "--out", dir.file("stats"), "--plot"});
+    const Result plot = test::run_pairs({"stats", dir.file("frustum/pairs_train_train.npy"),
+                                         dir.file("depth/pairs_train_train.npy"), "--out",
+                                         dir.file("stats"), "--plot"});
     ASSERT_EQ(plot.code, 0) << plot.err;
     EXPECT_NE(plot.out.find("[depth]"), std::string::npos) << plot.out;
     EXPECT_TRUE(is_file(dir.file("stats/overlap_histogram.png")));
@@ -117,17 +114,18 @@ TEST(PairsDepth, MinesComparesAndPlots) {
 TEST(PairsDepth, BadMethodAndMissingDepthAreClearErrors) {
   test::TempDir dir;
   const std::string root = write_scene(dir);
-  const Result method = run_pairs(join(scene_flags(root), {"--set", "overlap.method=volume"}));
+  const Result method =
+      test::run_pairs(join(scene_flags(root), {"--set", "overlap.method=volume"}));
   EXPECT_EQ(method.code, kExitConfigError);
   EXPECT_NE(method.err.find("overlap.method must be frustum or depth (got 'volume')"),
             std::string::npos)
       << method.err;
-  const Result stride = run_pairs(join(
+  const Result stride = test::run_pairs(join(
       scene_flags(root), {"--set", "overlap.method=depth", "--set", "overlap.depth.stride=0"}));
   EXPECT_EQ(stride.code, kExitConfigError);
   EXPECT_NE(stride.err.find("overlap.depth.stride must be >= 1"), std::string::npos) << stride.err;
   std::filesystem::remove(root + "/seq-01/frame-000003.depth.png");
-  const Result missing = run_pairs(
+  const Result missing = test::run_pairs(
       join(scene_flags(root), {"--set", "overlap.method=depth", "--out", dir.file("run")}));
   EXPECT_EQ(missing.code, kExitInputError);
   EXPECT_NE(missing.err.find("seq-01/frame-000003 has no depth map"), std::string::npos)

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "app/commands.h"
+
 namespace rpr::test {
 
 struct CommandResult {
@@ -26,6 +28,11 @@ inline CommandResult run_command(int (*entry)(int, char**), const std::string& n
   const int code = entry(static_cast<int>(argv.size()), argv.data());
   std::string out = testing::internal::GetCapturedStdout();
   return CommandResult{code, std::move(out), testing::internal::GetCapturedStderr()};
+}
+
+// `rpr pairs ARGS...`.
+inline CommandResult run_pairs(std::vector<std::string> args) {
+  return run_command(pairs_main, "pairs", std::move(args));
 }
 
 }  // namespace rpr::test

@@ -201,10 +201,6 @@ TEST(SynthConfig, RegistryDeclaresExactlyTheFieldList) {
   EXPECT_EQ(listed.size(), 33u);
 }
 
-Result run_pairs(std::vector<std::string> args) {
-  return test::run_command(pairs_main, "pairs", std::move(args));
-}
-
 // The chess pose lists, every 25th frame (160 train, 80 test), written into dir.
 void write_chess_subsample(const test::TempDir& dir) {
   for (const std::string split : {"train", "test"}) {
@@ -247,7 +243,7 @@ TEST(SynthCommand, TrajectoryRendersChessWhosePairFilesAreTheSources) {
       std::vector<std::string> args = flags;
       for (const char* a : {"-q", "--query-split", query.c_str(), "--out"}) args.push_back(a);
       args.push_back(dir.file(std::string(name) + "_" + query));
-      const Result pairs = run_pairs(args);
+      const Result pairs = test::run_pairs(args);
       ASSERT_EQ(pairs.code, kExitOk) << name << ": " << pairs.err;
     }
     const std::string file = "/pairs_train_" + query + ".npy";

@@ -3,3 +3,4 @@ rpr_add_tests(LAYER data LINK rpr_data rpr_synth opencv_core opencv_imgcodecs nl
   SRCS dataset_test.cpp reader_errors_test.cpp pair_file_test.cpp pair_mining_test.cpp
        image_test.cpp pair_loader_test.cpp depth_overlap_test.cpp pair_compare_test.cpp
        fuzz_regressions_test.cpp pose_line_test.cpp pair_calibrate_test.cpp)
+rpr_unity_build(data_tests 4)

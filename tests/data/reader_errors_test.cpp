@@ -25,7 +25,7 @@ using testing::HasSubstr;
 
 const std::string kIdentityPose = "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n";
 
-std::string error_of(const DatasetOptions& options, const std::string& split = "train") {
+std::string input_error_of(const DatasetOptions& options, const std::string& split = "train") {
   try {
     read_split(options, split);
   } catch (const InputError& e) {
@@ -103,7 +103,7 @@ TEST(ImageSizeCheck, ColourImageOfAnotherSizeIsAnErrorNamingImageSizesAndLine) {
   TempDir dir;
   const DatasetOptions options = seven_scenes(dir.file("scene"), 32, 24);
   const std::string image = dir.file("scene/seq-01/frame-000000.color.png");
-  EXPECT_EQ(error_of(options),
+  EXPECT_EQ(input_error_of(options),
             image +
                 ": image is 32x24 pixels, expected 64x48 (the camera of frame "
                 "'seq-01/frame-000000' listed at " +
@@ -133,7 +133,7 @@ TEST(ImageSizeCheck, DepthMapOfAnotherSizeIsAnErrorUnlessScaled) {
   const std::string depth = dir.file("scene/seq-01/frame-000001.depth.png");
   write_depth(dir.file("scene/seq-01/frame-000000.depth.png"), 64, 48, 2000);
   write_depth(depth, 32, 24, 2000);
-  const std::string e = error_of(options);
+  const std::string e = input_error_of(options);
   EXPECT_THAT(e, HasSubstr(depth + ": depth map is 32x24 pixels, expected 64x48"));
   EXPECT_THAT(e, HasSubstr("frame 'seq-01/frame-000001' listed at " +
                            dir.file("scene/TrainSplit.txt") + ":1"));
@@ -156,7 +156,7 @@ TEST(ImageSizeCheck, PoseListAndCambridgeImagesAreCheckedAtTheirListLine) {
   write_file(dir.file("list.txt"), "# name q t f\na.png 1 0 0 0 0 0 0\nb.png 1 0 0 0 0 0 0 40\n");
   write_colour(dir.file("a.png"), 64, 48);
   write_colour(dir.file("b.png"), 128, 96);
-  const std::string e = error_of(list);
+  const std::string e = input_error_of(list);
   EXPECT_THAT(e, HasSubstr(dir.file("b.png") + ": image is 128x96 pixels, expected 64x48"));
   EXPECT_THAT(e, HasSubstr("listed at " + dir.file("list.txt") + ":3"));
   // The f column is the focal at the camera's size; scaling follows it.
@@ -170,7 +170,7 @@ TEST(ImageSizeCheck, PoseListAndCambridgeImagesAreCheckedAtTheirListLine) {
              "Title\nImageFile, Camera Position [X Y Z W P Q R]\n\nseq1/frame00001.png 0 0 0 1 0 0 "
              "0\n");
   write_colour(dir.file("cam/seq1/frame00001.png"), 1920, 1080);  // the original resolution
-  EXPECT_THAT(error_of(cambridge),
+  EXPECT_THAT(input_error_of(cambridge),
               HasSubstr(dir.file("cam/seq1/frame00001.png") +
                         ": image is 1920x1080 pixels, expected 852x480 (the camera of frame "
                         "'seq1/frame00001.png' listed at " +
@@ -211,12 +211,14 @@ TEST(CambridgeHeader, MissingHeaderLinesAreAnErrorNotThreeLostPoses) {
   write_file(dir.file("dataset_train.txt"), shop_facade_from(0));
   EXPECT_EQ(read_split(options, "train").frames.size(), 231u);
   write_file(dir.file("dataset_train.txt"), shop_facade_from(3));  // no header at all
-  EXPECT_EQ(error_of(options), dir.file("dataset_train.txt") +
-                                   ":1: found a pose row where header line 1 was expected: the 3 "
-                                   "header lines appear to be missing (expected 3 lines of text, "
-                                   "then 'image X Y Z W P Q R' rows)");
+  EXPECT_EQ(input_error_of(options),
+            dir.file("dataset_train.txt") +
+                ":1: found a pose row where header line 1 was expected: the 3 "
+                "header lines appear to be missing (expected 3 lines of text, "
+                "then 'image X Y Z W P Q R' rows)");
   write_file(dir.file("dataset_train.txt"), shop_facade_from(1));  // first header line lost
-  EXPECT_THAT(error_of(options), HasSubstr("dataset_train.txt:3: found a pose row where header"));
+  EXPECT_THAT(input_error_of(options),
+              HasSubstr("dataset_train.txt:3: found a pose row where header"));
 }
 
 // ---- duplicates ----
@@ -232,7 +234,7 @@ TEST(Duplicates, PoseListNamingAnImageTwice) {
   options.format = DatasetFormat::kPoseList;
   options.root = dir.path();
   options.train_file = options.test_file = "train.txt";
-  EXPECT_EQ(error_of(options),
+  EXPECT_EQ(input_error_of(options),
             str_cat(dir.file("train.txt"), ":", lines.size() + 1,
                     ": image 'seq-02/frame-000975.color.png' already listed at line 3"));
 }
@@ -245,15 +247,16 @@ TEST(Duplicates, CambridgeListNamingAnImageTwice) {
   // Line 4 is seq2/frame00001.png; repeat it (another pose) at the end.
   write_file(dir.file("dataset_train.txt"),
              shop_facade_from(0) + "seq2/frame00001.png 1 2 3 1 0 0 0\n");
-  EXPECT_EQ(error_of(options), dir.file("dataset_train.txt") +
-                                   ":235: image 'seq2/frame00001.png' already listed at line 4");
+  EXPECT_EQ(
+      input_error_of(options),
+      dir.file("dataset_train.txt") + ":235: image 'seq2/frame00001.png' already listed at line 4");
 }
 
 TEST(Duplicates, SevenScenesSplitNamingASequenceTwice) {
   TempDir dir;
   const DatasetOptions options = seven_scenes(dir.file("scene"));
   write_file(dir.file("scene/TrainSplit.txt"), "sequence1\n\nseq-01\n");
-  EXPECT_EQ(error_of(options),
+  EXPECT_EQ(input_error_of(options),
             dir.file("scene/TrainSplit.txt") + ":3: sequence 'seq-01' already listed at line 1");
 }
 
@@ -264,13 +267,14 @@ TEST(IntrinsicsFile, SecondLineAndFractionalSizeAreErrors) {
   const DatasetOptions options = seven_scenes(dir.file("scene"));
   const std::string path = dir.file("scene/intrinsics.txt");
   write_file(path, "# fx fy cx cy width height\n32 32 32 24 64 48\n\n525 525 320 240 640 480\n");
-  EXPECT_EQ(error_of(options), path +
-                                   ":4: a second intrinsics line (the first is line 2); expected "
-                                   "exactly one 'fx fy cx cy width height'");
+  EXPECT_EQ(input_error_of(options),
+            path +
+                ":4: a second intrinsics line (the first is line 2); expected "
+                "exactly one 'fx fy cx cy width height'");
   write_file(path, "32 32 32 24 64.5 48\n");
-  EXPECT_EQ(error_of(options), path + ":1: width '64.5' is not a whole number of pixels > 0");
+  EXPECT_EQ(input_error_of(options), path + ":1: width '64.5' is not a whole number of pixels > 0");
   write_file(path, "32 32 32 24 64 1e12\n");
-  EXPECT_THAT(error_of(options), HasSubstr(":1: height '1e12' is not a whole number"));
+  EXPECT_THAT(input_error_of(options), HasSubstr(":1: height '1e12' is not a whole number"));
 }
 
 TEST(SevenScenesFrames, ImagesWithoutPoseAndPosesWithoutImageAreReported) {
@@ -295,9 +299,9 @@ TEST(SevenScenesFrames, HugeSequenceNumberIsAnInputError) {
   TempDir dir;
   const DatasetOptions options = seven_scenes(dir.file("scene"));
   write_file(dir.file("scene/TrainSplit.txt"), "sequence99999999999\n");
-  EXPECT_EQ(error_of(options), dir.file("scene/TrainSplit.txt") +
-                                   ":1: expected a sequence name like 'sequence1', found "
-                                   "'sequence99999999999'");
+  EXPECT_EQ(input_error_of(options), dir.file("scene/TrainSplit.txt") +
+                                         ":1: expected a sequence name like 'sequence1', found "
+                                         "'sequence99999999999'");
 }
 
 TEST(PoseListRows, ZeroAndNonUnitQuaternionsAndQuotes) {
@@ -307,23 +311,25 @@ TEST(PoseListRows, ZeroAndNonUnitQuaternionsAndQuotes) {
   options.root = dir.path();
   options.train_file = options.test_file = "list.txt";
   write_file(dir.file("list.txt"), "a.png 1 0 0 0 0 0 0\nb.png 0 0 0 0 1 2 3\n");
-  EXPECT_EQ(error_of(options), dir.file("list.txt") + ":2: quaternion is zero");
+  EXPECT_EQ(input_error_of(options), dir.file("list.txt") + ":2: quaternion is zero");
   write_file(dir.file("list.txt"), "a.png 2 0 0 0 0 0 0\n");
   const SplitFrames split = read_split(options, "train");
   EXPECT_THAT(all_warnings(split),
               HasSubstr(dir.file("list.txt") + ":1: quaternion of a.png has norm 2; normalised"));
   EXPECT_THAT(all_warnings(split), HasSubstr("(poses only)"));
   write_file(dir.file("list.txt"), "\"a b.png 1 0 0 0 0 0 0\n");
-  EXPECT_EQ(error_of(options),
+  EXPECT_EQ(input_error_of(options),
             dir.file("list.txt") + ":1: unterminated quoted name (expected a closing '\"')");
   write_file(dir.file("list.txt"), "a b.png 1 0 0 0 0 0 0\n");
-  EXPECT_EQ(error_of(options), dir.file("list.txt") +
-                                   ":1: value 'b.png' after the name 'a' is not a number (write a "
-                                   "name with spaces in double quotes)");
+  EXPECT_EQ(input_error_of(options),
+            dir.file("list.txt") +
+                ":1: value 'b.png' after the name 'a' is not a number (write a "
+                "name with spaces in double quotes)");
   write_file(dir.file("list.txt"), "a b c.png 1 0 0 0 0 0 0\n");
-  EXPECT_EQ(error_of(options), dir.file("list.txt") +
-                                   ":1: expected 8 or 9 columns 'name qw qx qy qz tx ty tz [f]', "
-                                   "found 10 (write a name with spaces in double quotes)");
+  EXPECT_EQ(input_error_of(options),
+            dir.file("list.txt") +
+                ":1: expected 8 or 9 columns 'name qw qx qy qz tx ty tz [f]', "
+                "found 10 (write a name with spaces in double quotes)");
 }
 
 // ---- paths with spaces and non-ASCII characters ----
@@ -367,7 +373,8 @@ TEST(Paths, SpacesAndNonAsciiInRootsImageNamesAndOutputDirs) {
   EXPECT_TRUE(listed.warnings.empty()) << all_warnings(listed);
   // The same name twice, once quoted, is still a duplicate.
   write_file(root + "/poses é.txt", "café/ß.png 1 0 0 0 0 0 0\n\"café/ß.png\" 1 0 0 0 0 0 0\n");
-  EXPECT_EQ(error_of(list), root + "/poses é.txt:2: image 'café/ß.png' already listed at line 1");
+  EXPECT_EQ(input_error_of(list),
+            root + "/poses é.txt:2: image 'café/ß.png' already listed at line 1");
 
   // rpr synth writing into such an output directory, read back by the 7-Scenes reader.
   SynthOptions synth;

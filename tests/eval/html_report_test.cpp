@@ -18,6 +18,7 @@
 #include "data/image.h"
 #include "eval/eval_report.h"
 #include "report/report_writer.h"
+#include "small_sweep.h"
 #include "test_util.h"
 #include "util/error.h"
 #include "util/files.h"
@@ -27,13 +28,6 @@ namespace rpr {
 namespace {
 
 constexpr const char* kChromium = "/usr/bin/chromium";
-
-std::string read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // RFC 4648 decoding, written apart from the encoder under test; throws on a bad character.
 std::string base64_decode(const std::string& text) {
@@ -95,10 +89,10 @@ TEST(HtmlReport, FinishWritesSelfContainedPageWithTheDrawnFigure) {
       markdown_image("a line", png) + "<script>alert(1)</script>\n";
   const ReportFiles files = writer.finish(markdown, {});
 
-  EXPECT_EQ(read(files.markdown), markdown);  // report.md unchanged by the HTML page
+  EXPECT_EQ(read_file(files.markdown), markdown);  // report.md unchanged by the HTML page
   EXPECT_EQ(files.html, dir.file("report.html"));
   EXPECT_NE(std::find(files.files.begin(), files.files.end(), files.html), files.files.end());
-  const std::string html = read(files.html);
+  const std::string html = read_file(files.html);
   EXPECT_EQ(html.rfind("<!DOCTYPE html>", 0), 0u);
   EXPECT_NE(html.find("<meta charset=\"utf-8\">"), std::string::npos);
   EXPECT_NE(html.find("<title>Tiny report: chess</title>"), std::string::npos);
@@ -115,7 +109,7 @@ TEST(HtmlReport, FinishWritesSelfContainedPageWithTheDrawnFigure) {
   const std::string prefix = "data:image/png;base64,";
   ASSERT_EQ(sources[0].rfind(prefix, 0), 0u) << sources[0].substr(0, 80);
   const std::string decoded = base64_decode(sources[0].substr(prefix.size()));
-  const std::string drawn = read(dir.file("plots/line.png"));
+  const std::string drawn = read_file(dir.file("plots/line.png"));
   ASSERT_GT(drawn.size(), 100u);
   EXPECT_EQ(decoded, drawn);
 }
@@ -126,7 +120,7 @@ TEST(HtmlReport, FigureThatCannotBeEmbeddedIsAVisibleNote) {
   const std::string markdown = "No heading here.\n\n![lost plot](plots/lost.png)\n\n" +
                                markdown_image("vector plot", "plots/v.svg");
   test::write_file(dir.file("plots/v.svg"), "<svg/>");
-  const std::string html = read(writer.finish(markdown, {}).html);
+  const std::string html = read_file(writer.finish(markdown, {}).html);
   EXPECT_EQ(html.find("<img"), std::string::npos);
   EXPECT_NE(html.find("<strong>[figure not embedded: lost plot, plots/lost.png (file not found)]"),
             std::string::npos)
@@ -134,21 +128,6 @@ TEST(HtmlReport, FigureThatCannotBeEmbeddedIsAVisibleNote) {
   EXPECT_NE(html.find("<strong>[figure not embedded: vector plot, plots/v.svg (not a PNG"),
             std::string::npos);
   EXPECT_NE(html.find("<title>rpr report</title>"), std::string::npos);
-}
-
-// The same synthetic sweep as report_test.cpp: 40 pairs, overlaps 0.1 .. 0.49.
-SweepResult small_sweep(const SweepOptions& options, std::vector<PairPrediction>* predictions,
-                        NaivePrediction* naive) {
-  naive->translation = Eigen::Vector3d(0.2, 0, 0);
-  for (int i = 0; i < 40; ++i) {
-    PairPrediction p;
-    p.score = 0.1 + 0.01 * i;
-    p.truth = test::random_pose(0.5);
-    p.model = Rigid3(p.truth.rotation, p.truth.translation * 0.9);
-    p.naive = naive->as_pose();
-    predictions->push_back(p);
-  }
-  return sweep_thresholds(*predictions, *naive, options);
 }
 
 std::string quoted(const std::string& text) { return "'" + text + "'"; }
@@ -178,13 +157,13 @@ TEST(HtmlReport, EvalReportRendersInHeadlessChromium) {
   SweepOptions options;
   std::vector<PairPrediction> predictions;
   NaivePrediction naive;
-  const SweepResult sweep = small_sweep(options, &predictions, &naive);
+  const SweepResult sweep = test::small_sweep(options, &predictions, &naive);
   EvalReportInfo info;
   info.scene = "tiny";
   info.plots = gnuplot_available();
   const ReportFiles files =
       write_eval_report(dir.file("report"), sweep, options, predictions, naive, info);
-  const std::string html = read(files.html);
+  const std::string html = read_file(files.html);
   const std::vector<std::string> sources = image_sources(html);
   if (info.plots) {
     EXPECT_EQ(sources.size(), 6u);
@@ -207,13 +186,13 @@ TEST(HtmlReport, EvalReportRendersInHeadlessChromium) {
   ASSERT_EQ(run_chromium(files.html, "--screenshot=" + shot, dir.file("profile1"),
                          dir.file("shot.out"), &seconds),
             0)
-      << read(dir.file("shot.out.log"));
+      << read_file(dir.file("shot.out.log"));
   ASSERT_EQ(run_chromium(probe, "--dump-dom", dir.file("profile2"), dir.file("dom.html"), &seconds),
             0)
-      << read(dir.file("dom.html.log"));
+      << read_file(dir.file("dom.html.log"));
   std::cout << "headless Chromium: screenshot + dump-dom in " << seconds << " s\n";
 
-  const std::string dom = read(dir.file("dom.html"));
+  const std::string dom = read_file(dir.file("dom.html"));
   EXPECT_NE(dom.find("<title>Relative pose evaluation: tiny</title>"), std::string::npos);
   EXPECT_NE(dom.find("<table>"), std::string::npos);
   const std::string count = str_cat(sources.size(), "/", sources.size());

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "small_sweep.h"
 #include "test_util.h"
 #include "util/files.h"
 #include "util/gnuplot.h"
@@ -16,49 +17,28 @@
 namespace rpr {
 namespace {
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-SweepResult small_sweep(const SweepOptions& options, std::vector<PairPrediction>* predictions,
-                        NaivePrediction* naive) {
-  naive->translation = Eigen::Vector3d(0.2, 0, 0);
-  for (int i = 0; i < 40; ++i) {
-    PairPrediction p;
-    p.score = 0.1 + 0.01 * i;  // 0.1 .. 0.49: thresholds 0.5 and above have no pairs
-    p.truth = test::random_pose(0.5);
-    p.model = Rigid3(p.truth.rotation, p.truth.translation * 0.9);
-    p.naive = naive->as_pose();
-    predictions->push_back(p);
-  }
-  return sweep_thresholds(*predictions, *naive, options);
-}
-
 TEST(Report, EvalReportSaysNaForEmptyThresholdsEverywhere) {
   test::TempDir dir;
   SweepOptions options;
   std::vector<PairPrediction> predictions;
   NaivePrediction naive;
-  const SweepResult sweep = small_sweep(options, &predictions, &naive);
+  const SweepResult sweep = test::small_sweep(options, &predictions, &naive);
   EvalReportInfo info;
   info.scene = "tiny";
   info.plots = gnuplot_available();
   const ReportFiles files = write_eval_report(dir.path(), sweep, options, predictions, naive, info);
   EXPECT_TRUE(files.warnings.empty()) << files.warnings.front();
-  const std::string md = read(files.markdown);
+  const std::string md = read_file(files.markdown);
   EXPECT_NE(md.find("### overlap >= 0.9\n\nNo test pairs at this threshold"), std::string::npos);
   EXPECT_NE(md.find("| 0.9 | 0 | n/a (no test pairs)"), std::string::npos);
   EXPECT_NE(md.find("| 0.1 | 40 |"), std::string::npos);
-  const nlohmann::json json = nlohmann::json::parse(read(dir.file("metrics.json")));
+  const nlohmann::json json = nlohmann::json::parse(read_file(dir.file("metrics.json")));
   EXPECT_EQ(json["rows"].size(), 9u);
   EXPECT_TRUE(json["rows"][8]["model"]["median_t"].is_null());
   EXPECT_TRUE(json["rows"][0]["model"]["median_t"].is_number());
   EXPECT_NEAR(json["rows"][0]["naive"]["mase_t_l1"].get<double>(), 1.0, 1e-12);
   // metrics.csv: a header and two rows per threshold, empty fields for n/a.
-  const std::string csv = read(dir.file("metrics.csv"));
+  const std::string csv = read_file(dir.file("metrics.csv"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 9);
   EXPECT_NE(csv.find("0.9,model,0,,"), std::string::npos);
   if (info.plots) {
@@ -95,12 +75,12 @@ TEST(Report, RelocReportListsEveryEstimateAndQuery) {
   info.plots = gnuplot_available();
   const ReportFiles files = write_reloc_report(dir.path(), result, options, {"m0", "m1", "m2"},
                                                {"q0", "q1", "q2", "q3", "q4"}, info);
-  const std::string md = read(files.markdown);
+  const std::string md = read_file(files.markdown);
   for (const char* row :
        {"retrieval only", "model, top-1 anchor", "model, fused top-3", "naive model"}) {
     EXPECT_NE(md.find(row), std::string::npos) << row;
   }
-  const std::string queries = read(dir.file("queries.csv"));
+  const std::string queries = read_file(dir.file("queries.csv"));
   EXPECT_EQ(std::count(queries.begin(), queries.end(), '\n'), 6);
   EXPECT_NE(queries.find("0,q0,0,m0,0.8999999762,0,0.5,0 1 2,"), std::string::npos)
       << queries.substr(0, 400);
@@ -118,7 +98,7 @@ TEST(Report, GeneralizeTablesAreSceneBySceneWithSimilarity) {
   r.checkpoints = {"a.pt"};
   std::vector<PairPrediction> predictions;
   NaivePrediction naive;
-  const SweepResult sweep = small_sweep(r.sweep, &predictions, &naive);
+  const SweepResult sweep = test::small_sweep(r.sweep, &predictions, &naive);
   r.cells = {{GeneralizeCell{"a", "a", sweep},
               GeneralizeCell{"a", "b", sweep_thresholds({}, naive, r.sweep)}}};
   r.similarity_model = "a";
@@ -126,11 +106,11 @@ TEST(Report, GeneralizeTablesAreSceneBySceneWithSimilarity) {
   r.similarity = {{SimilarityStats{0.1, 0.5, 0.9, 12}, SimilarityStats{-0.2, 0.1, 0.3, 16}},
                   {SimilarityStats{-0.2, 0.1, 0.3, 16}, SimilarityStats{0.2, 0.6, 0.8, 12}}};
   const ReportFiles files = write_generalize_report(dir.path(), r, "", gnuplot_available());
-  const std::string md = read(files.markdown);
+  const std::string md = read_file(files.markdown);
   EXPECT_NE(md.find("| trained on \\ evaluated on | a | b |"), std::string::npos);
   EXPECT_NE(md.find("| a | 20 (same) | 0 |"), std::string::npos) << md;
   EXPECT_NE(md.find("0.1000 / 0.5000 / 0.9000"), std::string::npos);
-  const std::string csv = read(dir.file("generalize.csv"));
+  const std::string csv = read_file(dir.file("generalize.csv"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 2 * 9 * 2);
   if (gnuplot_available()) {
     EXPECT_TRUE(is_file(dir.file("plots/generalize_heatmap.png")));

@@ -4,3 +4,4 @@ rpr_add_tests(LAYER model LINK rpr_model
        pretrained_test.cpp rpr_model_test.cpp fuzz_regressions_test.cpp shipped_model_test.cpp)
 target_precompile_headers(model_tests REUSE_FROM rpr_model)
 rpr_skip_pch_without_torch(model_tests)
+rpr_unity_build(model_tests 4)

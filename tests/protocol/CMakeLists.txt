@@ -5,3 +5,4 @@ if(RPR_WITH_TORCH)
 endif()
 rpr_add_tests(LAYER protocol LINK rpr_app rpr_protocol nlohmann_json::nlohmann_json PkgConfig::LIBZIP
   SRCS ${protocol_tests})
+rpr_unity_build(protocol_tests 4)

@@ -16,6 +16,7 @@
 #include "protocol/protocol_record.h"
 #include "test_util.h"
 #include "util/error.h"
+#include "util/files.h"
 #include "util/gnuplot.h"
 
 namespace rpr {
@@ -24,13 +25,6 @@ namespace {
 using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 json protocol(const std::string& kind = "relative") {
   return {{"kind", kind},
@@ -215,22 +209,22 @@ TEST(Compare, WritesCsvJsonAndTheCard) {
   const std::string out = runs.dir.file("card");
   const ReportFiles files = write_compare_report(out, c, gnuplot_available());
 
-  const std::string csv = read(out + "/compare.csv");
+  const std::string csv = read_file(out + "/compare.csv");
   EXPECT_THAT(csv, HasSubstr("threshold,entry,median_t,median_r,mase_t,mase_r,rank_mase_t,"
                              "rank_median_t\n0.1,ours,0.3,3,0.5,0.25,1,2\n"));
   EXPECT_THAT(csv, HasSubstr("0.2,theirs,0.2,2,0.38,0.19,1,1\n"));
   EXPECT_THAT(csv, HasSubstr("0.3,third,,,,,,\n"));
   EXPECT_THAT(csv, HasSubstr("0.3,naive,0.6,20,1,1,3,3\n"));
 
-  const json j = json::parse(read(out + "/compare.json"));
+  const json j = json::parse(read_file(out + "/compare.json"));
   EXPECT_EQ(j["protocol"]["dataset"]["name"], "chess");
   EXPECT_EQ(j["rows"][1]["entries"]["theirs"]["rank_mase_t"], 1);
   EXPECT_TRUE(j["rows"][2]["entries"]["third"]["rank_mase_t"].is_null());
   EXPECT_EQ(j["flips"].size(), 1u);
   EXPECT_EQ(j["flips"][0]["better_after"], "theirs");
 
-  const std::string card = read(out + "/compare.md");
-  EXPECT_EQ(card, read(out + "/report.md"));
+  const std::string card = read_file(out + "/compare.md");
+  EXPECT_EQ(card, read_file(out + "/report.md"));
   EXPECT_EQ(files.markdown, out + "/report.md");
   EXPECT_THAT(card, HasSubstr("# Protocol card: chess, 4 entries (relative poses)"));
   EXPECT_THAT(card,
@@ -418,7 +412,7 @@ TEST(CompareCommand, WritesTheCardEndToEnd) {
   for (const char* file : {"compare.csv", "compare.json", "compare.md", "report.md"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
   }
-  EXPECT_THAT(read(out + "/compare.md"), HasSubstr("`ours` and `theirs` swap"));
+  EXPECT_THAT(read_file(out + "/compare.md"), HasSubstr("`ours` and `theirs` swap"));
 }
 
 TEST(CompareCommand, BadInputExitsOneAndWritesNothing) {
@@ -449,7 +443,8 @@ TEST(CompareCommand, BadInputExitsOneAndWritesNothing) {
       compare_main, "compare", {runs.a, moved, "--out", out, "--force", "--no-plots"});
   EXPECT_EQ(forced.code, 0) << forced.err;
   EXPECT_THAT(forced.err, HasSubstr("--force: protocol field dataset.root"));
-  EXPECT_THAT(read(out + "/compare.md"), HasSubstr("| dataset.root | '/data/7scenes/chess' |"));
+  EXPECT_THAT(read_file(out + "/compare.md"),
+              HasSubstr("| dataset.root | '/data/7scenes/chess' |"));
 }
 
 }  // namespace

@@ -26,13 +26,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 int run(int (*command)(int, char**), const std::string& name, std::vector<std::string> args) {
   const test::CommandResult r = test::run_command(command, name, std::move(args));
   if (r.code != 0) ADD_FAILURE() << name << " failed (" << r.code << "): " << r.err;
@@ -41,7 +34,7 @@ int run(int (*command)(int, char**), const std::string& name, std::vector<std::s
 
 // query_name -> similarity from rpr reloc's queries.csv (names without commas here).
 std::map<std::string, double> similarities(const std::string& csv) {
-  std::istringstream in(read(csv));
+  std::istringstream in(read_file(csv));
   std::string line;
   std::getline(in, line);
   std::map<std::string, double> out;
@@ -105,7 +98,7 @@ TEST(ScoreReloc, RelocPosesWithConfidenceMatchTheNumpyReference) {
                 {"--quiet", "--no-plots", "--config", config, "--predictions",
                  dir.file("with_confidence.txt"), "--out", out}),
             0);
-  const json metrics = json::parse(read(join_path(out, "metrics.json")));
+  const json metrics = json::parse(read_file(join_path(out, "metrics.json")));
 
   // The reference on every query of the test split (all are predicted; threshold 0 = all).
   DatasetOptions dataset;
@@ -147,11 +140,11 @@ TEST(ScoreReloc, RelocPosesWithConfidenceMatchTheNumpyReference) {
   EXPECT_TRUE(all["naive"]["auc_25cm_5deg"].is_null());
   EXPECT_TRUE(all["closest_map_frame"]["auc_vcre_90px"].is_null());
   // The columns are in metrics.csv, and the AUC over the thresholds in auc.csv.
-  const std::string csv = read(join_path(out, "metrics.csv"));
+  const std::string csv = read_file(join_path(out, "metrics.csv"));
   EXPECT_NE(csv.find("precision_25cm_5deg,precision_vcre_90px,auc_25cm_5deg,auc_vcre_90px,"
                      "frames_estimated"),
             std::string::npos);
-  EXPECT_NE(read(join_path(out, "auc.csv")).find("\nauc_vcre_90px,"), std::string::npos);
+  EXPECT_NE(read_file(join_path(out, "auc.csv")).find("\nauc_vcre_90px,"), std::string::npos);
 }
 
 }  // namespace

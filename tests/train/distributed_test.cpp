@@ -154,13 +154,6 @@ int wait_for(const Child& child, double seconds) {
   }
 }
 
-std::string read_all(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // Trains two ranks into run_dir (logs beside it in log_dir); both must exit cleanly.
 void train_two_ranks(const std::string& scene, const std::string& run_dir,
                      const std::string& log_dir, int batch, bool correlation) {
@@ -169,8 +162,8 @@ void train_two_ranks(const std::string& scene, const std::string& run_dir,
       spawn_rank(0, 2, port, scene, run_dir, batch, log_dir + "/rank0.log", 0, correlation);
   const Child rank1 =
       spawn_rank(1, 2, port, scene, run_dir, batch, log_dir + "/rank1.log", 0, correlation);
-  EXPECT_EQ(wait_for(rank0, 120), 0) << read_all(rank0.log);
-  EXPECT_EQ(wait_for(rank1, 120), 0) << read_all(rank1.log);
+  EXPECT_EQ(wait_for(rank0, 120), 0) << read_file(rank0.log);
+  EXPECT_EQ(wait_for(rank1, 120), 0) << read_file(rank1.log);
 }
 
 class Distributed : public ::testing::Test {
@@ -221,8 +214,8 @@ TEST_F(Distributed, TwoProcessesMatchOneProcessWithTheCombinedBatch) {
   }
   EXPECT_GT(changed, 10) << "training changed too few tensors for a meaningful comparison";
   // Only rank 0 wrote; the sharded validation gives the same MASE as the single process's.
-  const std::string single_log = read_all(dir.file("single/log_epochs.csv"));
-  const std::string ddp_log = read_all(dir.file("ddp/log_epochs.csv"));
+  const std::string single_log = read_file(dir.file("single/log_epochs.csv"));
+  const std::string ddp_log = read_file(dir.file("ddp/log_epochs.csv"));
   EXPECT_EQ(std::count(ddp_log.begin(), ddp_log.end(), '\n'), 3) << ddp_log;
   ASSERT_EQ(single.epochs.size(), 2u);
   ASSERT_TRUE(single.epochs.back().validated);
@@ -270,11 +263,11 @@ TEST_F(Distributed, ADeadRankMakesTheOtherStopWithAClearError) {
   const auto start = std::chrono::steady_clock::now();
   const Child rank0 = spawn_rank(0, 2, port, scene, dir.file("ddp"), 2, dir.file("rank0.log"), 2);
   const Child rank1 = spawn_rank(1, 2, port, scene, dir.file("ddp"), 2, dir.file("rank1.log"), 2);
-  EXPECT_EQ(wait_for(rank1, 120), 3) << read_all(rank1.log);
+  EXPECT_EQ(wait_for(rank1, 120), 3) << read_file(rank1.log);
   const int status0 = wait_for(rank0, 60);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const std::string log0 = read_all(rank0.log);
+  const std::string log0 = read_file(rank0.log);
   EXPECT_EQ(status0, 4) << log0;  // the child's error exit, not a hang (-1) or a crash
   EXPECT_NE(log0.find("rank 0 error: distributed (rank 0 of 2"), std::string::npos) << log0;
   EXPECT_NE(log0.find("failed"), std::string::npos) << log0;

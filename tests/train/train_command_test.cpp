@@ -256,13 +256,6 @@ std::string two_scene_config(const std::string& a, const std::string& b) {
   return text;
 }
 
-std::string read_all(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 TEST_F(TrainCommandRun, SeveralScenesPerSceneNaiveModelsValidationAndExactResume) {
   const std::string& a = test::tiny_scene_dir();
   const std::string& b = test::tiny_second_scene_dir();
@@ -284,7 +277,7 @@ TEST_F(TrainCommandRun, SeveralScenesPerSceneNaiveModelsValidationAndExactResume
   EXPECT_EQ(read_pair_set(join_path(full, "pairs_train_train_a.npy")).info.overlap.frustum.far,
             3.0);
   // Validation per scene: one row per scene and validated epoch.
-  const std::string scenes = read_all(join_path(full, "log_validation_scenes.csv"));
+  const std::string scenes = read_file(join_path(full, "log_validation_scenes.csv"));
   EXPECT_EQ(scenes.rfind("epoch,step,scene,pairs,median_t,median_r,mase_t,mase_r\n", 0), 0u);
   EXPECT_NE(scenes.find(",a,"), std::string::npos) << scenes;
   EXPECT_NE(scenes.find(",b,"), std::string::npos) << scenes;
@@ -315,8 +308,8 @@ TEST_F(TrainCommandRun, SeveralScenesPerSceneNaiveModelsValidationAndExactResume
   ASSERT_EQ(run_train({"--resume", twin}, &err), 0) << err;
   test::expect_same_tensors(join_path(full, "checkpoints/last.pt"),
                             join_path(twin, "checkpoints/last.pt"));
-  EXPECT_EQ(read_all(join_path(full, "log_validation_scenes.csv")),
-            read_all(join_path(twin, "log_validation_scenes.csv")));
+  EXPECT_EQ(read_file(join_path(full, "log_validation_scenes.csv")),
+            read_file(join_path(twin, "log_validation_scenes.csv")));
 }
 
 TEST(TrainConfig, SeveralScenesBadInput) {

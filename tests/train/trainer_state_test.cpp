@@ -109,8 +109,6 @@ TEST(TrainerEntry, MissingRngStateIsRefusedUnlessAllowed) {
   EXPECT_TRUE(torch::equal(torch::rand({4}), expected));
 }
 
-std::string read_all(const std::string& path) { return read_file(path); }
-
 TEST(CsvLog, ResumeDropsATornLastLineAndStepsThatAreNotWholeNumbers) {
   test::TempDir dir;
   const std::string path = dir.file("log.csv");
@@ -126,16 +124,16 @@ TEST(CsvLog, ResumeDropsATornLastLineAndStepsThatAreNotWholeNumbers) {
   log.open(/*resume=*/true, /*max_step=*/3, /*step_column=*/0);
   EXPECT_EQ(log.dropped_rows(), 3u);
   log.append("4,0.25");
-  EXPECT_EQ(read_all(path), "step,loss\n1,0.5\n2,0.4\n3,0.3\n4,0.25\n");
+  EXPECT_EQ(read_file(path), "step,loss\n1,0.5\n2,0.4\n3,0.3\n4,0.25\n");
 
   // A torn line with a step in range is dropped too; a fresh run keeps the header only.
   test::write_file(path, "step,loss\n1,0.5\n2,0.");
   CsvLog again(path, "step,loss");
   again.open(true, 5, 0);
-  EXPECT_EQ(read_all(path), "step,loss\n1,0.5\n");
+  EXPECT_EQ(read_file(path), "step,loss\n1,0.5\n");
   CsvLog fresh(path, "step,loss");
   fresh.open(false, 5, 0);
-  EXPECT_EQ(read_all(path), "step,loss\n");
+  EXPECT_EQ(read_file(path), "step,loss\n");
 }
 
 TEST(RunStatus, ReuseOnlyAFinishedRunOfTheSameConfiguration) {

@@ -23,13 +23,6 @@ namespace {
 
 using test::TempDir;
 
-std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // The CSV without its last column (seconds, which differ between runs).
 std::string without_last_column(const std::string& csv) {
   std::stringstream in(csv);
@@ -131,11 +124,11 @@ TEST_F(TrainerTest, InterruptedAndResumedRunEndsWithIdenticalWeights) {
     }
   }
   // The logs agree too: the resumed run cut the interrupted rows and appended the same ones.
-  const std::string steps = without_last_column(read_all(dir.file("full/log_steps.csv")));
+  const std::string steps = without_last_column(read_file(dir.file("full/log_steps.csv")));
   EXPECT_EQ(std::count(steps.begin(), steps.end(), '\n'), 7) << steps;  // header + 6 steps
-  EXPECT_EQ(steps, without_last_column(read_all(dir.file("twin/log_steps.csv"))));
-  EXPECT_EQ(without_last_column(read_all(dir.file("full/log_epochs.csv"))),
-            without_last_column(read_all(dir.file("twin/log_epochs.csv"))));
+  EXPECT_EQ(steps, without_last_column(read_file(dir.file("twin/log_steps.csv"))));
+  EXPECT_EQ(without_last_column(read_file(dir.file("full/log_epochs.csv"))),
+            without_last_column(read_file(dir.file("twin/log_epochs.csv"))));
 }
 
 TEST_F(TrainerTest, RefusesAnExistingRunAndAMissingOne) {
@@ -167,10 +160,10 @@ TEST_F(TrainerTest, ResumeWithAnotherConfigurationNeedsForce) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("--force"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(read_all(dir.file("run/config.yaml")), "tiny: test job\n");  // left as it was
+  EXPECT_EQ(read_file(dir.file("run/config.yaml")), "tiny: test job\n");  // left as it was
   resume.force = true;
   EXPECT_EQ(train(changed, resume).steps, 3);
-  EXPECT_EQ(read_all(dir.file("run/config.yaml")), "tiny: changed\n");
+  EXPECT_EQ(read_file(dir.file("run/config.yaml")), "tiny: changed\n");
 }
 
 TEST_F(TrainerTest, CheckpointOfAnotherArchitectureIsRefusedWithTheKeys) {
@@ -194,7 +187,7 @@ TEST_F(TrainerTest, NonFiniteLossStopsAndKeepsTheLastGoodCheckpoint) {
   TempDir dir;
   train(test::tiny_job(*data_, dir.file("run"), 1, 2, 2));
   const std::string last = dir.file("run/checkpoints/last.pt");
-  const std::string before = read_all(last);
+  const std::string before = read_file(last);
   ASSERT_FALSE(before.empty());
 
   // The same pairs with a NaN label: the first step of the resumed run diverges.
@@ -216,7 +209,7 @@ TEST_F(TrainerTest, NonFiniteLossStopsAndKeepsTheLastGoodCheckpoint) {
     EXPECT_NE(message.find("not finite"), std::string::npos) << message;
     EXPECT_NE(message.find(last + " (step 2)"), std::string::npos) << message;
   }
-  EXPECT_EQ(read_all(last), before);
+  EXPECT_EQ(read_file(last), before);
 }
 
 TEST_F(TrainerTest, UnwritableRunDirectoryIsAClearError) {
@@ -243,7 +236,7 @@ TEST_F(TrainerTest, ASceneWithoutValidationPairsIsLoggedWithoutNumbers) {
   SceneRange b{"b", 0, frames, train_pairs / 2, train_pairs, validation_pairs, validation_pairs};
   job.scenes = {a, b};
   ASSERT_TRUE(train(job).finished);
-  std::stringstream csv(read_all(dir.file("run/log_validation_scenes.csv")));
+  std::stringstream csv(read_file(dir.file("run/log_validation_scenes.csv")));
   std::string header, row_a, row_b, extra;
   ASSERT_TRUE(std::getline(csv, header) && std::getline(csv, row_a) && std::getline(csv, row_b));
   EXPECT_FALSE(std::getline(csv, extra)) << extra;
