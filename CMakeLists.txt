@@ -22,6 +22,9 @@ option(RPR_BUILD_TESTS "Build the GoogleTest suites" ON)
 # (about 7x faster than the SSE2 baseline). Turn off to build a binary for other machines.
 option(RPR_NATIVE "Compile for this machine's CPU (-march=native)" ON)
 option(RPR_BUILD_BENCH "Build the benchmarks in bench/" ON)
+# Unity builds of the torch rooms and the heavy test executables (cmake/Helpers.cmake
+# rpr_unity_build); scripts/lint.sh configures without them for clang-tidy's per-file database.
+option(RPR_UNITY "Compile the torch rooms and the larger test executables as unity files" ON)
 # libFuzzer harnesses of every parser (fuzz/, scripts/fuzz.sh): clang only; instruments every
 # library for coverage and builds it with ASan + UBSan (RPR_SANITIZE).
 option(RPR_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang)" OFF)

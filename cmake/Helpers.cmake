@@ -155,5 +155,8 @@ endfunction()
 # instantiated once per batch instead of once per file: for the torch commands 62 -> 23 s on
 # two cores. Sources with their own compile definitions stay alone (CMake's rule).
 function(rpr_unity_build target batch)
+  if(NOT RPR_UNITY)
+    return()
+  endif()
   set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch})
 endfunction()

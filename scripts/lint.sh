@@ -2,7 +2,8 @@
 # Lint: clang-format (.clang-format: Google base, 100 columns) on every C++ file of the tree, and
 # clang-tidy (.clang-tidy: bugprone, performance) on the C++ files changed since BASE.
 # usage: scripts/lint.sh [BASE]   (BASE: a git revision, default HEAD~1; needs build/ configured
-#                                   for compile_commands.json, which scripts/build.sh writes)
+#                                   by scripts/build.sh; clang-tidy's compile database is
+#                                   configured afresh without unity files, RPR_UNITY=OFF)
 # Exits 1 when a file is not formatted or clang-tidy reports a warning in our files.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,17 +34,22 @@ if [ ! -f build/compile_commands.json ]; then
   echo "lint: build/compile_commands.json missing (run scripts/build.sh first)" >&2
   exit 2
 fi
+# The build compiles some rooms as unity files (RPR_UNITY), whose sources are not in its compile
+# database: clang-tidy gets one of its own, configured without them (no compile).
+db=$(mktemp -d)
+cmake -S . -B "$db/build" -G Ninja -DRPR_UNITY=OFF -DCMAKE_EXPORT_COMPILE_COMMANDS=ON \
+  "-DCMAKE_CXX_COMPILER=$(grep -m1 '^CMAKE_CXX_COMPILER:' build/CMakeCache.txt | cut -d= -f2)" \
+  >/dev/null
 # Only the sources this build compiles (the torch-free and the torch layers alike).
 tidy=()
 for f in "${changed[@]}"; do
-  if grep -q "\"file\": \"$(pwd)/$f\"" build/compile_commands.json; then tidy+=("$f"); fi
+  if grep -q "\"file\": \"$(pwd)/$f\"" "$db/build/compile_commands.json"; then tidy+=("$f"); fi
 done
 echo "lint: clang-tidy on ${#tidy[@]} changed sources (since $base)"
 jobs="${RPR_JOBS:-$(nproc)}"
 log=$(mktemp)
 # GCC's precompiled headers mean nothing to clang: the compile commands without them.
-db=$(mktemp -d)
-sed -E 's/ -include [^ ]*cmake_pch\.hxx//g; s/ -Winvalid-pch//g' build/compile_commands.json \
+sed -E 's/ -include [^ ]*cmake_pch\.hxx//g; s/ -Winvalid-pch//g' "$db/build/compile_commands.json" \
   > "$db/compile_commands.json"
 printf '%s\n' "${tidy[@]}" | xargs -r -P "$jobs" -n 1 clang-tidy -p "$db" --quiet \
   --extra-arg=-Wno-unknown-warning-option 2>/dev/null >"$log" || true

@@ -21,7 +21,7 @@ if(RPR_WITH_TORCH)
 else()
   target_precompile_headers(rpr_app PRIVATE <CLI/CLI.hpp> <spdlog/spdlog.h>)
 endif()
-if(RPR_WITH_TORCH)
+if(RPR_WITH_TORCH AND RPR_UNITY)
   # The torch commands compile as two unity files of three: the torch, json and CLI11 code they
   # share is instantiated once per group instead of once per file.
   set_target_properties(rpr_app PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)

@@ -15,7 +15,7 @@ namespace {
 using Result = test::CommandResult;
 
 std::string heads_config(const test::TempDir& dir) {
-  const std::string path = dir.file("heads.yaml");
+  std::string path = dir.file("heads.yaml");
   test::write_file(path, "dataset:\n  format: 7scenes\n  root: " + test::real_poses_dir() +
                              "/7scenes/heads/native\n  name: heads\n");
   return path;

@@ -38,7 +38,7 @@ std::string mine_target_table(const test::TempDir& dir) {
   const std::vector<std::string> lines = read_lines(dir.file("stats/subspace_diameter.csv"));
   EXPECT_EQ(lines[0], "scene,quantity,tau_0.20,tau_0.40,tau_0.60,tau_0.80,tau_0.90");
   EXPECT_EQ(lines[1].rfind("heads,diameter_m,", 0), 0u) << lines[1];
-  const std::string table = dir.file("target.csv");
+  std::string table = dir.file("target.csv");
   test::write_file(table, "dataset,scene,tau_0.20,tau_0.40,tau_0.60,tau_0.80,tau_0.90\n7scenes," +
                               lines[1].substr(0, 5) + lines[1].substr(16) + "\n");
   return table;

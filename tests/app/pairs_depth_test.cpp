@@ -28,7 +28,7 @@ using Result = test::CommandResult;
 
 // seq-01 with 6 frames at z = -0.25 k facing a wall at z = 2.5; 64x48 camera, f = 32.
 std::string write_scene(const test::TempDir& dir) {
-  const std::string root = dir.file("scene");
+  std::string root = dir.file("scene");
   test::write_file(root + "/TrainSplit.txt", "sequence1\n");
   test::write_file(root + "/TestSplit.txt", "sequence1\n");
   test::write_file(root + "/intrinsics.txt", "32 32 32 24 64 48\n");

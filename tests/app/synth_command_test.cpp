@@ -247,8 +247,8 @@ TEST(SynthCommand, TrajectoryRendersChessWhosePairFilesAreTheSources) {
       ASSERT_EQ(pairs.code, kExitOk) << name << ": " << pairs.err;
     }
     const std::string file = "/pairs_train_" + query + ".npy";
-    const auto expected = pairs_by_name(dir.file("source_" + query) + file);
-    const auto got = pairs_by_name(dir.file("rendered_" + query) + file);
+    const auto expected = pairs_by_name(dir.file("source_" + query).append(file));
+    const auto got = pairs_by_name(dir.file("rendered_" + query).append(file));
     EXPECT_GT(expected.size(), 200u);
     ASSERT_EQ(got.size(), expected.size());
     for (const auto& [names, a] : expected) {

@@ -45,6 +45,7 @@ TEST(Metrics, HandWorkedTranslation) {
 
 TEST(Metrics, PerfectModelScoresZero) {
   std::vector<Rigid3> truth;
+  truth.reserve(50);
   for (int i = 0; i < 50; ++i) truth.push_back(test::random_pose());
   const MetricReport r = compute_metrics(truth, truth, fit_naive(truth));
   EXPECT_NEAR(r.median_t, 0.0, 1e-12);
@@ -57,6 +58,7 @@ TEST(Metrics, PerfectModelScoresZero) {
 
 TEST(Metrics, NaiveModelOnItsOwnTrainingPairsHasMaseOne) {
   std::vector<Rigid3> labels;
+  labels.reserve(200);
   for (int i = 0; i < 200; ++i) {
     labels.push_back(test::random_pose(1.0) * yaw(0));
   }
