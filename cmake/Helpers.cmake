@@ -26,15 +26,27 @@ function(rpr_apply_common target)
   endif()
 endfunction()
 
-# libFuzzer's coverage instrumentation (RPR_FUZZ), for the libraries only: the harnesses in fuzz/
-# link the fuzzer's main, and the test executables need no coverage. The numeric kernels that no
-# harness reaches are left out (fuzz/coverage_ignore.txt): their comparison tracing made the
-# sanitizer suite's brute-force checks over 30 times slower.
+# libFuzzer's coverage instrumentation (RPR_FUZZ), for the libraries (and the harnesses' helpers)
+# only: the harnesses in fuzz/ link the fuzzer's main, and the test executables need no coverage.
+# The numeric kernels no harness reaches (fuzz/coverage_kernels.txt) keep their edge counters but
+# not the comparison tracing, which made the sanitizer suite's brute-force checks several times
+# slower. Leaving them out entirely would cost the parsers their coverage: the linker keeps one
+# copy of each inline function (std::string's, say), possibly the kernel's uninstrumented one.
 function(rpr_apply_fuzz_coverage target)
-  if(RPR_FUZZ)
-    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link
-      -fsanitize-coverage-ignorelist=${PROJECT_SOURCE_DIR}/fuzz/coverage_ignore.txt)
+  if(NOT RPR_FUZZ)
+    return()
   endif()
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  file(STRINGS ${PROJECT_SOURCE_DIR}/fuzz/coverage_kernels.txt kernels REGEX "^[^#]")
+  get_target_property(sources ${target} SOURCES)
+  get_target_property(dir ${target} SOURCE_DIR)
+  foreach(src ${sources})
+    file(RELATIVE_PATH path ${PROJECT_SOURCE_DIR} ${dir}/${src})
+    if(path IN_LIST kernels)
+      set_source_files_properties(${src} TARGET_DIRECTORY ${target} PROPERTIES
+                                  COMPILE_OPTIONS -fno-sanitize-coverage=trace-cmp)
+    endif()
+  endforeach()
 endfunction()
 
 # rpr_add_library(NAME rpr_geometry SRCS a.cpp b.cpp PUBLIC_LINK ... PRIVATE_LINK ...)

@@ -1,12 +1,13 @@
 # libFuzzer harnesses, one per parser (RPR_FUZZ=ON, clang; scripts/fuzz.sh builds and runs them).
-# The libraries are built with -fsanitize=fuzzer-no-link (but for the sources in
-# coverage_ignore.txt) plus ASan and UBSan (cmake/Helpers.cmake,
-# RPR_FUZZ implies RPR_SANITIZE); each harness links libFuzzer's main with -fsanitize=fuzzer.
+# The libraries are built with -fsanitize=fuzzer-no-link (the kernels in coverage_kernels.txt
+# without comparison tracing) plus ASan and UBSan (cmake/Helpers.cmake, RPR_FUZZ implies
+# RPR_SANITIZE); each harness links libFuzzer's main with -fsanitize=fuzzer.
 
 add_library(rpr_fuzz_util STATIC fuzz_util.cpp)
 target_link_libraries(rpr_fuzz_util PUBLIC rpr_util)
 target_include_directories(rpr_fuzz_util PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 rpr_apply_common(rpr_fuzz_util)
+rpr_apply_fuzz_coverage(rpr_fuzz_util)  # the harnesses' shared checks are part of what they explore
 
 # rpr_add_fuzzer(NAME intrinsics LINK rpr_data) builds intrinsics_fuzzer from
 # intrinsics_fuzzer.cpp.
