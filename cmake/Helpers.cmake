@@ -101,9 +101,8 @@ endfunction()
 
 # Whether FILE includes a libtorch header (<torch/...>, <ATen/...>, <c10/...>) itself or through
 # the project's own headers ("room/name.h" under src/, or beside FILE, or under tests/), read at
-# configure time; sets OUT to
-# TRUE or FALSE. A wrong answer costs only compile time: the precompiled header is an
-# optimisation, every file includes what it uses.
+# configure time; sets OUT to TRUE or FALSE. A wrong answer costs only compile time: the
+# precompiled header is an optimisation, every file includes what it uses.
 function(rpr_includes_torch file out)
   get_property(done GLOBAL PROPERTY "rpr_torch:${file}" SET)
   if(done)

@@ -1,8 +1,7 @@
 #pragma once
 // Reads the model, loss and training option structs from a Config (the training side of
-// config/options_io.h; built only with RPR_WITH_TORCH, but without the torch headers). Range errors
-// name the full key path
-// ("train.lr must be > 0 (got 0)").
+// config/options_io.h; built only with RPR_WITH_TORCH, but without the torch headers). Range
+// errors name the full key path ("train.lr must be > 0 (got 0)").
 
 #include <string>
 

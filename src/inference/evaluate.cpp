@@ -263,12 +263,21 @@ NaivePrediction naive_prediction(const Model& naive) {
   return prediction;
 }
 
-Model fit_naive_model(const std::vector<Rigid3>& labels) {
+namespace {
+
+Model fit_naive_on(const torch::Tensor& translation, const torch::Tensor& rotation) {
   ModelOptions options;
   options.type = ModelType::kNaive;
   Model model = build_model(options);
-  model.naive->fit(labels);
+  model.naive->fit(translation, rotation);
   return model;
+}
+
+}  // namespace
+
+Model fit_naive_model(const std::vector<Rigid3>& labels) {
+  const PoseTensors tensors = pose_tensors(labels);
+  return fit_naive_on(tensors.translation, tensors.rotation);
 }
 
 Model fit_naive_model(const PairSet& pairs) {
@@ -280,12 +289,8 @@ Model fit_naive_model(const PairSet& pairs) {
   for (size_t i = 0; i < pairs.pairs.size(); ++i) {
     encode_pose(pairs.pairs[i].anchor_from_query(), data + i * kPoseValues);
   }
-  ModelOptions options;
-  options.type = ModelType::kNaive;
-  Model model = build_model(options);
-  model.naive->fit(rows.narrow(1, kTranslationOffset, 3).contiguous(),
-                   rows.narrow(1, kRotationOffset, 4).contiguous());
-  return model;
+  return fit_naive_on(rows.narrow(1, kTranslationOffset, 3).contiguous(),
+                      rows.narrow(1, kRotationOffset, 4).contiguous());
 }
 
 std::vector<size_t> frames_without_images(const std::vector<Frame>& frames) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "data/pair_stats.h"
 #include "geometry/rotation.h"
@@ -48,15 +49,7 @@ double rotation_error_deg(const Rigid3& truth, const Rigid3& predicted) {
   return rotation_distance_deg(truth.rotation, predicted.rotation);
 }
 
-double median(std::vector<double> values) {
-  if (values.empty()) return NAN;
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  const double upper = values[mid];
-  if (values.size() % 2 == 1) return upper;
-  const double lower = *std::max_element(values.begin(), values.begin() + mid);
-  return 0.5 * (lower + upper);
-}
+double median(std::vector<double> values) { return median_with_infinities(std::move(values), 0); }
 
 double mean(const std::vector<double>& values) {
   if (values.empty()) return NAN;

@@ -34,18 +34,16 @@ void NaiveModelImpl::fit(const torch::Tensor& translation, const torch::Tensor& 
   const torch::Tensor q =
       single ? rotation.contiguous() : rotation.to(torch::kFloat64).contiguous();
   std::vector<Eigen::Quaterniond> rotations(static_cast<size_t>(n));
+  const auto read = [&](const auto& qa) {
+    for (int64_t i = 0; i < n; ++i) {
+      rotations[static_cast<size_t>(i)] =
+          Eigen::Quaterniond(qa[i][0], qa[i][1], qa[i][2], qa[i][3]);
+    }
+  };
   if (single) {
-    const auto qa = q.accessor<float, 2>();
-    for (int64_t i = 0; i < n; ++i) {
-      rotations[static_cast<size_t>(i)] =
-          Eigen::Quaterniond(qa[i][0], qa[i][1], qa[i][2], qa[i][3]);
-    }
+    read(q.accessor<float, 2>());
   } else {
-    const auto qa = q.accessor<double, 2>();
-    for (int64_t i = 0; i < n; ++i) {
-      rotations[static_cast<size_t>(i)] =
-          Eigen::Quaterniond(qa[i][0], qa[i][1], qa[i][2], qa[i][3]);
-    }
+    read(q.accessor<double, 2>());
   }
   const Eigen::Quaterniond mean_q = chordal_mean(rotations);
   translation_.copy_(translation.to(torch::kFloat64).mean(0));
